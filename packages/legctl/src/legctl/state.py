@@ -1,0 +1,138 @@
+"""Robot state container and the rotation helpers the controller uses (quaternions are (w, x, y, z))."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+__all__ = [
+    "RobotState",
+    "quat_to_matrix",
+    "matrix_to_quat",
+    "quat_to_rpy",
+    "rpy_to_matrix",
+    "yaw_matrix",
+    "skew",
+    "wrap_angle",
+]
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class RobotState:
+    """One proprioceptive snapshot of the robot; field names match the simulator's state (legsim)."""
+
+    time: float
+    base_pos: np.ndarray  # (3,) world, m
+    base_quat: np.ndarray  # (4,) w x y z, base->world
+    base_lin_vel: np.ndarray  # (3,) world, m/s
+    base_ang_vel: np.ndarray  # (3,) BASE frame, rad/s
+    q: np.ndarray  # (12,) joint positions, rad, leg order FL FR RL RR x (abduction, hip, knee)
+    dq: np.ndarray  # (12,) joint velocities, rad/s
+    foot_contact: np.ndarray  # (4,) bool
+    foot_force: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros((4, 3)))  # (4,3) world, N
+    imu_acc: np.ndarray = dataclasses.field(default_factory=lambda: np.array([0.0, 0.0, 9.81]))  # (3,) base
+    imu_gyro: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(3))  # (3,) base, rad/s
+    imu_quat: np.ndarray = dataclasses.field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
+
+    def __post_init__(self):
+        shapes = {
+            "base_pos": (3,), "base_quat": (4,), "base_lin_vel": (3,), "base_ang_vel": (3,), "q": (12,),
+            "dq": (12,), "foot_contact": (4,), "foot_force": (4, 3), "imu_acc": (3,), "imu_gyro": (3,),
+            "imu_quat": (4,),
+        }
+        for name, shape in shapes.items():
+            value = np.asarray(getattr(self, name), dtype=bool if name == "foot_contact" else np.float64)
+            if value.shape != shape:
+                raise ValueError(f"RobotState.{name} must have shape {shape}, got {value.shape}")
+            if name != "foot_contact" and not np.all(np.isfinite(value)):
+                raise ValueError(f"RobotState.{name} contains non-finite values: {value}")
+            object.__setattr__(self, name, value)
+        if not np.isfinite(self.time):
+            raise ValueError(f"RobotState.time must be finite, got {self.time}")
+        norm = np.linalg.norm(self.base_quat)
+        if not 0.5 < norm < 1.5:
+            raise ValueError(f"RobotState.base_quat is not a unit quaternion (norm {norm:.3f})")
+        object.__setattr__(self, "base_quat", self.base_quat / norm)
+
+    @property
+    def rotation(self) -> np.ndarray:
+        """(3,3) rotation base->world."""
+        return quat_to_matrix(self.base_quat)
+
+    @property
+    def rpy(self) -> np.ndarray:
+        """(3,) roll, pitch, yaw (ZYX convention), rad."""
+        return quat_to_rpy(self.base_quat)
+
+    @property
+    def base_ang_vel_world(self) -> np.ndarray:
+        """(3,) base angular velocity in the world frame, rad/s."""
+        return self.rotation @ self.base_ang_vel
+
+
+def quat_to_matrix(quat: np.ndarray) -> np.ndarray:
+    """(4,) w x y z -> (3,3) rotation matrix."""
+    w, x, y, z = np.asarray(quat, dtype=np.float64) / np.linalg.norm(quat)
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def matrix_to_quat(rot: np.ndarray) -> np.ndarray:
+    """(3,3) rotation matrix -> (4,) w x y z with w >= 0."""
+    m = np.asarray(rot, dtype=np.float64)
+    trace = np.trace(m)
+    if trace > 0:
+        s = 2.0 * np.sqrt(trace + 1.0)
+        quat = np.array([0.25 * s, (m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s])
+    else:
+        i = int(np.argmax(np.diag(m)))
+        j, k = (i + 1) % 3, (i + 2) % 3
+        s = 2.0 * np.sqrt(max(1.0 + m[i, i] - m[j, j] - m[k, k], 1e-12))
+        quat = np.empty(4)
+        quat[0] = (m[k, j] - m[j, k]) / s
+        quat[1 + i] = 0.25 * s
+        quat[1 + j] = (m[j, i] + m[i, j]) / s
+        quat[1 + k] = (m[k, i] + m[i, k]) / s
+    if quat[0] < 0:
+        quat = -quat
+    return quat / np.linalg.norm(quat)
+
+
+def quat_to_rpy(quat: np.ndarray) -> np.ndarray:
+    """(4,) w x y z -> (3,) roll, pitch, yaw with R = Rz(yaw) Ry(pitch) Rx(roll)."""
+    m = quat_to_matrix(quat)
+    pitch = np.arcsin(np.clip(-m[2, 0], -1.0, 1.0))
+    roll = np.arctan2(m[2, 1], m[2, 2])
+    yaw = np.arctan2(m[1, 0], m[0, 0])
+    return np.array([roll, pitch, yaw])
+
+
+def rpy_to_matrix(rpy: np.ndarray) -> np.ndarray:
+    """(3,) roll, pitch, yaw -> (3,3) R = Rz(yaw) Ry(pitch) Rx(roll)."""
+    r, p, y = rpy
+    cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
+    return np.array([
+        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+        [-sp, cp * sr, cp * cr],
+    ])
+
+
+def yaw_matrix(yaw: float) -> np.ndarray:
+    """(3,3) rotation about world z by yaw (rad)."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def skew(v: np.ndarray) -> np.ndarray:
+    """(3,) -> (3,3) cross-product matrix, skew(a) @ b = a x b."""
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def wrap_angle(angle: float) -> float:
+    """Wrap an angle to (-pi, pi]."""
+    return float((angle + np.pi) % (2 * np.pi) - np.pi)
