@@ -1,0 +1,123 @@
+"""Perception glue: a camera frame becomes the policy's observation (object + background points, goal flow).
+
+The pose source is pluggable: the simulator's ground truth (training, the paper's simulation results) or
+registration of the observed object points against the object's full scan placed at its goal (deployment).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import ptreg
+
+from legmanip.flow import goal_flow
+from legmanip.geometry import invert, transform_points
+
+
+@dataclass(frozen=True, kw_only=True)
+class PerceptionConfig:
+    """How a camera frame is turned into points for the policy."""
+
+    n_object: int = 400
+    n_background: int = 400
+    segmentation: str = "labels"  # "labels": the simulator's segmentation; "ptreg": plane + clustering
+    min_object_points: int = 10
+    background_max_range_m: float = 0.8  # background points farther than this from the base are dropped
+
+
+@dataclass(frozen=True, kw_only=True)
+class Perceived:
+    """The observed clouds of one frame, in the robot base frame (m)."""
+
+    object_points: np.ndarray  # (n_object, 3) float32
+    background_points: np.ndarray  # (n_background, 3) float32
+    raw_object_points: np.ndarray  # (M, 3) float32, before downsampling
+
+
+class PerceptionError(RuntimeError):
+    """The camera does not see enough of the object to act on."""
+
+
+def split_clouds(frame, object_name: str, config: PerceptionConfig, seed: int = 0) -> Perceived:
+    """Returns the object and background clouds of a legsim camera frame, downsampled to exact counts.
+
+    Args:
+      frame: a legsim CameraFrame (points (N, 3) in the base frame, point_labels, label_names).
+      object_name: the object to manipulate.
+      config: counts and segmentation mode.
+      seed: for the downsampling.
+    """
+    points = np.asarray(frame.points, dtype=np.float32)
+    if config.segmentation == "labels":
+        ids = {name: label for label, name in frame.label_names.items()}
+        if object_name not in ids:
+            raise PerceptionError(f"object {object_name!r} is not in the camera's labels {sorted(ids)}")
+        is_object = frame.point_labels == ids[object_name]
+        is_background = frame.point_labels == ids.get("ground", -1)
+    elif config.segmentation == "ptreg":
+        segmented = ptreg.segment_objects(points)
+        is_object = segmented.labels == segmented.largest_cluster
+        is_background = segmented.plane_mask
+    else:
+        raise ValueError(f"unknown segmentation {config.segmentation!r}; expected 'labels' or 'ptreg'")
+
+    object_points = points[is_object]
+    if len(object_points) < config.min_object_points:
+        raise PerceptionError(
+            f"the camera sees {len(object_points)} points of {object_name!r}, fewer than "
+            f"{config.min_object_points}")
+    background = points[is_background]
+    background = background[np.linalg.norm(background[:, :2], axis=1) < config.background_max_range_m]
+    if len(background) < config.min_object_points:
+        raise PerceptionError(f"the camera sees only {len(background)} background points")
+
+    # Downsample to the policy's exact counts
+    object_sampled = ptreg.downsample_to_count(object_points, config.n_object, seed=seed)
+    background_sampled = ptreg.downsample_to_count(background, config.n_background, seed=seed + 1)
+    return Perceived(
+        object_points=np.asarray(object_sampled, dtype=np.float32),
+        background_points=np.asarray(background_sampled, dtype=np.float32),
+        raw_object_points=object_points,
+    )
+
+
+class GroundTruthPose:
+    """Pose source that reads the object's pose from the simulator."""
+
+    name = "ground_truth"
+
+    def relative_goal_base(self, sim, object_name: str, goal_pose_world: np.ndarray, base_pose_world: np.ndarray,
+                           observed_points_base: np.ndarray | None = None) -> np.ndarray:
+        """Returns T_goal_current in the base frame (4x4) from the simulator's object pose."""
+        relative_world = goal_pose_world @ invert(sim.object_pose(object_name))
+        return invert(base_pose_world) @ relative_world @ base_pose_world
+
+
+class RegistrationPose:
+    """Pose source that registers the observed object points to the full scan placed at the goal."""
+
+    name = "registration"
+
+    def __init__(self, model_points: dict[str, np.ndarray], method: str = "multi-rpmnet", **options):
+        """`model_points` maps object names to (N, 3) full-scan points in the object frame."""
+        self.model_points = model_points
+        self.method = method
+        self.options = options
+        self.last_result = None
+
+    def relative_goal_base(self, sim, object_name: str, goal_pose_world: np.ndarray, base_pose_world: np.ndarray,
+                           observed_points_base: np.ndarray | None = None) -> np.ndarray:
+        """Returns T_goal_current in the base frame (4x4) registered from the observed points."""
+        if observed_points_base is None:
+            raise ValueError("registration needs the observed object points")
+        goal_in_base = invert(base_pose_world) @ goal_pose_world
+        target = transform_points(goal_in_base, self.model_points[object_name])
+        result = ptreg.register(observed_points_base, target, method=self.method, **self.options)
+        self.last_result = result
+        return result.transform
+
+
+def observation_flow(points_base: np.ndarray, relative_goal_base: np.ndarray) -> np.ndarray:
+    """Returns the goal flow (N, 3) float32 at observed points, all in the base frame."""
+    return goal_flow(points_base, relative_goal_base).astype(np.float32)

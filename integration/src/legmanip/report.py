@@ -1,0 +1,113 @@
+"""`legmanip report`: eval JSON files become a table (Markdown) and a bar plot of success by task and method."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from collections import defaultdict
+from pathlib import Path
+
+METHOD_ORDER = ("ours", "ours-left-leg", "random-location", "flow", "planning")
+
+
+def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
+    """Returns the 95 % Wilson score interval of a success rate (robust at 0 % and 100 %)."""
+    if n <= 0:
+        raise ValueError("a success rate needs at least one episode")
+    p = successes / n
+    denominator = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / denominator
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denominator
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def load_results(paths: list[Path]) -> list[dict]:
+    """Returns the eval results in the given JSON files or directories of them."""
+    results = []
+    for path in paths:
+        files = sorted(path.glob("*.json")) if path.is_dir() else [path]
+        for file in files:
+            data = json.loads(file.read_text())
+            if not {"task", "method", "success_rate", "episodes"} <= set(data):
+                continue  # not an eval result
+            results.append(data)
+    if not results:
+        raise ValueError(f"no eval results found in {[str(p) for p in paths]}")
+    return results
+
+
+def markdown_table(results: list[dict]) -> str:
+    """Returns a Markdown table: one row per (task, sim, fidelity, method) with success and 95 % interval."""
+    rows = sorted(results, key=lambda r: (r["task"], r.get("sim", ""), r.get("fidelity", ""),
+                                          _method_rank(r["method"])))
+    lines = [
+        "| task | sim | fidelity | method | episodes | success | 95 % CI | mean final flow (m) | falls | unreachable |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lo, hi = r.get("ci95", (float("nan"), float("nan")))
+        lines.append(
+            f"| {r['task']} | {r.get('sim', '')} | {r.get('fidelity', '')} | {r['method']} | {r['episodes']} | "
+            f"{100 * r['success_rate']:.0f} % | {100 * lo:.0f}–{100 * hi:.0f} % | "
+            f"{r.get('mean_final_flow_m', float('nan')):.3f} | {r.get('falls', 0)} | {r.get('unreachable', 0)} |")
+    return "\n".join(lines) + "\n"
+
+
+def _method_rank(method: str) -> int:
+    return METHOD_ORDER.index(method) if method in METHOD_ORDER else len(METHOD_ORDER)
+
+
+def bar_plot(results: list[dict], path: Path) -> Path:
+    """Writes a grouped bar plot of success rate by task (groups) and method (bars), like the paper's Fig. 6."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    by_task: dict[str, dict[str, dict]] = defaultdict(dict)
+    for r in results:
+        label = r["method"] if r.get("sim", "mujoco") == "mujoco" else f"{r['method']} ({r['sim']})"
+        by_task[r["task"]][label] = r
+    tasks = sorted(by_task)
+    methods = sorted({m for t in by_task.values() for m in t}, key=lambda m: (_method_rank(m.split(" ")[0]), m))
+    width = 0.8 / max(1, len(methods))
+    fig, ax = plt.subplots(figsize=(max(6, 1.6 * len(tasks) + 2), 4))
+    for j, method in enumerate(methods):
+        xs, heights, errors = [], [], [[], []]
+        for i, task in enumerate(tasks):
+            if method not in by_task[task]:
+                continue
+            r = by_task[task][method]
+            lo, hi = r.get("ci95", (r["success_rate"], r["success_rate"]))
+            xs.append(i + (j - (len(methods) - 1) / 2) * width)
+            heights.append(100 * r["success_rate"])
+            errors[0].append(100 * (r["success_rate"] - lo))
+            errors[1].append(100 * (hi - r["success_rate"]))
+        ax.bar(xs, heights, width, yerr=errors, capsize=2, label=method)
+    ax.set_xticks(range(len(tasks)), tasks, rotation=15)
+    ax.set_ylabel("success rate (%)")
+    ax.set_ylim(0, 105)
+    ax.legend(fontsize=8, ncol=2)
+    ax.set_title("Success rate by task and method (95 % Wilson intervals)")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Writes out/report.md and out/success_rates.png from eval JSON files."""
+    parser = argparse.ArgumentParser(prog="legmanip report", description=__doc__)
+    parser.add_argument("inputs", nargs="+", type=Path, help="eval JSON files or directories of them")
+    parser.add_argument("--out", type=Path, default=Path("out"))
+    args = parser.parse_args(argv)
+    results = load_results(args.inputs)
+    args.out.mkdir(parents=True, exist_ok=True)
+    table = markdown_table(results)
+    (args.out / "report.md").write_text(table)
+    plot = bar_plot(results, args.out / "success_rates.png")
+    print(table)
+    print(f"wrote {args.out / 'report.md'} and {plot}")
+    return 0

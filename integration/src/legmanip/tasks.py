@@ -1,0 +1,214 @@
+"""The paper's five object-pose-alignment tasks: what object, where it starts, where its goal is.
+
+Goals are relative to the object's start pose, in the robot frame at the start of the episode (paper,
+Experiment Setup). Every sample takes a `numpy.random.Generator`; the same seed gives the same episode in
+every method, since the episode is drawn before any method acts.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from legmanip.geometry import make_transform, planar_transform, rotation_about_axis
+
+TASK_NAMES = (
+    "box-push-fixed",
+    "box-push-random",
+    "box-flip-push",
+    "multi-push-fixed",
+    "multi-push-random",
+)
+
+SUCCESS_MEAN_FLOW_M = 0.03
+
+
+@dataclass(frozen=True, kw_only=True)
+class TaskConfig:
+    """How one task draws its episodes (lengths in m, angles in rad, robot frame at episode start)."""
+
+    name: str
+    object_kind: str  # "box" or "multi"
+    goal: str  # "fixed" or "random"
+    flip: bool = False
+    fixed_goal_xy: tuple[float, float] = (0.15, 0.0)
+    random_goal_x: tuple[float, float] = (0.10, 0.20)
+    random_goal_y: tuple[float, float] = (-0.05, 0.05)
+    box_length: tuple[float, float] = (0.05, 0.10)
+    box_width: tuple[float, float] = (0.05, 0.10)
+    box_height: tuple[float, float] = (0.04, 0.08)
+    box_mass_kg: tuple[float, float] = (0.15, 0.4)
+    object_friction: float = 0.5
+    # Nominal object centre in the base frame: in front of the front-left foot.
+    object_xy: tuple[float, float] = (0.36, 0.11)
+    object_xy_jitter: float = 0.01
+    object_yaw_jitter_rad: float = 0.05
+    lateral_offset_m: tuple[float, float] = (0.0, 0.0)  # leg-selection ablation: extra y offset range
+    robot_xy_jitter: float = 0.01
+    robot_yaw_jitter_rad: float = 0.03
+    max_steps: int = 7
+    success_mean_flow_m: float = SUCCESS_MEAN_FLOW_M
+    object_split: str = "train"  # multi-object tasks: which split of the object set
+    objects_dir: str | None = None  # a directory of .obj meshes replacing the standard set
+
+
+def task_config(name: str, **overrides) -> TaskConfig:
+    """Returns the configuration of a named task, with keyword overrides."""
+    presets = {
+        "box-push-fixed": dict(object_kind="box", goal="fixed"),
+        "box-push-random": dict(object_kind="box", goal="random"),
+        "box-flip-push": dict(object_kind="box", goal="random", flip=True),
+        "multi-push-fixed": dict(object_kind="multi", goal="fixed"),
+        "multi-push-random": dict(object_kind="multi", goal="random"),
+    }
+    if name not in presets:
+        raise ValueError(f"unknown task {name!r}; expected one of {TASK_NAMES}")
+    return TaskConfig(name=name, **(presets[name] | overrides))
+
+
+@dataclass(frozen=True, kw_only=True)
+class ObjectChoice:
+    """The object of an episode: a box by size, or a named mesh of an object set."""
+
+    kind: str  # "box" or "mesh"
+    name: str
+    size: tuple[float, float, float] | None = None  # box full extents (x, y, z), m
+    mass_kg: float = 0.25
+    friction: float = 0.5
+
+
+@dataclass(frozen=True, kw_only=True)
+class Episode:
+    """One drawn episode: the object, its start pose, its goal pose and the robot's start pose (world)."""
+
+    task: str
+    seed: int
+    obj: ObjectChoice
+    robot_base_xy_yaw: tuple[float, float, float]
+    object_start_xy_yaw: tuple[float, float, float]  # object z comes from its resting height in the sim
+    goal_offset_base: tuple[float, float]  # goal displacement (x, y) in the robot frame at start
+    flip_rad: float = 0.0  # rotation about the robot-frame x axis in the goal (+: left, -: right)
+    extras: dict = field(default_factory=dict)
+
+    def goal_pose(self, object_start_pose: np.ndarray, rest_height_after_flip: float | None = None) -> np.ndarray:
+        """Returns the 4x4 world goal pose from the object's settled start pose (4x4, world).
+
+        `rest_height_after_flip` is the object centre's height above the ground once flipped (m); it is
+        needed for flip tasks only.
+        """
+        x, y, yaw = self.robot_base_xy_yaw
+        robot_rotation = rotation_about_axis("z", yaw)
+        goal = object_start_pose.copy()
+        displacement = robot_rotation @ np.array([*self.goal_offset_base, 0.0])
+        goal[:3, 3] += displacement
+        if self.flip_rad:
+            if rest_height_after_flip is None:
+                raise ValueError("a flip goal needs the object's resting height after the flip")
+            flip_axis = robot_rotation @ np.array([1.0, 0.0, 0.0])
+            goal[:3, :3] = rotation_about_axis(flip_axis, self.flip_rad) @ goal[:3, :3]
+            goal[2, 3] = rest_height_after_flip
+        return goal
+
+    def robot_pose(self, base_height: float) -> np.ndarray:
+        """Returns the robot's 4x4 world start pose at a given trunk height (m)."""
+        x, y, yaw = self.robot_base_xy_yaw
+        return planar_transform(x, y, yaw, base_height)
+
+
+def sample_episode(
+    config: TaskConfig, rng: np.random.Generator, *, seed: int = 0, object_names: tuple[str, ...] = ()
+) -> Episode:
+    """Returns one episode of a task.
+
+    Args:
+      config: the task.
+      rng: the only source of randomness.
+      seed: recorded with the episode.
+      object_names: for multi-object tasks, the mesh names to draw from (the split's objects).
+    """
+    # Robot start: at the origin facing +x, with small offsets (paper: set in front of the object).
+    robot_x, robot_y = rng.uniform(-config.robot_xy_jitter, config.robot_xy_jitter, size=2)
+    robot_yaw = rng.uniform(-config.robot_yaw_jitter_rad, config.robot_yaw_jitter_rad)
+
+    # Object
+    if config.object_kind == "box":
+        size = (
+            rng.uniform(*config.box_length),
+            rng.uniform(*config.box_width),
+            rng.uniform(*config.box_height),
+        )
+        obj = ObjectChoice(
+            kind="box",
+            name="box",
+            size=tuple(float(s) for s in size),
+            mass_kg=float(rng.uniform(*config.box_mass_kg)),
+            friction=config.object_friction,
+        )
+    elif config.object_kind == "multi":
+        if not object_names:
+            raise ValueError(f"task {config.name!r} needs object_names from an object set")
+        name = object_names[int(rng.integers(len(object_names)))]
+        obj = ObjectChoice(kind="mesh", name=name, mass_kg=float(rng.uniform(*config.box_mass_kg)),
+                           friction=config.object_friction)
+    else:
+        raise ValueError(f"unknown object kind {config.object_kind!r}")
+
+    # Object start, in the robot frame, then in the world
+    lateral = rng.uniform(*config.lateral_offset_m)
+    local = np.array(config.object_xy) + rng.uniform(-config.object_xy_jitter, config.object_xy_jitter, 2)
+    local[1] += lateral
+    robot_rotation = rotation_about_axis("z", robot_yaw)[:2, :2]
+    object_xy = np.array([robot_x, robot_y]) + robot_rotation @ local
+    object_yaw = robot_yaw + rng.uniform(-config.object_yaw_jitter_rad, config.object_yaw_jitter_rad)
+
+    # Goal
+    if config.goal == "fixed":
+        offset = config.fixed_goal_xy
+    else:
+        offset = (rng.uniform(*config.random_goal_x), rng.uniform(*config.random_goal_y))
+    flip = float(rng.choice([-1.0, 1.0])) * np.pi / 2 if config.flip else 0.0
+
+    return Episode(
+        task=config.name,
+        seed=seed,
+        obj=obj,
+        robot_base_xy_yaw=(float(robot_x), float(robot_y), float(robot_yaw)),
+        object_start_xy_yaw=(float(object_xy[0]), float(object_xy[1]), float(object_yaw)),
+        goal_offset_base=(float(offset[0]), float(offset[1])),
+        flip_rad=flip,
+        extras={"lateral_offset_m": float(lateral)},
+    )
+
+
+def episodes(config: TaskConfig, n: int, seed: int, object_names: tuple[str, ...] = ()) -> list[Episode]:
+    """Returns `n` episodes; episode i depends only on (seed, i), so every method sees the same ones."""
+    return [
+        sample_episode(config, np.random.default_rng([seed, i]), seed=seed, object_names=object_names)
+        for i in range(n)
+    ]
+
+
+def with_overrides(config: TaskConfig, **overrides) -> TaskConfig:
+    """Returns a copy of a task configuration with some fields replaced."""
+    return dataclasses.replace(config, **overrides)
+
+
+def flip_rest_height(size: tuple[float, float, float]) -> float:
+    """Returns a box's centre height after a 90-degree flip about the robot x axis (its y extent is then up)."""
+    return float(size[1]) / 2.0
+
+
+__all__ = [
+    "TASK_NAMES",
+    "TaskConfig",
+    "ObjectChoice",
+    "Episode",
+    "task_config",
+    "sample_episode",
+    "episodes",
+    "with_overrides",
+    "flip_rest_height",
+    "make_transform",
+]

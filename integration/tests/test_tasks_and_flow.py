@@ -1,0 +1,128 @@
+"""Tasks draw the paper's episodes deterministically; goal flow and success follow the paper's definitions."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from legmanip import report
+from legmanip.flow import box_surface_points, goal_flow, mean_flow, relative_goal_transform
+from legmanip.geometry import invert, make_transform, matrix_to_quat, quat_to_matrix, rotation_about_axis
+from legmanip.tasks import TASK_NAMES, episodes, flip_rest_height, task_config
+
+
+@pytest.mark.parametrize("name", [n for n in TASK_NAMES if n.startswith("box")])
+def test_box_tasks_draw_within_the_paper_ranges(name):
+    config = task_config(name)
+    drawn = episodes(config, 50, seed=3)
+    for ep in drawn:
+        length, width, height = ep.obj.size
+        assert 0.05 <= length <= 0.10 and 0.05 <= width <= 0.10 and 0.04 <= height <= 0.08
+        dx, dy = ep.goal_offset_base
+        if config.goal == "fixed":
+            assert (dx, dy) == (0.15, 0.0)
+        else:
+            assert 0.10 <= dx <= 0.20 and -0.05 <= dy <= 0.05
+        assert abs(ep.flip_rad) == (np.pi / 2 if config.flip else 0.0)
+    if config.flip:
+        assert {np.sign(ep.flip_rad) for ep in drawn} == {-1.0, 1.0}
+
+
+def test_same_seed_same_episodes_and_different_seed_differs():
+    config = task_config("box-push-random")
+    assert episodes(config, 5, seed=7) == episodes(config, 5, seed=7)
+    assert episodes(config, 5, seed=7) != episodes(config, 5, seed=8)
+    # Episode i depends only on (seed, i): a longer run starts with the same episodes.
+    assert episodes(config, 3, seed=7) == episodes(config, 6, seed=7)[:3]
+
+
+def test_multi_tasks_need_and_use_object_names():
+    config = task_config("multi-push-fixed")
+    with pytest.raises(ValueError, match="object_names"):
+        episodes(config, 1, seed=0)
+    names = ("a", "b", "c")
+    assert {ep.obj.name for ep in episodes(config, 30, seed=0, object_names=names)} == set(names)
+
+
+def test_unknown_task_is_named_in_the_error():
+    with pytest.raises(ValueError, match="box-push-sideways"):
+        task_config("box-push-sideways")
+
+
+def test_goal_pose_moves_by_the_offset_in_the_robot_frame():
+    ep = episodes(task_config("box-push-fixed"), 1, seed=0)[0]
+    start = make_transform(rotation_about_axis("z", 0.2), np.array([0.4, 0.1, 0.03]))
+    goal = ep.goal_pose(start)
+    yaw = ep.robot_base_xy_yaw[2]
+    expected = rotation_about_axis("z", yaw) @ np.array([0.15, 0.0, 0.0])
+    np.testing.assert_allclose(goal[:3, 3] - start[:3, 3], expected, atol=1e-12)
+    np.testing.assert_allclose(goal[:3, :3], start[:3, :3])
+
+
+def test_flip_goal_turns_the_box_on_its_side():
+    ep = next(e for e in episodes(task_config("box-flip-push"), 10, seed=1) if e.flip_rad > 0)
+    start = make_transform(translation=np.array([0.4, 0.1, ep.obj.size[2] / 2]))
+    goal = ep.goal_pose(start, rest_height_after_flip=flip_rest_height(ep.obj.size))
+    box_up_axis_in_world = goal[:3, :3] @ np.array([0.0, 0.0, 1.0])
+    assert abs(box_up_axis_in_world[2]) < 0.1  # the box's top now faces sideways
+    assert goal[2, 3] == pytest.approx(ep.obj.size[1] / 2)
+    with pytest.raises(ValueError, match="resting height"):
+        ep.goal_pose(start)
+
+
+def test_goal_flow_is_zero_at_the_goal_and_equals_the_offset_for_a_translation():
+    points = box_surface_points((0.08, 0.06, 0.05), n=200)
+    pose = make_transform(rotation_about_axis("z", 0.3), np.array([0.4, 0.1, 0.025]))
+    assert mean_flow(points, pose, pose) == 0.0
+    goal = pose.copy()
+    goal[:3, 3] += [0.15, 0.0, 0.0]
+    assert mean_flow(points, pose, goal) == pytest.approx(0.15)
+    world_points = points @ pose[:3, :3].T + pose[:3, 3]
+    flow = goal_flow(world_points, relative_goal_transform(pose, goal))
+    np.testing.assert_allclose(flow, np.tile([0.15, 0.0, 0.0], (200, 1)), atol=1e-12)
+
+
+def test_goal_flow_rejects_bad_input():
+    with pytest.raises(ValueError, match="shape"):
+        goal_flow(np.zeros((5, 2)), np.eye(4))
+    bad = np.zeros((5, 3))
+    bad[0, 0] = np.nan
+    with pytest.raises(ValueError, match="non-finite"):
+        goal_flow(bad, np.eye(4))
+
+
+def test_quaternion_round_trip_and_inverse():
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        q = rng.normal(size=4)
+        q /= np.linalg.norm(q)
+        q = q if q[0] >= 0 else -q
+        np.testing.assert_allclose(matrix_to_quat(quat_to_matrix(q)), q, atol=1e-9)
+        T = make_transform(quat_to_matrix(q), rng.normal(size=3))
+        np.testing.assert_allclose(T @ invert(T), np.eye(4), atol=1e-12)
+
+
+def test_wilson_interval_brackets_the_rate():
+    lo, hi = report.wilson_interval(38, 40)
+    assert lo < 0.95 < hi and 0 <= lo and hi <= 1
+    assert report.wilson_interval(0, 10)[0] == 0.0
+    assert report.wilson_interval(10, 10)[1] == pytest.approx(1.0)
+    with pytest.raises(ValueError):
+        report.wilson_interval(0, 0)
+
+
+def test_report_writes_table_and_plot(tmp_path):
+    for method, rate in (("ours", 0.9), ("flow", 0.3)):
+        lo, hi = report.wilson_interval(int(rate * 40), 40)
+        (tmp_path / f"{method}.json").write_text(json.dumps({
+            "task": "box-push-random", "method": method, "sim": "mujoco", "fidelity": "full", "episodes": 40,
+            "success_rate": rate, "ci95": [lo, hi], "mean_final_flow_m": 0.02, "mean_steps": 4.0,
+            "falls": 0, "unreachable": 1}))
+    out = tmp_path / "out"
+    assert report.main([str(tmp_path), "--out", str(out)]) == 0
+    table = (out / "report.md").read_text()
+    assert "| box-push-random | mujoco | full | ours | 40 | 90 %" in table
+    assert table.index("| ours |") < table.index("| flow |")
+    assert (out / "success_rates.png").stat().st_size > 1000
