@@ -128,7 +128,7 @@ def mjcf_robot_body(robot: RobotDescription = GO1, *, contype: int = ROBOT_CONTY
         )
         if link.parent is None:
             lines.append(f'{inner}<freejoint name="root"/>')
-            lines.append(f'{inner}<site name="imu" pos="0 0 0" size="0.01"/>')
+            lines.append(f'{inner}<site name="imu" pos="0 0 0" size="0.01" group="5"/>')
             if camera_xml:
                 lines.append(inner + camera_xml)
         elif link.joint_type == "revolute":
@@ -138,7 +138,7 @@ def mjcf_robot_body(robot: RobotDescription = GO1, *, contype: int = ROBOT_CONTY
                 f'armature="{robot.joint_armature:.9g}"/>'
             )
         else:
-            lines.append(f'{inner}<site name="{link.name}" pos="0 0 0" size="0.005"/>')
+            lines.append(f'{inner}<site name="{link.name}" pos="0 0 0" size="0.005" group="5"/>')
         friction = robot.foot_friction
         for i, shape in enumerate(link.collisions):
             lines.append(inner + _mjcf_geom(f"{link.name}_collision{i}", shape, friction, contype, conaffinity))

@@ -6,7 +6,7 @@
     <body name="trunk" pos="0 0 0">
       <inertial pos="0.0223 0.002 -0.0005" mass="5.204" fullinertia="0.016812826 0.063009547 0.071654727 -0.000229675796 -0.000294553147 -4.18732691e-05"/>
       <freejoint name="root"/>
-      <site name="imu" pos="0 0 0" size="0.01"/>
+      <site name="imu" pos="0 0 0" size="0.01" group="5"/>
       <geom name="trunk_collision0" type="box" size="0.22 0.095 0.055" pos="0 0 0" quat="1 0 0 0" friction="0.8 0 0" condim="3" contype="2" conaffinity="1" rgba="0.25 0.25 0.3 1"/>
       <body name="FL_hip" pos="0.1881 0.04675 0">
         <inertial pos="-0.0049166 -0.00762615 -8.865e-05" mass="0.68" fullinertia="0.000399379774 0.000733419289 0.000468421936 -1.4589731e-05 1.24608707e-06 1.57518496e-06"/>
@@ -22,7 +22,7 @@
             <geom name="FL_calf_collision0" type="box" size="0.01 0.01 0.08" pos="0.008 0 -0.1" quat="1 0 0 0" friction="0.8 0 0" condim="3" contype="2" conaffinity="1" rgba="0.25 0.25 0.3 1"/>
             <body name="FL_foot" pos="0 0 -0.213">
               <inertial pos="0 0 0" mass="0.001" fullinertia="1e-07 1e-07 1e-07 0 0 0"/>
-              <site name="FL_foot" pos="0 0 0" size="0.005"/>
+              <site name="FL_foot" pos="0 0 0" size="0.005" group="5"/>
               <geom name="FL_foot_collision0" type="sphere" size="0.023" pos="0 0 0" quat="1 0 0 0" friction="0.8 0 0" condim="3" contype="2" conaffinity="1" rgba="0.25 0.25 0.3 1"/>
             </body>
           </body>
@@ -42,7 +42,7 @@
             <geom name="FR_calf_collision0" type="box" size="0.01 0.01 0.08" pos="0.008 0 -0.1" quat="1 0 0 0" friction="0.8 0 0" condim="3" contype="2" conaffinity="1" rgba="0.25 0.25 0.3 1"/>
             <body name="FR_foot" pos="0 0 -0.213">
               <inertial pos="0 0 0" mass="0.001" fullinertia="1e-07 1e-07 1e-07 0 0 0"/>
-              <site name="FR_foot" pos="0 0 0" size="0.005"/>
+              <site name="FR_foot" pos="0 0 0" size="0.005" group="5"/>
               <geom name="FR_foot_collision0" type="sphere" size="0.023" pos="0 0 0" quat="1 0 0 0" friction="0.8 0 0" condim="3" contype="2" conaffinity="1" rgba="0.25 0.25 0.3 1"/>
             </body>
           </body>
@@ -62,7 +62,7 @@
             <geom name="RL_calf_collision0" type="box" size="0.01 0.01 0.08" pos="0.008 0 -0.1" quat="1 0 0 0" friction="0.8 0 0" condim="3" contype="2" conaffinity="1" rgba="0.25 0.25 0.3 1"/>
             <body name="RL_foot" pos="0 0 -0.213">
               <inertial pos="0 0 0" mass="0.001" fullinertia="1e-07 1e-07 1e-07 0 0 0"/>
-              <site name="RL_foot" pos="0 0 0" size="0.005"/>
+              <site name="RL_foot" pos="0 0 0" size="0.005" group="5"/>
               <geom name="RL_foot_collision0" type="sphere" size="0.023" pos="0 0 0" quat="1 0 0 0" friction="0.8 0 0" condim="3" contype="2" conaffinity="1" rgba="0.25 0.25 0.3 1"/>
             </body>
           </body>
@@ -82,7 +82,7 @@
             <geom name="RR_calf_collision0" type="box" size="0.01 0.01 0.08" pos="0.008 0 -0.1" quat="1 0 0 0" friction="0.8 0 0" condim="3" contype="2" conaffinity="1" rgba="0.25 0.25 0.3 1"/>
             <body name="RR_foot" pos="0 0 -0.213">
               <inertial pos="0 0 0" mass="0.001" fullinertia="1e-07 1e-07 1e-07 0 0 0"/>
-              <site name="RR_foot" pos="0 0 0" size="0.005"/>
+              <site name="RR_foot" pos="0 0 0" size="0.005" group="5"/>
               <geom name="RR_foot_collision0" type="sphere" size="0.023" pos="0 0 0" quat="1 0 0 0" friction="0.8 0 0" condim="3" contype="2" conaffinity="1" rgba="0.25 0.25 0.3 1"/>
             </body>
           </body>

@@ -1,0 +1,272 @@
+"""MuJoCo backend: the generated Go1 MJCF plus the scene, with explicit product-friction contact pairs."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+from .camera import NO_RETURN_LABEL, CameraConfig
+from .generate import _fmt, camera_xyaxes, collision_geom_names, mjcf_actuators, mjcf_robot_body
+from .robot import GO1, RobotDescription
+from .scene import BoxObject, MeshObject, SceneConfig, polyhedron_inertia
+from .sim import SimulatorBase
+
+# MuJoCo contact model shared by every pair: soft-constraint time constant and impedance. A 5 ms
+# time constant (>= 2 dt at 1 kHz) keeps penetration at ~1 mm under the robot's weight, close to
+# Bullet's nearly rigid contacts.
+CONTACT_SOLREF = (0.005, 1.0)
+CONTACT_SOLIMP = (0.95, 0.99, 0.001, 0.5, 2.0)
+
+
+def _camera_xml(camera: CameraConfig) -> str:
+    return (
+        f'<camera name="{camera.name}" pos="{_fmt(camera.position_base)}" '
+        f'xyaxes="{_fmt(camera_xyaxes(np.radians(camera.pitch_down_deg)))}" fovy="{camera.vertical_fov_deg:.9g}"/>'
+    )
+
+
+def scene_mjcf(scene: SceneConfig, robot: RobotDescription = GO1, *, dt: float = 0.001,
+               cameras: tuple[CameraConfig, ...] = ()) -> str:
+    """The full MJCF of ``scene``: ground, objects, the robot with its cameras, contact pairs."""
+    robot_geoms = collision_geom_names(robot)
+    foot_geoms = {f"{foot}_collision0" for foot in robot.foot_names}
+    assets, bodies, env_geoms = [], [], [("ground", scene.ground_friction)]
+    for obj in scene.objects:
+        geom = f"{obj.name}_geom"
+        common = (
+            f'name="{geom}" contype="0" conaffinity="0" condim="3" friction="{obj.friction:.9g} 0 0" '
+            f'rgba="{_fmt(obj.rgba)}"'
+        )
+        if isinstance(obj, BoxObject):
+            body_inner = f'<geom type="box" size="{_fmt(np.asarray(obj.size) / 2)}" mass="{obj.mass:.9g}" {common}/>'
+        elif isinstance(obj, MeshObject):
+            verts, faces = obj.vertex_array, obj.face_array
+            com, inertia = polyhedron_inertia(verts, faces, obj.mass)
+            assets.append(
+                f'<mesh name="{obj.name}_mesh" vertex="{_fmt(verts.ravel())}" '
+                f'face="{" ".join(str(int(i)) for i in faces.ravel())}"/>'
+            )
+            full = (inertia[0, 0], inertia[1, 1], inertia[2, 2], inertia[0, 1], inertia[0, 2], inertia[1, 2])
+            body_inner = (
+                f'<inertial pos="{_fmt(com)}" mass="{obj.mass:.9g}" fullinertia="{_fmt(full)}"/>'
+                f'<geom type="mesh" mesh="{obj.name}_mesh" {common}/>'
+            )
+        else:
+            raise TypeError(f"unsupported scene object {obj!r}")
+        bodies.append(f'    <body name="{obj.name}"><freejoint name="{obj.name}_free"/>{body_inner}</body>')
+        env_geoms.append((geom, obj.friction))
+
+    # One explicit pair per (robot geom, environment geom) and per environment pair, each with the
+    # product friction, so that MuJoCo uses the same coefficient as Bullet (see legsim.scene).
+    robot_friction = robot.foot_friction
+    pairs = []
+    solref, solimp = _fmt(CONTACT_SOLREF), _fmt(CONTACT_SOLIMP)
+
+    def pair(g1, g2, mu):
+        pairs.append(
+            f'    <pair geom1="{g1}" geom2="{g2}" condim="3" friction="{mu:.9g} {mu:.9g} 0 0 0" '
+            f'solref="{solref}" solimp="{solimp}"/>'
+        )
+
+    for env, env_mu in env_geoms:
+        for rg in robot_geoms:
+            # Only feet, calves and the trunk can reach the ground or an object in practice, but
+            # all robot geoms are paired so that nothing passes through anything.
+            pair(rg, env, robot_friction * env_mu)
+    for i, (g1, mu1) in enumerate(env_geoms):
+        for g2, mu2 in env_geoms[i + 1:]:
+            pair(g1, g2, mu1 * mu2)
+    del foot_geoms
+
+    cams = "".join(_camera_xml(c) for c in cameras)
+    width = max([c.width for c in cameras] + [1280])
+    height = max([c.height for c in cameras] + [960])
+    return "\n".join(
+        [
+            f'<mujoco model="{robot.name}_{scene.name}">',
+            '  <compiler angle="radian" autolimits="true"/>',
+            f'  <option timestep="{dt:.9g}" gravity="0 0 -9.81" cone="elliptic" impratio="100"/>',
+            '  <statistic extent="1" center="0 0 0.3"/>',
+            f'  <visual><global offwidth="{width}" offheight="{height}"/>'
+            '<map znear="0.02" zfar="4"/><quality shadowsize="0"/></visual>',
+            "  <asset>",
+            '    <texture name="grid" type="2d" builtin="checker" rgb1="0.55 0.6 0.65" rgb2="0.45 0.5 0.55" '
+            'width="256" height="256"/>',
+            '    <material name="grid" texture="grid" texrepeat="8 8" reflectance="0"/>',
+            *("    " + a for a in assets),
+            "  </asset>",
+            "  <worldbody>",
+            '    <light name="sun" pos="0 0 4" dir="0 0 -1" directional="true" diffuse="0.8 0.8 0.8"/>',
+            '    <geom name="ground" type="plane" size="0 0 0.05" contype="0" conaffinity="0" condim="3" '
+            f'friction="{scene.ground_friction:.9g} 0 0" material="grid"/>',
+            '    <camera name="overview" mode="targetbody" target="trunk" pos="0.9 -1.1 0.75"/>',
+            mjcf_robot_body(robot, contype=0, conaffinity=0, camera_xml=cams),
+            *bodies,
+            "  </worldbody>",
+            "  <contact>",
+            *pairs,
+            "  </contact>",
+            mjcf_actuators(robot),
+            "</mujoco>",
+            "",
+        ]
+    )
+
+
+class MujocoSimulator(SimulatorBase):
+    """The Go1 and a scene in MuJoCo (elliptic cones, impratio 100, product friction pairs)."""
+
+    backend = "mujoco"
+
+    def __init__(self, scene: SceneConfig, *, dt: float = 0.001, seed: int = 0, robot: RobotDescription = GO1,
+                 **kwargs):
+        super().__init__(scene, dt=dt, seed=seed, robot=robot, **kwargs)
+        import mujoco
+
+        self._mj = mujoco
+        self.xml = scene_mjcf(scene, robot, dt=self.dt, cameras=tuple(self._cameras.values()))
+        self.model = mujoco.MjModel.from_xml_string(self.xml)
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        self._trunk_body = m.body(robot.base_link).id
+        self._joint_qpos = np.array([m.jnt_qposadr[m.joint(j).id] for j in robot.joint_names])
+        self._joint_qvel = np.array([m.jnt_dofadr[m.joint(j).id] for j in robot.joint_names])
+        self._ground_geom = m.geom("ground").id
+        self._foot_geom_to_leg = {m.geom(f"{f}_collision0").id: i for i, f in enumerate(robot.foot_names)}
+        self._obj_qpos = [m.jnt_qposadr[m.joint(f"{o.name}_free").id] for o in scene.objects]
+        self._obj_qvel = [m.jnt_dofadr[m.joint(f"{o.name}_free").id] for o in scene.objects]
+        # Segmentation: geom id -> label id (0 ground, 1 robot, 2.. objects).
+        robot_bodies = {i for i in range(m.nbody) if self._is_robot_body(i)}
+        self._geom_label = np.full(m.ngeom + 1, NO_RETURN_LABEL, dtype=np.int32)
+        for g in range(m.ngeom):
+            if g == self._ground_geom:
+                self._geom_label[g] = 0
+            elif m.geom_bodyid[g] in robot_bodies:
+                self._geom_label[g] = 1
+        for i, obj in enumerate(scene.objects):
+            self._geom_label[m.geom(f"{obj.name}_geom").id] = 2 + i
+        self._renderers: dict[tuple[int, int], object] = {}
+        self._contact_force = np.zeros(6)
+        self.reset(seed)
+
+    def _is_robot_body(self, body: int) -> bool:
+        while body > 0:
+            if body == self._trunk_body:
+                return True
+            body = self.model.body_parentid[body]
+        return False
+
+    # ------------------------------------------------------------------ primitives
+    def _after_reset(self) -> None:
+        self._mj.mj_resetData(self.model, self.data)
+
+    def _sync(self) -> None:
+        self._mj.mj_forward(self.model, self.data)
+
+    def _physics_step(self, torques, push_force) -> None:
+        d = self.data
+        d.ctrl[:] = torques
+        if push_force is not None:
+            d.xfrc_applied[self._trunk_body, :3] = push_force
+        self._mj.mj_step(self.model, d)
+        if push_force is not None:
+            d.xfrc_applied[self._trunk_body, :3] = 0.0
+
+    def _read_base(self):
+        d = self.data
+        return d.qpos[0:3].copy(), d.qpos[3:7].copy(), d.qvel[0:3].copy(), d.qvel[3:6].copy()
+
+    def _read_joints(self):
+        return self.data.qpos[self._joint_qpos].copy(), self.data.qvel[self._joint_qvel].copy()
+
+    def _read_foot_forces(self) -> np.ndarray:
+        d = self.data
+        forces = np.zeros((4, 3))
+        ground = self._ground_geom
+        for c in range(d.ncon):
+            con = d.contact[c]
+            g1, g2 = con.geom1, con.geom2
+            if g1 == ground and g2 in self._foot_geom_to_leg:
+                leg, sign = self._foot_geom_to_leg[g2], 1.0
+            elif g2 == ground and g1 in self._foot_geom_to_leg:
+                leg, sign = self._foot_geom_to_leg[g1], -1.0
+            else:
+                continue
+            self._mj.mj_contactForce(self.model, d, c, self._contact_force)
+            frame = con.frame.reshape(3, 3)
+            # The contact force acts on geom2 along the normal (frame row 0, pointing 1 -> 2).
+            forces[leg] += sign * (frame.T @ self._contact_force[:3])
+        return forces
+
+    def _write_base(self, pos, quat, lin_vel, ang_vel_base) -> None:
+        d = self.data
+        d.qpos[0:3] = pos
+        d.qpos[3:7] = quat
+        d.qvel[0:3] = lin_vel
+        d.qvel[3:6] = ang_vel_base
+
+    def _write_joints(self, q, dq) -> None:
+        self.data.qpos[self._joint_qpos] = q
+        self.data.qvel[self._joint_qvel] = dq
+
+    def _read_object(self, index):
+        a = self._obj_qpos[index]
+        return self.data.qpos[a:a + 3].copy(), self.data.qpos[a + 3:a + 7].copy()
+
+    def _read_object_velocity(self, index):
+        from .robot import quat_to_matrix
+
+        a, v = self._obj_qpos[index], self._obj_qvel[index]
+        rot = quat_to_matrix(self.data.qpos[a + 3:a + 7])
+        return self.data.qvel[v:v + 3].copy(), rot @ self.data.qvel[v + 3:v + 6]
+
+    def _write_object(self, index, pos, quat) -> None:
+        a, v = self._obj_qpos[index], self._obj_qvel[index]
+        self.data.qpos[a:a + 3] = pos
+        self.data.qpos[a + 3:a + 7] = quat
+        self.data.qvel[v:v + 6] = 0.0
+
+    # ------------------------------------------------------------------ rendering
+    def _renderer(self, width: int, height: int):
+        key = (width, height)
+        if key not in self._renderers:
+            os.environ.setdefault("MUJOCO_GL", "egl")
+            self._renderers[key] = self._mj.Renderer(self.model, height=height, width=width)
+        return self._renderers[key]
+
+    def _update_kinematics(self) -> None:
+        # mj_step leaves body poses one step behind qpos; cameras need the current ones.
+        self._mj.mj_kinematics(self.model, self.data)
+        self._mj.mj_camlight(self.model, self.data)
+
+    def _render_depth_labels(self, camera: CameraConfig):
+        self._update_kinematics()
+        renderer = self._renderer(camera.width, camera.height)
+        renderer.update_scene(self.data, camera=camera.name)
+        renderer.enable_segmentation_rendering()
+        seg = renderer.render()
+        renderer.enable_depth_rendering()
+        depth = renderer.render()
+        renderer.disable_depth_rendering()
+        geom_ids = np.where(seg[..., 1] == int(self._mj.mjtObj.mjOBJ_GEOM), seg[..., 0], -1)
+        labels = self._geom_label[geom_ids]
+        depth = np.asarray(depth, dtype=np.float32)
+        depth[(labels == NO_RETURN_LABEL) | (depth >= camera.far)] = 0.0
+        labels[depth == 0] = NO_RETURN_LABEL
+        return depth, labels
+
+    def render(self, width: int = 640, height: int = 480, camera: str = "overview") -> np.ndarray:
+        """RGB image (height, width, 3) uint8 from the overview camera (or a named camera)."""
+        if camera != "overview" and camera not in self._cameras:
+            raise KeyError(f"unknown camera {camera!r}; cameras are {['overview', *self._cameras]}")
+        self._update_kinematics()
+        renderer = self._renderer(int(width), int(height))
+        renderer.update_scene(self.data, camera=camera)
+        return renderer.render().copy()
+
+    def close(self) -> None:
+        """Free the GL renderers."""
+        for renderer in self._renderers.values():
+            renderer.close()
+        self._renderers.clear()
