@@ -1,0 +1,189 @@
+"""Actor map and twin critic maps on PointNet++ per-point features, and the location policy over them.
+
+Shapes: B observations, N_o object points, N = N_o + N_b points, L legs. The networks see every point (object
+and background, normalised together) with per-point features [object mask, goal flow * flow_scale] (flow is
+zero on background points, as HACMan) and return outputs for object points only:
+
+* actor map:  motion (B, N_o, L, 3) in [-1, 1] (tanh), one motion per point per leg;
+* critic map: Q (B, N_o, L) for each of the twin critics, at a given motion per point per leg.
+
+One forward pass of each network scores every object point for every leg.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+from torch import nn
+
+from .config import NetworkConfig
+from .pointnet2 import PointNet2Segmentation, compute_sampling_indices, normalise_points
+from .spaces import BACKGROUND_POINTS, GOAL_FLOW, OBJECT_POINTS
+
+#: Per-point input features: object mask (1) + goal flow (3).
+IN_FEATURES = 4
+
+
+def prepare_inputs(observation: dict[str, torch.Tensor], flow_scale: float) -> tuple[torch.Tensor, torch.Tensor]:
+    """Batched observation dict -> normalised points (B, N, 3) and features (B, N, 4); object points first."""
+    obj = observation[OBJECT_POINTS]
+    background = observation[BACKGROUND_POINTS]
+    flow = observation[GOAL_FLOW]
+    batch, n_object, _ = obj.shape
+    n_background = background.shape[1]
+    points = normalise_points(torch.cat([obj, background], dim=1))
+    mask = torch.cat([obj.new_ones(batch, n_object, 1), obj.new_zeros(batch, n_background, 1)], dim=1)
+    flow_features = torch.cat([flow * flow_scale, flow.new_zeros(batch, n_background, 3)], dim=1)
+    return points, torch.cat([mask, flow_features], dim=-1)
+
+
+def observation_indices(observation: dict[str, torch.Tensor], network: NetworkConfig) -> dict[str, torch.Tensor]:
+    """Sampling/grouping indices of a batched observation (compute once, reuse in every pass)."""
+    points, _ = prepare_inputs(observation, network.flow_scale)
+    return compute_sampling_indices(points, network.backbone, observation[OBJECT_POINTS].shape[1])
+
+
+def mlp(in_features: int, hidden: tuple[int, ...], out_features: int) -> nn.Sequential:
+    """Linear+ReLU hidden layers and a linear output."""
+    layers: list[nn.Module] = []
+    for width in hidden:
+        layers += [nn.Linear(in_features, width), nn.ReLU()]
+        in_features = width
+    layers.append(nn.Linear(in_features, out_features))
+    return nn.Sequential(*layers)
+
+
+class ActorMap(nn.Module):
+    """Per object point and leg, a motion vector in [-1, 1]^3."""
+
+    def __init__(self, network: NetworkConfig, n_legs: int):
+        super().__init__()
+        self.network = network
+        self.n_legs = n_legs
+        self.backbone = PointNet2Segmentation(network.backbone, IN_FEATURES)
+        self.head = mlp(self.backbone.out_features, network.head_mlp, 3 * n_legs)
+
+    def forward(
+        self, observation: dict[str, torch.Tensor], indices: dict[str, torch.Tensor]
+    ) -> torch.Tensor:
+        """Motion map (B, N_o, L, 3)."""
+        points, features = prepare_inputs(observation, self.network.flow_scale)
+        per_point = self.backbone(points, features, indices)
+        out = torch.tanh(self.head(per_point))
+        return out.reshape(*out.shape[:2], self.n_legs, 3)
+
+
+class CriticMap(nn.Module):
+    """Twin critics sharing one PointNet++ backbone (as SB3's ContinuousCritic shares its extractor).
+
+    Each head maps [point feature, motion] to one Q per leg; Q of leg l is read at leg l's motion.
+    """
+
+    def __init__(self, network: NetworkConfig, n_legs: int, n_critics: int = 2):
+        super().__init__()
+        self.network = network
+        self.n_legs = n_legs
+        self.n_critics = n_critics
+        self.backbone = PointNet2Segmentation(network.backbone, IN_FEATURES)
+        self.heads = nn.ModuleList(
+            [mlp(self.backbone.out_features + 3, network.head_mlp, n_legs) for _ in range(n_critics)]
+        )
+
+    def point_features(
+        self,
+        observation: dict[str, torch.Tensor],
+        indices: dict[str, torch.Tensor],
+        targets: torch.Tensor | None = None,
+    ) -> torch.Tensor:
+        """Per-point critic features (B, T, F) of the target object points (default all N_o)."""
+        points, features = prepare_inputs(observation, self.network.flow_scale)
+        return self.backbone(points, features, indices, targets)
+
+    def q_maps(self, point_features: torch.Tensor, motion: torch.Tensor, n_heads: int | None = None) -> list[torch.Tensor]:
+        """point_features (B, T, F), motion (B, T, L, 3) -> per head Q (B, T, L), leg l at motion[..., l, :]."""
+        legs = motion.shape[2]
+        expanded = point_features.unsqueeze(2).expand(-1, -1, legs, -1)
+        inputs = torch.cat([expanded, motion], dim=-1)
+        heads = self.heads if n_heads is None else self.heads[:n_heads]
+        return [head(inputs).diagonal(dim1=-2, dim2=-1) for head in heads]
+
+    def q_at(self, point_features: torch.Tensor, motion: torch.Tensor, leg: torch.Tensor) -> list[torch.Tensor]:
+        """point_features (B, F) of the chosen point, motion (B, 3), leg (B,) long -> per head Q (B,)."""
+        inputs = torch.cat([point_features, motion], dim=-1)
+        return [head(inputs).gather(1, leg.unsqueeze(1)).squeeze(1) for head in self.heads]
+
+    def forward(
+        self, observation: dict[str, torch.Tensor], indices: dict[str, torch.Tensor], motion: torch.Tensor
+    ) -> list[torch.Tensor]:
+        """Critic maps: per head Q (B, N_o, L) at the motion map (B, N_o, L, 3)."""
+        return self.q_maps(self.point_features(observation, indices), motion)
+
+
+@dataclass(frozen=True)
+class LocationChoice:
+    """Chosen location per observation: point (B,), leg (B,), motion (B, 3), and the scores it came from."""
+
+    point_index: np.ndarray
+    leg_index: np.ndarray
+    motion: np.ndarray
+    q_map: np.ndarray  # (B, N_o, L) Q1 at the actor's motions
+    motion_map: np.ndarray  # (B, N_o, L, 3)
+
+
+def location_probabilities(q_map: torch.Tensor, beta: float) -> torch.Tensor:
+    """softmax(Q / β) over object points and legs jointly: (B, N_o, L) -> (B, N_o * L)."""
+    return torch.softmax(q_map.reshape(q_map.shape[0], -1) / beta, dim=1)
+
+
+def choose_locations(
+    q_map: torch.Tensor,
+    motion_map: torch.Tensor,
+    *,
+    beta: float,
+    deterministic: bool,
+    epsilon: float = 0.0,
+    motion_noise: float = 0.0,
+    rng: np.random.Generator | None = None,
+) -> LocationChoice:
+    """Location policy, batched over observations.
+
+    Deterministic: argmax of Q over points and legs. Otherwise sample from softmax(Q/β); with probability
+    ``epsilon`` a uniformly random (point, leg) instead; Gaussian ``motion_noise`` is added to the motion.
+    """
+    batch, n_object, n_legs = q_map.shape
+    flat_q = q_map.reshape(batch, -1)
+    if deterministic:
+        choice = flat_q.argmax(dim=1).cpu().numpy()
+    else:
+        if rng is None:
+            raise ValueError("a stochastic location choice needs an rng")
+        probabilities = location_probabilities(q_map, beta).double().cpu().numpy()
+        cumulative = np.cumsum(probabilities, axis=1)
+        draws = rng.random(batch) * cumulative[:, -1]
+        choice = np.minimum((cumulative < draws[:, None]).sum(axis=1), n_object * n_legs - 1)
+        explore = rng.random(batch) < epsilon
+        choice = np.where(explore, rng.integers(0, n_object * n_legs, size=batch), choice)
+    point_index, leg_index = np.divmod(choice, n_legs)
+    motion_np = motion_map.detach().cpu().numpy()
+    motion = motion_np[np.arange(batch), point_index, leg_index].astype(np.float32)
+    if motion_noise > 0.0:
+        if rng is None:
+            raise ValueError("motion noise needs an rng")
+        motion = np.clip(motion + rng.normal(0.0, motion_noise, size=motion.shape), -1.0, 1.0).astype(np.float32)
+    return LocationChoice(
+        point_index=point_index.astype(np.int64),
+        leg_index=leg_index.astype(np.int64),
+        motion=motion,
+        q_map=q_map.detach().cpu().numpy(),
+        motion_map=motion_np,
+    )
+
+
+def observation_to_tensors(observation: dict[str, np.ndarray], device: torch.device | str = "cpu") -> dict[str, torch.Tensor]:
+    """Batched numpy observation dict -> float32 tensors on ``device``."""
+    return {
+        key: torch.as_tensor(np.asarray(observation[key]), dtype=torch.float32, device=device)
+        for key in (OBJECT_POINTS, BACKGROUND_POINTS, GOAL_FLOW)
+    }

@@ -1,0 +1,293 @@
+"""Policies that act on one point-cloud observation: the learned policy, and the paper's three baselines.
+
+Every policy has ``legs`` and ``act(observation) -> Action``; observations are :class:`pcpolicy.Observation`
+or a dict with its keys (unbatched, (N, 3) arrays in the robot base frame).
+"""
+
+from __future__ import annotations
+
+import copy
+import pathlib
+import warnings
+from typing import Any
+
+import numpy as np
+import torch
+
+from . import __version__
+from .config import HybridTD3Config, config_from_dict, config_to_dict
+from .maps import ActorMap, CriticMap, choose_locations, observation_indices, observation_to_tensors
+from .spaces import Action, Observation
+
+CHECKPOINT_FORMAT = "pcpolicy.Policy"
+CHECKPOINT_FORMAT_VERSION = 1
+
+
+def as_observation(observation: Observation | dict[str, Any]) -> Observation:
+    """Accept an Observation or its dict form; validates either way."""
+    if isinstance(observation, Observation):
+        return observation
+    if isinstance(observation, dict):
+        return Observation.from_dict(observation)
+    raise TypeError(f"expected an Observation or an observation dict, got {type(observation).__name__}")
+
+
+def _batch(observation: Observation) -> dict[str, np.ndarray]:
+    return {key: value[None] for key, value in observation.to_dict().items()}
+
+
+class PointCloudPolicy:
+    """Interface: ``legs`` and ``act(observation) -> Action``."""
+
+    legs: tuple[str, ...]
+
+    def act(self, observation: Observation | dict[str, Any]) -> Action:
+        """Choose one primitive for the observation."""
+        raise NotImplementedError
+
+
+class Policy(PointCloudPolicy):
+    """The learned policy: argmax over the critic map (points x legs) and the actor map's motion there."""
+
+    def __init__(self, config: HybridTD3Config, actor: ActorMap, critic: CriticMap, device: str | torch.device = "cpu"):
+        self.config = config
+        self.legs = tuple(config.legs)
+        self.device = torch.device(device)
+        self.actor = actor.to(self.device).eval()
+        self.critic = critic.to(self.device).eval()
+
+    @classmethod
+    def create(cls, config: HybridTD3Config, seed: int = 0) -> Policy:
+        """Untrained networks for ``config`` (initialised from ``seed``)."""
+        generator_state = torch.random.get_rng_state()
+        torch.manual_seed(seed)
+        try:
+            actor = ActorMap(config.network, len(config.legs))
+            critic = CriticMap(config.network, len(config.legs))
+        finally:
+            torch.random.set_rng_state(generator_state)
+        return cls(config, actor, critic)
+
+    @classmethod
+    def from_networks(cls, config: HybridTD3Config, actor: ActorMap, critic: CriticMap) -> Policy:
+        """Copy trained networks (e.g. HybridTD3's online actor and critic) into a CPU inference policy."""
+        actor_copy = ActorMap(config.network, len(config.legs))
+        critic_copy = CriticMap(config.network, len(config.legs), critic.n_critics)
+        actor_copy.load_state_dict(copy.deepcopy(actor.state_dict()))
+        critic_copy.load_state_dict(copy.deepcopy(critic.state_dict()))
+        return cls(config, actor_copy, critic_copy)
+
+    # -- inference ------------------------------------------------------------------------------------------
+
+    @torch.no_grad()
+    def maps(self, observation: Observation | dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
+        """Critic map Q1 (N_o, L) at the actor map, and the actor map (N_o, L, 3); one pass of each network."""
+        obs = as_observation(observation)
+        tensors = observation_to_tensors(_batch(obs), self.device)
+        indices = observation_indices(tensors, self.config.network)
+        motion = self.actor(tensors, indices)
+        q1 = self.critic.q_maps(self.critic.point_features(tensors, indices), motion, n_heads=1)[0]
+        return q1[0].cpu().numpy(), motion[0].cpu().numpy()
+
+    def critic_map(self, observation: Observation | dict[str, Any]) -> np.ndarray:
+        """Q (N_o, n_legs): the first critic's value of touching each object point with each leg."""
+        return self.maps(observation)[0]
+
+    def actor_map(self, observation: Observation | dict[str, Any]) -> np.ndarray:
+        """Motion (N_o, n_legs, 3) in [-1, 1] per object point and leg."""
+        return self.maps(observation)[1]
+
+    @torch.no_grad()
+    def critic_map_at(self, observation: Observation | dict[str, Any], motion: np.ndarray) -> np.ndarray:
+        """Q1 (N_o, L) at given per-point motions (N_o, L, 3) (used by the flow baseline)."""
+        obs = as_observation(observation)
+        tensors = observation_to_tensors(_batch(obs), self.device)
+        indices = observation_indices(tensors, self.config.network)
+        motion_t = torch.as_tensor(np.asarray(motion, dtype=np.float32)[None], device=self.device)
+        q1 = self.critic.q_maps(self.critic.point_features(tensors, indices), motion_t, n_heads=1)[0]
+        return q1[0].cpu().numpy()
+
+    def act(self, observation: Observation | dict[str, Any]) -> Action:
+        """Greedy action: the (point, leg) of highest Q and the actor map's motion there."""
+        q_map, motion_map = self.maps(observation)
+        choice = choose_locations(
+            torch.as_tensor(q_map[None]), torch.as_tensor(motion_map[None]), beta=1.0, deterministic=True
+        )
+        return Action(
+            leg=self.legs[int(choice.leg_index[0])],
+            point_index=int(choice.point_index[0]),
+            motion=choice.motion[0],
+        )
+
+    # -- checkpoints ----------------------------------------------------------------------------------------
+
+    def save(self, path: str | pathlib.Path) -> pathlib.Path:
+        """Write networks + config + package version to ``path`` (a .pt file)."""
+        path = pathlib.Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        torch.save(
+            {
+                "format": CHECKPOINT_FORMAT,
+                "format_version": CHECKPOINT_FORMAT_VERSION,
+                "pcpolicy_version": __version__,
+                "config": config_to_dict(self.config),
+                "n_critics": self.critic.n_critics,
+                "actor": self.actor.state_dict(),
+                "critic": self.critic.state_dict(),
+            },
+            path,
+        )
+        return path
+
+    @classmethod
+    def from_checkpoint(cls, path: str | pathlib.Path, device: str | torch.device = "cpu") -> Policy:
+        """Load a policy written by :meth:`save` (or HybridTD3.save_training_state's policy.pt)."""
+        path = pathlib.Path(path)
+        if not path.is_file():
+            raise FileNotFoundError(f"no policy checkpoint at {path}")
+        data = torch.load(path, map_location=device, weights_only=True)
+        if not isinstance(data, dict) or data.get("format") != CHECKPOINT_FORMAT:
+            raise ValueError(f"{path} is not a pcpolicy Policy checkpoint")
+        if data.get("format_version") != CHECKPOINT_FORMAT_VERSION:
+            raise ValueError(
+                f"{path} has checkpoint format {data.get('format_version')}, this pcpolicy reads {CHECKPOINT_FORMAT_VERSION}"
+            )
+        saved_version = str(data.get("pcpolicy_version"))
+        if saved_version.split(".")[0] != __version__.split(".")[0]:
+            warnings.warn(f"{path} was written by pcpolicy {saved_version}, this is {__version__}", stacklevel=2)
+        config = config_from_dict(data["config"])
+        actor = ActorMap(config.network, len(config.legs))
+        critic = CriticMap(config.network, len(config.legs), int(data["n_critics"]))
+        actor.load_state_dict(data["actor"])
+        critic.load_state_dict(data["critic"])
+        policy = cls(config, actor, critic, device=device)
+        policy.checkpoint_version = saved_version
+        return policy
+
+
+class RandomLocationPolicy(PointCloudPolicy):
+    """Baseline: uniformly random object point (and leg); motion from a learned actor map at that point."""
+
+    def __init__(self, policy: Policy, seed: int | np.random.Generator = 0):
+        self.policy = policy
+        self.legs = policy.legs
+        self.rng = np.random.default_rng(seed)
+
+    def act(self, observation: Observation | dict[str, Any]) -> Action:
+        """Uniform (point, leg); the actor's motion for it."""
+        obs = as_observation(observation)
+        point = int(self.rng.integers(obs.n_object))
+        leg = int(self.rng.integers(len(self.legs)))
+        motion = self.policy.actor_map(obs)[point, leg]
+        return Action(leg=self.legs[leg], point_index=point, motion=motion)
+
+
+class FlowPolicy(PointCloudPolicy):
+    """Baseline: learned location (critic map), motion = the goal flow at that point / ``motion_scale``.
+
+    ``motion_scale`` is the executor's metres per unit motion; the flow is clipped into [-1, 1].
+    """
+
+    def __init__(self, policy: Policy, motion_scale: float):
+        if motion_scale <= 0:
+            raise ValueError(f"motion_scale must be > 0, got {motion_scale}")
+        self.policy = policy
+        self.legs = policy.legs
+        self.motion_scale = float(motion_scale)
+
+    def flow_motions(self, observation: Observation) -> np.ndarray:
+        """Per point and leg motion (N_o, L, 3) from the goal flow."""
+        motion = np.clip(observation.goal_flow / self.motion_scale, -1.0, 1.0)
+        return np.repeat(motion[:, None, :], len(self.legs), axis=1).astype(np.float32)
+
+    def act(self, observation: Observation | dict[str, Any]) -> Action:
+        """Argmax of the critic map at flow motions."""
+        obs = as_observation(observation)
+        motions = self.flow_motions(obs)
+        q_map = self.policy.critic_map_at(obs, motions)
+        point, leg = np.unravel_index(int(np.argmax(q_map)), q_map.shape)
+        return Action(leg=self.legs[int(leg)], point_index=int(point), motion=motions[point, leg])
+
+
+def _kabsch_rotation(source: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """Best rotation R (3,3) with target - mean ≈ R (source - mean)."""
+    a = source - source.mean(axis=0)
+    b = target - target.mean(axis=0)
+    u, _, vt = np.linalg.svd(a.T @ b)
+    d = np.sign(np.linalg.det(vt.T @ u.T))
+    return vt.T @ np.diag([1.0, 1.0, d]) @ u.T
+
+
+class PlanningPolicy(PointCloudPolicy):
+    """Scripted baseline as the paper describes it.
+
+    Push (the goal keeps the object upright): contact = centre of the object side facing away from the goal
+    direction, motion = the goal direction (horizontal) with magnitude set by the remaining distance, plus a
+    fixed downward component. Flip (the goal tilts the object's up axis by more than ``flip_tilt_deg``):
+    contact = midpoint of the top edge on the side opposite the flip direction, motion along the flip
+    direction. The leg is the one on the contact's side (y > 0: first leg, else the last leg).
+    """
+
+    def __init__(
+        self,
+        legs: tuple[str, ...] = ("FL",),
+        *,
+        motion_scale: float = 0.12,
+        push_gain: float = 1.0,
+        push_down: float = 0.2,
+        flip_tilt_deg: float = 45.0,
+        side_band: float = 0.15,
+    ):
+        if motion_scale <= 0:
+            raise ValueError(f"motion_scale must be > 0, got {motion_scale}")
+        self.legs = tuple(legs)
+        self.motion_scale = float(motion_scale)
+        self.push_gain = float(push_gain)
+        self.push_down = float(push_down)
+        self.flip_tilt_deg = float(flip_tilt_deg)
+        self.side_band = float(side_band)
+
+    def _leg_for(self, point: np.ndarray) -> str:
+        return self.legs[0] if point[1] >= 0.0 or len(self.legs) == 1 else self.legs[-1]
+
+    def _band_centre(self, points: np.ndarray, direction: np.ndarray, low_side: bool) -> int:
+        """Index of the point nearest the centre of the band of points extreme along ``direction``."""
+        projection = points @ direction
+        extent = projection.max() - projection.min()
+        width = max(self.side_band * extent, 1e-3)
+        in_band = projection <= projection.min() + width if low_side else projection >= projection.max() - width
+        band = points[in_band]
+        centre = band.mean(axis=0)
+        candidates = np.flatnonzero(in_band)
+        return int(candidates[np.argmin(np.linalg.norm(band - centre, axis=1))])
+
+    def is_flip(self, observation: Observation) -> bool:
+        """Whether the goal tilts the object's vertical axis by more than ``flip_tilt_deg``."""
+        rotation = _kabsch_rotation(observation.object_points, observation.object_points + observation.goal_flow)
+        tilt = np.degrees(np.arccos(np.clip(rotation[2, 2], -1.0, 1.0)))
+        return bool(tilt > self.flip_tilt_deg)
+
+    def act(self, observation: Observation | dict[str, Any]) -> Action:
+        """Scripted contact and motion."""
+        obs = as_observation(observation)
+        points = obs.object_points.astype(np.float64)
+        flow = obs.goal_flow.astype(np.float64)
+        if self.is_flip(obs):
+            top = points[:, 2] >= points[:, 2].max() - self.side_band * np.ptp(points[:, 2])
+            direction = flow[top].mean(axis=0)
+            direction[2] = 0.0
+            direction = direction / max(np.linalg.norm(direction), 1e-9)
+            top_indices = np.flatnonzero(top)
+            index = int(top_indices[self._band_centre(points[top_indices], direction, low_side=True)])
+            motion = np.array([direction[0], direction[1], 0.0])
+        else:
+            mean_flow = flow.mean(axis=0)
+            horizontal = np.array([mean_flow[0], mean_flow[1], 0.0])
+            distance = np.linalg.norm(horizontal)
+            direction = horizontal / max(distance, 1e-9)
+            index = self._band_centre(points, direction, low_side=True)
+            magnitude = min(1.0, self.push_gain * distance / self.motion_scale)
+            motion = direction * magnitude
+            motion[2] = -self.push_down
+        motion = np.clip(motion, -1.0, 1.0)
+        return Action(leg=self._leg_for(points[index]), point_index=int(index), motion=motion)

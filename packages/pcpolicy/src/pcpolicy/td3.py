@@ -1,0 +1,590 @@
+"""HybridTD3: HACMan-style hybrid discrete-continuous TD3 on Stable-Baselines3, with leg selection.
+
+The discrete part of the action (which object point, which leg) is chosen by a location policy over the
+critic map; the continuous part (motion) is the actor map at that point. Differences from SB3's TD3, all in
+overridden extension points:
+
+* ``_sample_action``: location = softmax(Q1/β) over object points and legs, ε-uniform, batched over all envs;
+  uniform location and motion before ``learning_starts``; Gaussian noise on the motion after warm-up.
+* ``_store_transition``: stores the PointNet++ sampling indices of both observations with the transition
+  (each observation's indices are computed exactly once), and the real terminal observation of each episode.
+* ``train``: critic target = r + γ(1 - done) Σ softmax(min(Q1', Q2')/β) · min(Q1', Q2') over points and legs
+  at the target actor's noisy per-point motions, clamped to ``q_clamp``; critic loss at the stored point, leg
+  and motion; actor loss -Σ softmax(Q1/β) · Q1 over object points and legs (weights not differentiated);
+  critic / actor / target updates at configurable rates per env step (paper: 2 / 0.5 / 0.5).
+"""
+
+from __future__ import annotations
+
+import pathlib
+from typing import Any, ClassVar, NamedTuple
+
+import numpy as np
+import torch
+from gymnasium import spaces
+from stable_baselines3.common.buffers import DictReplayBuffer
+from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.type_aliases import Schedule
+from stable_baselines3.common.utils import polyak_update
+from stable_baselines3.td3 import TD3
+from torch.nn import functional as F
+
+from .config import HybridTD3Config, NetworkConfig, cpu_network_config
+from .maps import (
+    ActorMap,
+    CriticMap,
+    LocationChoice,
+    choose_locations,
+    location_probabilities,
+    observation_indices,
+    observation_to_tensors,
+)
+from .pointnet2 import sampling_index_shapes
+from .spaces import (
+    LEG_INDEX_SLOT,
+    MOTION_SLOTS,
+    BACKGROUND_POINTS,
+    OBJECT_POINTS,
+    POINT_INDEX_SLOT,
+    action_space,
+    observation_space,
+    validate_observation_batch,
+)
+
+IndexArrays = dict[str, np.ndarray]
+
+
+def critic_target_values(
+    rewards: torch.Tensor,
+    dones: torch.Tensor,
+    next_q1: torch.Tensor,
+    next_q2: torch.Tensor,
+    *,
+    beta: float,
+    gamma: float,
+    q_clamp: tuple[float, float],
+) -> torch.Tensor:
+    """TD target (B,): r + γ(1-done) E_{softmax(min Q'/β)}[min Q'] over points and legs, clamped.
+
+    rewards, dones (B,); next_q1, next_q2 (B, N_o, L) target-critic maps at the target actor's motions.
+    """
+    next_q = torch.minimum(next_q1, next_q2)
+    weights = location_probabilities(next_q, beta)
+    next_value = (weights * next_q.reshape(next_q.shape[0], -1)).sum(dim=1)
+    target = rewards + (1.0 - dones) * gamma * next_value
+    return target.clamp(q_clamp[0], q_clamp[1])
+
+
+# --- replay buffer -----------------------------------------------------------------------------------------
+
+
+class HybridReplayBufferSamples(NamedTuple):
+    """A batch: observations and their sampling indices, actions [point, leg, motion], rewards, dones."""
+
+    observations: dict[str, torch.Tensor]
+    actions: torch.Tensor
+    next_observations: dict[str, torch.Tensor]
+    dones: torch.Tensor
+    rewards: torch.Tensor
+    indices: dict[str, torch.Tensor]
+    next_indices: dict[str, torch.Tensor]
+    discounts: torch.Tensor | None = None
+
+
+class HybridReplayBuffer(DictReplayBuffer):
+    """DictReplayBuffer that also keeps the PointNet++ sampling indices of both observations.
+
+    ``index_shapes`` is :func:`pcpolicy.pointnet2.sampling_index_shapes` for the network; indices are stored
+    as int16 (int32 for clouds over 32767 points), interpolation weights as float32.
+    """
+
+    def __init__(
+        self,
+        buffer_size: int,
+        observation_space: spaces.Dict,
+        action_space: spaces.Space,
+        device: torch.device | str = "auto",
+        n_envs: int = 1,
+        optimize_memory_usage: bool = False,
+        handle_timeout_termination: bool = True,
+        index_shapes: dict[str, tuple[tuple[int, ...], str]] | None = None,
+    ):
+        super().__init__(
+            buffer_size,
+            observation_space,
+            action_space,
+            device=device,
+            n_envs=n_envs,
+            optimize_memory_usage=optimize_memory_usage,
+            handle_timeout_termination=handle_timeout_termination,
+        )
+        if not index_shapes:
+            raise ValueError("HybridReplayBuffer needs index_shapes (see pointnet2.sampling_index_shapes)")
+        n_points = observation_space[OBJECT_POINTS].shape[0] + observation_space[BACKGROUND_POINTS].shape[0]
+        index_dtype = np.int16 if n_points <= np.iinfo(np.int16).max else np.int32
+        self.index_shapes = dict(index_shapes)
+
+        def allocate() -> IndexArrays:
+            return {
+                name: np.zeros(
+                    (self.buffer_size, self.n_envs, *shape), dtype=index_dtype if kind == "index" else np.float32
+                )
+                for name, (shape, kind) in self.index_shapes.items()
+            }
+
+        self.indices = allocate()
+        self.next_indices = allocate()
+
+    def add(  # type: ignore[override]
+        self,
+        obs: dict[str, np.ndarray],
+        next_obs: dict[str, np.ndarray],
+        action: np.ndarray,
+        reward: np.ndarray,
+        done: np.ndarray,
+        infos: list[dict[str, Any]],
+        obs_indices: IndexArrays | None = None,
+        next_obs_indices: IndexArrays | None = None,
+    ) -> None:
+        """Add one vector step (n_envs transitions) with the sampling indices of obs and next_obs."""
+        if obs_indices is None or next_obs_indices is None:
+            raise ValueError("HybridReplayBuffer.add needs obs_indices and next_obs_indices")
+        for name in self.index_shapes:
+            self.indices[name][self.pos] = obs_indices[name]
+            self.next_indices[name][self.pos] = next_obs_indices[name]
+        super().add(obs, next_obs, action, reward, done, infos)
+
+    def _get_samples(self, batch_inds: np.ndarray, env: Any = None) -> HybridReplayBufferSamples:  # type: ignore[override]
+        if env is not None:
+            raise ValueError("HybridReplayBuffer does not support VecNormalize")
+        env_indices = np.random.randint(0, high=self.n_envs, size=(len(batch_inds),))
+
+        def take(arrays: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+            return {key: value[batch_inds, env_indices] for key, value in arrays.items()}
+
+        def index_tensors(arrays: dict[str, np.ndarray]) -> dict[str, torch.Tensor]:
+            out = {}
+            for name, value in take(arrays).items():
+                tensor = torch.as_tensor(value, device=self.device)
+                out[name] = tensor.long() if self.index_shapes[name][1] == "index" else tensor
+            return out
+
+        dones = self.dones[batch_inds, env_indices] * (1 - self.timeouts[batch_inds, env_indices])
+        return HybridReplayBufferSamples(
+            observations={k: self.to_torch(v) for k, v in take(self.observations).items()},
+            actions=self.to_torch(self.actions[batch_inds, env_indices]),
+            next_observations={k: self.to_torch(v) for k, v in take(self.next_observations).items()},
+            dones=self.to_torch(dones),
+            rewards=self.to_torch(self.rewards[batch_inds, env_indices]),
+            indices=index_tensors(self.indices),
+            next_indices=index_tensors(self.next_indices),
+        )
+
+
+# --- SB3 policy ---------------------------------------------------------------------------------------------
+
+
+class PointCloudTD3Policy(BasePolicy):
+    """SB3 policy holding the actor map, the twin critic maps and their targets (as TD3Policy does)."""
+
+    actor: ActorMap
+    actor_target: ActorMap
+    critic: CriticMap
+    critic_target: CriticMap
+
+    def __init__(
+        self,
+        observation_space: spaces.Dict,
+        action_space: spaces.Box,
+        lr_schedule: Schedule,
+        network: NetworkConfig | None = None,
+        n_critics: int = 2,
+        optimizer_class: type[torch.optim.Optimizer] = torch.optim.Adam,
+        optimizer_kwargs: dict[str, Any] | None = None,
+    ):
+        super().__init__(
+            observation_space,
+            action_space,
+            optimizer_class=optimizer_class,
+            optimizer_kwargs=optimizer_kwargs,
+            squash_output=False,
+        )
+        self.network = network or cpu_network_config()
+        self.n_critics = n_critics
+        self.n_legs = int(round(float(action_space.high[LEG_INDEX_SLOT]))) + 1
+        self._build(lr_schedule)
+
+    def _build(self, lr_schedule: Schedule) -> None:
+        self.actor = ActorMap(self.network, self.n_legs)
+        self.actor_target = ActorMap(self.network, self.n_legs)
+        self.actor_target.load_state_dict(self.actor.state_dict())
+        self.critic = CriticMap(self.network, self.n_legs, self.n_critics)
+        self.critic_target = CriticMap(self.network, self.n_legs, self.n_critics)
+        self.critic_target.load_state_dict(self.critic.state_dict())
+        self.actor.optimizer = self.optimizer_class(self.actor.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs)
+        self.critic.optimizer = self.optimizer_class(self.critic.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs)
+        self.actor_target.train(False)
+        self.critic_target.train(False)
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        data = super()._get_constructor_parameters()
+        data.update(
+            network=self.network,
+            n_critics=self.n_critics,
+            lr_schedule=self._dummy_schedule,
+            optimizer_class=self.optimizer_class,
+            optimizer_kwargs=self.optimizer_kwargs,
+        )
+        return data
+
+    @torch.no_grad()
+    def maps(
+        self, observation: dict[str, torch.Tensor], indices: dict[str, torch.Tensor]
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """Critic map Q1 (B, N_o, L) at the actor map, and the actor map (B, N_o, L, 3)."""
+        motion = self.actor(observation, indices)
+        q1 = self.critic.q_maps(self.critic.point_features(observation, indices), motion, n_heads=1)[0]
+        return q1, motion
+
+    def _predict(self, observation: Any, deterministic: bool = False) -> torch.Tensor:
+        """Greedy action vectors (B, 5) for SB3's BasePolicy.predict."""
+        indices = observation_indices(observation, self.network)
+        q1, motion = self.maps(observation, indices)
+        choice = choose_locations(q1, motion, beta=1.0, deterministic=True)
+        return torch.as_tensor(encode_choice(choice), device=self.device)
+
+    def set_training_mode(self, mode: bool) -> None:
+        """Train/eval mode for the online networks (targets stay in eval mode)."""
+        self.actor.train(mode)
+        self.critic.train(mode)
+        self.training = mode
+
+
+def encode_choice(choice: LocationChoice) -> np.ndarray:
+    """LocationChoice -> action vectors (B, 5) [point_index, leg_index, motion]."""
+    batch = choice.point_index.shape[0]
+    vectors = np.zeros((batch, 5), dtype=np.float32)
+    vectors[:, POINT_INDEX_SLOT] = choice.point_index
+    vectors[:, LEG_INDEX_SLOT] = choice.leg_index
+    vectors[:, MOTION_SLOTS] = choice.motion
+    return vectors
+
+
+# --- the algorithm ------------------------------------------------------------------------------------------
+
+
+class HybridTD3(TD3):
+    """TD3 with a point-and-leg location policy over critic maps (HACMan, with the paper's leg selection).
+
+    The env must have ``pcpolicy.spaces.observation_space(config.n_object, config.n_background)`` and
+    ``pcpolicy.spaces.action_space(config.legs, config.n_object)``; it decodes actions with
+    ``pcpolicy.spaces.decode_action(vector, legs)``.
+    """
+
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"PointCloudPolicy": PointCloudTD3Policy}
+    policy: PointCloudTD3Policy
+    replay_buffer: HybridReplayBuffer
+
+    def __init__(
+        self,
+        policy: str | type[PointCloudTD3Policy] = "PointCloudPolicy",
+        env: Any = None,
+        config: HybridTD3Config | None = None,
+        *,
+        seed: int | None = None,
+        verbose: int = 0,
+        device: torch.device | str = "cpu",
+        tensorboard_log: str | None = None,
+        stats_window_size: int = 100,
+        _init_setup_model: bool = True,
+    ):
+        config = config or HybridTD3Config()
+        index_shapes = sampling_index_shapes(
+            config.network.backbone, config.n_object + config.n_background, config.n_object
+        )
+        super().__init__(
+            policy,
+            env,
+            learning_rate=config.learning_rate,
+            buffer_size=config.buffer_size,
+            learning_starts=config.learning_starts,
+            batch_size=config.batch_size,
+            tau=config.tau,
+            gamma=config.gamma,
+            train_freq=(1, "step"),
+            gradient_steps=-1,  # train() receives the env steps of the rollout and applies the update rates
+            action_noise=None,  # motion noise is applied in _sample_action, after the location choice
+            replay_buffer_class=HybridReplayBuffer,
+            replay_buffer_kwargs={"index_shapes": index_shapes},
+            policy_kwargs={"network": config.network},
+            policy_delay=1,
+            target_policy_noise=config.target_policy_noise,
+            target_noise_clip=config.target_noise_clip,
+            stats_window_size=stats_window_size,
+            tensorboard_log=tensorboard_log,
+            verbose=verbose,
+            seed=seed,
+            device=device,
+            _init_setup_model=False,
+        )
+        self.config = config
+        self._rng = np.random.default_rng(seed)
+        self._critic_credit = 0.0
+        self._actor_credit = 0.0
+        self._target_credit = 0.0
+        self._n_actor_updates = 0
+        self._n_target_updates = 0
+        self._last_obs_indices: IndexArrays | None = None
+        if env is not None:
+            self._check_spaces()
+        if _init_setup_model:
+            self._setup_model()
+
+    # -- helpers --------------------------------------------------------------------------------------------
+
+    def _check_spaces(self) -> None:
+        cfg = self.config
+        expected_obs = observation_space(cfg.n_object, cfg.n_background)
+        expected_act = action_space(cfg.legs, cfg.n_object)
+        if not isinstance(self.observation_space, spaces.Dict) or set(self.observation_space.spaces) != set(
+            expected_obs.spaces
+        ):
+            raise ValueError(f"env observation space must be {expected_obs}, got {self.observation_space}")
+        for key, space in expected_obs.spaces.items():
+            if self.observation_space[key].shape != space.shape:
+                raise ValueError(
+                    f"env observation {key!r} has shape {self.observation_space[key].shape}, config expects {space.shape}"
+                )
+        if (
+            not isinstance(self.action_space, spaces.Box)
+            or self.action_space.shape != expected_act.shape
+            or not np.array_equal(self.action_space.low, expected_act.low)
+            or not np.array_equal(self.action_space.high, expected_act.high)
+        ):
+            raise ValueError(
+                f"env action space must be pcpolicy.spaces.action_space({cfg.legs}, {cfg.n_object}) = {expected_act}, "
+                f"got {self.action_space}"
+            )
+
+    @property
+    def beta(self) -> float:
+        """Location temperature β."""
+        return self.config.location_temperature
+
+    def compute_indices(self, observations: dict[str, np.ndarray]) -> IndexArrays:
+        """Validated batched observation dict (B, N, 3) -> its sampling indices as numpy arrays."""
+        validate_observation_batch(observations, self.config.n_object, self.config.n_background)
+        tensors = observation_to_tensors(observations, self.device)
+        return {k: v.cpu().numpy() for k, v in observation_indices(tensors, self.config.network).items()}
+
+    def _indices_to_torch(self, indices: IndexArrays) -> dict[str, torch.Tensor]:
+        out = {}
+        for name, value in indices.items():
+            tensor = torch.as_tensor(value, device=self.device)
+            out[name] = tensor.long() if tensor.dtype != torch.float32 else tensor
+        return out
+
+    def choose(
+        self, observations: dict[str, np.ndarray], indices: IndexArrays, *, deterministic: bool, explore: bool
+    ) -> LocationChoice:
+        """Location policy batched over observations; ``explore`` adds ε-uniform locations and motion noise."""
+        tensors = observation_to_tensors(observations, self.device)
+        q1, motion = self.policy.maps(tensors, self._indices_to_torch(indices))
+        return choose_locations(
+            q1,
+            motion,
+            beta=self.beta,
+            deterministic=deterministic,
+            epsilon=self.config.epsilon if explore else 0.0,
+            motion_noise=self.config.exploration_noise if explore else 0.0,
+            rng=self._rng,
+        )
+
+    # -- SB3 extension points -------------------------------------------------------------------------------
+
+    def _setup_learn(self, total_timesteps: int, callback: Any = None, reset_num_timesteps: bool = True,
+                     tb_log_name: str = "run", progress_bar: bool = False) -> tuple[int, Any]:
+        previous_obs = self._last_obs
+        result = super()._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar)
+        if self._last_obs is not previous_obs:
+            self._last_obs_indices = None  # the env was reset: the cached indices belong to another observation
+        return result
+
+    def _sample_action(self, learning_starts: int, action_noise: Any = None, n_envs: int = 1) -> tuple[np.ndarray, np.ndarray]:
+        assert self._last_obs is not None, "self._last_obs was not set"
+        observations = self._last_obs
+        if self._last_obs_indices is None:
+            self._last_obs_indices = self.compute_indices(observations)  # type: ignore[arg-type]
+        n_object, n_legs = self.config.n_object, len(self.config.legs)
+        if self.num_timesteps < learning_starts:
+            vectors = np.zeros((n_envs, 5), dtype=np.float32)
+            vectors[:, POINT_INDEX_SLOT] = self._rng.integers(0, n_object, size=n_envs)
+            vectors[:, LEG_INDEX_SLOT] = self._rng.integers(0, n_legs, size=n_envs)
+            vectors[:, MOTION_SLOTS] = self._rng.uniform(-1.0, 1.0, size=(n_envs, 3))
+        else:
+            choice = self.choose(observations, self._last_obs_indices, deterministic=False, explore=True)  # type: ignore[arg-type]
+            vectors = encode_choice(choice)
+        return vectors, vectors.copy()
+
+    def _store_transition(
+        self,
+        replay_buffer: HybridReplayBuffer,  # type: ignore[override]
+        buffer_action: np.ndarray,
+        new_obs: dict[str, np.ndarray],  # type: ignore[override]
+        reward: np.ndarray,
+        dones: np.ndarray,
+        infos: list[dict[str, Any]],
+    ) -> None:
+        if self._vec_normalize_env is not None:
+            raise ValueError("HybridTD3 does not support VecNormalize: point clouds are normalised per sample")
+        new_indices = self.compute_indices(new_obs)
+        next_obs = {key: np.array(value, copy=True) for key, value in new_obs.items()}
+        next_indices = {key: value.copy() for key, value in new_indices.items()}
+        # VecEnvs reset finished envs: new_obs holds the next episode's first observation there, so the
+        # transition must use the real terminal observation (and its own indices).
+        terminal = [i for i, done in enumerate(dones) if done and infos[i].get("terminal_observation") is not None]
+        if terminal:
+            terminal_obs = {key: np.stack([infos[i]["terminal_observation"][key] for i in terminal]) for key in next_obs}
+            terminal_indices = self.compute_indices(terminal_obs)
+            for key in next_obs:
+                next_obs[key][terminal] = terminal_obs[key]
+            for key in next_indices:
+                next_indices[key][terminal] = terminal_indices[key]
+        assert self._last_obs_indices is not None
+        replay_buffer.add(
+            self._last_obs,  # type: ignore[arg-type]
+            next_obs,
+            buffer_action,
+            reward,
+            dones,
+            infos,
+            obs_indices=self._last_obs_indices,
+            next_obs_indices=next_indices,
+        )
+        self._last_obs = new_obs
+        self._last_original_obs = new_obs
+        self._last_obs_indices = new_indices
+
+    def predict(  # type: ignore[override]
+        self,
+        observation: dict[str, np.ndarray],
+        state: Any = None,
+        episode_start: Any = None,
+        deterministic: bool = False,
+    ) -> tuple[np.ndarray, None]:
+        """Action vectors for a (batched or single) observation dict: argmax if deterministic, else softmax."""
+        single = np.asarray(observation[OBJECT_POINTS]).ndim == 2
+        batch = {k: np.asarray(v)[None] for k, v in observation.items()} if single else observation
+        self.policy.set_training_mode(False)
+        choice = self.choose(batch, self.compute_indices(batch), deterministic=deterministic, explore=False)
+        vectors = encode_choice(choice)
+        return (vectors[0] if single else vectors), None
+
+    # -- training -------------------------------------------------------------------------------------------
+
+    def train(self, gradient_steps: int, batch_size: int = 64) -> None:
+        """Updates for ``gradient_steps`` env steps at the configured per-env-step rates."""
+        cfg = self.config
+        self.policy.set_training_mode(True)
+        self._update_learning_rate([self.actor.optimizer, self.critic.optimizer])
+        self._critic_credit += cfg.critic_updates_per_env_step * gradient_steps
+        n_critic = int(self._critic_credit + 1e-9)
+        self._critic_credit -= n_critic
+        actor_per_critic = cfg.actor_updates_per_env_step / cfg.critic_updates_per_env_step
+        target_per_critic = cfg.target_updates_per_env_step / cfg.critic_updates_per_env_step
+        critic_losses, actor_losses = [], []
+        for _ in range(n_critic):
+            data = self.replay_buffer.sample(batch_size)
+            critic_losses.append(self.critic_update(data))
+            self._n_updates += 1
+            self._actor_credit += actor_per_critic
+            while self._actor_credit >= 1.0 - 1e-9:
+                self._actor_credit -= 1.0
+                actor_losses.append(self.actor_update(data))
+            self._target_credit += target_per_critic
+            while self._target_credit >= 1.0 - 1e-9:
+                self._target_credit -= 1.0
+                self.target_update()
+        if critic_losses:
+            self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
+            self.logger.record("train/critic_loss", float(np.mean(critic_losses)))
+        if actor_losses:
+            self.logger.record("train/actor_loss", float(np.mean(actor_losses)))
+
+    def critic_update(self, data: HybridReplayBufferSamples) -> float:
+        """One twin-critic gradient step; returns the loss."""
+        cfg = self.config
+        with torch.no_grad():
+            next_motion = self.actor_target(data.next_observations, data.next_indices)
+            noise = (torch.randn_like(next_motion) * self.target_policy_noise).clamp(
+                -self.target_noise_clip, self.target_noise_clip
+            )
+            next_motion = (next_motion + noise).clamp(-1.0, 1.0)
+            next_q1, next_q2 = self.critic_target(data.next_observations, data.next_indices, next_motion)[:2]
+            target = critic_target_values(
+                data.rewards, data.dones, next_q1, next_q2, beta=self.beta, gamma=self.gamma, q_clamp=cfg.q_clamp
+            )
+        point = data.actions[:, POINT_INDEX_SLOT].round().long()
+        leg = data.actions[:, LEG_INDEX_SLOT].round().long()
+        motion = data.actions[:, MOTION_SLOTS]
+        # Only the stored point's feature is needed: propagate the last PointNet++ level to that point alone.
+        features = self.critic.point_features(data.observations, data.indices, targets=point.unsqueeze(1))[:, 0]
+        current = self.critic.q_at(features, motion, leg)
+        loss = sum(F.mse_loss(q, target) for q in current)
+        self.critic.optimizer.zero_grad()
+        loss.backward()
+        self.critic.optimizer.step()
+        return float(loss.item())
+
+    def actor_update(self, data: HybridReplayBufferSamples) -> float:
+        """One actor step on -Σ softmax(Q1/β)·Q1 over object points and legs; returns the loss."""
+        motion = self.actor(data.observations, data.indices)
+        with torch.no_grad():  # critic features do not depend on the motion
+            features = self.critic.point_features(data.observations, data.indices)
+        q1 = self.critic.q_maps(features, motion, n_heads=1)[0]
+        weights = location_probabilities(q1.detach(), self.beta)
+        loss = -(weights * q1.reshape(q1.shape[0], -1)).sum(dim=1).mean()
+        self.actor.optimizer.zero_grad()
+        loss.backward()
+        self.actor.optimizer.step()
+        self.critic.optimizer.zero_grad(set_to_none=True)  # drop the head gradients the actor loss left behind
+        self._n_actor_updates += 1
+        return float(loss.item())
+
+    def target_update(self) -> None:
+        """Polyak-average both targets."""
+        polyak_update(self.critic.parameters(), self.critic_target.parameters(), self.tau)
+        polyak_update(self.actor.parameters(), self.actor_target.parameters(), self.tau)
+        self._n_target_updates += 1
+
+    # -- persistence ----------------------------------------------------------------------------------------
+
+    def _excluded_save_params(self) -> list[str]:
+        return [*super()._excluded_save_params(), "_last_obs_indices"]
+
+    def to_policy(self) -> Any:
+        """Inference :class:`pcpolicy.Policy` with a copy of the current actor and critic."""
+        from .policy import Policy
+
+        return Policy.from_networks(self.config, self.actor, self.critic)
+
+    def save_training_state(self, directory: str | pathlib.Path) -> pathlib.Path:
+        """Write model.zip (networks, optimisers, counters), replay_buffer.pkl and policy.pt to ``directory``."""
+        directory = pathlib.Path(directory)
+        directory.mkdir(parents=True, exist_ok=True)
+        self.save(directory / "model.zip")
+        self.save_replay_buffer(directory / "replay_buffer.pkl")
+        self.to_policy().save(directory / "policy.pt")
+        return directory
+
+    @classmethod
+    def load_training_state(
+        cls, directory: str | pathlib.Path, env: Any, device: torch.device | str = "cpu"
+    ) -> HybridTD3:
+        """Resume from :meth:`save_training_state`: continue with ``model.learn(..., reset_num_timesteps=False)``."""
+        directory = pathlib.Path(directory)
+        model = cls.load(directory / "model.zip", env=env, device=device)
+        model.load_replay_buffer(directory / "replay_buffer.pkl")
+        model._last_obs = None  # the env is fresh: start a new episode (counters and buffer carry over)
+        model._last_obs_indices = None
+        return model
