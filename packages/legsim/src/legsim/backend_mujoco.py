@@ -94,6 +94,8 @@ def scene_mjcf(scene: SceneConfig, robot: RobotDescription = GO1, *, dt: float =
             '    <texture name="grid" type="2d" builtin="checker" rgb1="0.55 0.6 0.65" rgb2="0.45 0.5 0.55" '
             'width="256" height="256"/>',
             '    <material name="grid" texture="grid" texrepeat="8 8" reflectance="0"/>',
+            '    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.8 0.85 0.9" rgb2="0.4 0.5 0.6" '
+            'width="32" height="256"/>',
             *("    " + a for a in assets),
             "  </asset>",
             "  <worldbody>",
@@ -112,6 +114,66 @@ def scene_mjcf(scene: SceneConfig, robot: RobotDescription = GO1, *, dt: float =
             "",
         ]
     )
+
+
+class _DepthLabelRenderer:
+    """One off-screen pass that reads the ID-colour image and the depth buffer together.
+
+    mujoco.Renderer renders twice for depth plus segmentation; this reads both buffers of one
+    segmentation pass (same public mjr/mjv calls), which halves the cost of a capture.
+    """
+
+    def __init__(self, mujoco, model, camera: CameraConfig, geom_label: np.ndarray):
+        self._mj = mujoco
+        self._model = model
+        self._geom_label = geom_label
+        self._gl = mujoco.GLContext(camera.width, camera.height)
+        self._gl.make_current()
+        self._ctx = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150.value)
+        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self._ctx)
+        self._ctx.readDepthMap = mujoco.mjtDepthMap.mjDEPTH_ZEROFAR
+        self._scene = mujoco.MjvScene(model, maxgeom=2000)
+        self._scene.flags[mujoco.mjtRndFlag.mjRND_SEGMENT] = True
+        self._scene.flags[mujoco.mjtRndFlag.mjRND_IDCOLOR] = True
+        self._option = mujoco.MjvOption()
+        self._camera = mujoco.MjvCamera()
+        self._camera.type = mujoco.mjtCamera.mjCAMERA_FIXED
+        self._camera.fixedcamid = model.camera(camera.name).id
+        self._rect = mujoco.MjrRect(0, 0, camera.width, camera.height)
+        self._rgb = np.empty((camera.height, camera.width, 3), dtype=np.uint8)
+        self._depth = np.empty((camera.height, camera.width), dtype=np.float32)
+        near = np.float32(model.vis.map.znear * model.stat.extent)
+        far = np.float32(model.vis.map.zfar * model.stat.extent)
+        # Reversed-Z perspective depth -> metric depth (the conversion mujoco.Renderer applies).
+        c_coef = -(far + near) / (far - near)
+        d_coef = -(np.float32(2) * far * near) / (far - near)
+        self._c = float(np.float32(-0.5) * c_coef - np.float32(0.5))
+        self._d = float(np.float32(-0.5) * d_coef)
+        self.camera = camera
+
+    def render(self, data) -> tuple[np.ndarray, np.ndarray]:
+        mj = self._mj
+        self._gl.make_current()
+        mj.mjv_updateScene(self._model, data, self._option, None, self._camera, mj.mjtCatBit.mjCAT_ALL.value,
+                           self._scene)
+        mj.mjr_render(self._rect, self._scene, self._ctx)
+        mj.mjr_readPixels(self._rgb, self._depth, self._rect, self._ctx)
+        rgb = self._rgb[::-1].astype(np.int64)  # GL rows run bottom-up
+        segid = rgb[..., 0] + (rgb[..., 1] << 8) + (rgb[..., 2] << 16)
+        n = self._scene.ngeom
+        seg_to_label = np.full(n + 2, NO_RETURN_LABEL, dtype=np.int32)
+        geom_type = int(mj.mjtObj.mjOBJ_GEOM)
+        for g in self._scene.geoms[:n]:
+            if g.segid >= 0 and g.objtype == geom_type:
+                seg_to_label[g.segid + 1] = self._geom_label[g.objid]
+        labels = seg_to_label[np.minimum(segid, n + 1)]
+        depth = (self._d / (self._depth[::-1].astype(np.float64) + self._c)).astype(np.float32)
+        return depth, labels
+
+    def close(self) -> None:
+        self._gl.make_current()
+        self._ctx.free()
+        self._gl.free()
 
 
 class MujocoSimulator(SimulatorBase):
@@ -133,7 +195,9 @@ class MujocoSimulator(SimulatorBase):
         self._joint_qpos = np.array([m.jnt_qposadr[m.joint(j).id] for j in robot.joint_names])
         self._joint_qvel = np.array([m.jnt_dofadr[m.joint(j).id] for j in robot.joint_names])
         self._ground_geom = m.geom("ground").id
-        self._foot_geom_to_leg = {m.geom(f"{f}_collision0").id: i for i, f in enumerate(robot.foot_names)}
+        self._geom_leg = np.full(m.ngeom, -1, dtype=np.int64)  # geom id -> leg index of a foot geom
+        for i, foot in enumerate(robot.foot_names):
+            self._geom_leg[m.geom(f"{foot}_collision0").id] = i
         self._obj_qpos = [m.jnt_qposadr[m.joint(f"{o.name}_free").id] for o in scene.objects]
         self._obj_qvel = [m.jnt_dofadr[m.joint(f"{o.name}_free").id] for o in scene.objects]
         # Segmentation: geom id -> label id (0 ground, 1 robot, 2.. objects).
@@ -147,7 +211,7 @@ class MujocoSimulator(SimulatorBase):
         for i, obj in enumerate(scene.objects):
             self._geom_label[m.geom(f"{obj.name}_geom").id] = 2 + i
         self._renderers: dict[tuple[int, int], object] = {}
-        self._contact_force = np.zeros(6)
+        self._depth_renderers: dict[str, _DepthLabelRenderer] = {}
         self.reset(seed)
 
     def _is_robot_body(self, body: int) -> bool:
@@ -175,7 +239,13 @@ class MujocoSimulator(SimulatorBase):
 
     def _read_base(self):
         d = self.data
-        return d.qpos[0:3].copy(), d.qpos[3:7].copy(), d.qvel[0:3].copy(), d.qvel[3:6].copy()
+        quat = d.qpos[3:7].copy()
+        rot = np.empty(9)
+        self._mj.mju_quat2Mat(rot, quat)
+        return d.qpos[0:3].copy(), quat, rot.reshape(3, 3), d.qvel[0:3].copy(), d.qvel[3:6].copy()
+
+    def _base_lin_vel(self):
+        return self.data.qvel[0:3].copy()
 
     def _read_joints(self):
         return self.data.qpos[self._joint_qpos].copy(), self.data.qvel[self._joint_qvel].copy()
@@ -183,20 +253,26 @@ class MujocoSimulator(SimulatorBase):
     def _read_foot_forces(self) -> np.ndarray:
         d = self.data
         forces = np.zeros((4, 3))
+        if d.ncon == 0:
+            return forces
+        contact = d.contact
+        geom = contact.geom
+        leg1, leg2 = self._geom_leg[geom[:, 0]], self._geom_leg[geom[:, 1]]
         ground = self._ground_geom
-        for c in range(d.ncon):
-            con = d.contact[c]
-            g1, g2 = con.geom1, con.geom2
-            if g1 == ground and g2 in self._foot_geom_to_leg:
-                leg, sign = self._foot_geom_to_leg[g2], 1.0
-            elif g2 == ground and g1 in self._foot_geom_to_leg:
-                leg, sign = self._foot_geom_to_leg[g1], -1.0
-            else:
-                continue
-            self._mj.mj_contactForce(self.model, d, c, self._contact_force)
-            frame = con.frame.reshape(3, 3)
-            # The contact force acts on geom2 along the normal (frame row 0, pointing 1 -> 2).
-            forces[leg] += sign * (frame.T @ self._contact_force[:3])
+        on2 = (geom[:, 0] == ground) & (leg2 >= 0)
+        on1 = (geom[:, 1] == ground) & (leg1 >= 0)
+        mask = on1 | on2
+        if not mask.any():
+            return forces
+        # Elliptic cones: efc_force holds the contact-frame force (normal, tangent 1, tangent 2)
+        # exerted on geom2; the frame's rows are those axes in world coordinates.
+        adr = contact.efc_address[mask]
+        local = d.efc_force[adr[:, None] + np.arange(3)]
+        frames = contact.frame[mask].reshape(-1, 3, 3)
+        world = np.einsum("nji,nj->ni", frames, local)
+        sign = np.where(on2[mask], 1.0, -1.0)
+        legs = np.where(on2[mask], leg2[mask], leg1[mask])
+        np.add.at(forces, legs, sign[:, None] * world)
         return forces
 
     def _write_base(self, pos, quat, lin_vel, ang_vel_base) -> None:
@@ -242,16 +318,10 @@ class MujocoSimulator(SimulatorBase):
 
     def _render_depth_labels(self, camera: CameraConfig):
         self._update_kinematics()
-        renderer = self._renderer(camera.width, camera.height)
-        renderer.update_scene(self.data, camera=camera.name)
-        renderer.enable_segmentation_rendering()
-        seg = renderer.render()
-        renderer.enable_depth_rendering()
-        depth = renderer.render()
-        renderer.disable_depth_rendering()
-        geom_ids = np.where(seg[..., 1] == int(self._mj.mjtObj.mjOBJ_GEOM), seg[..., 0], -1)
-        labels = self._geom_label[geom_ids]
-        depth = np.asarray(depth, dtype=np.float32)
+        if camera.name not in self._depth_renderers:
+            os.environ.setdefault("MUJOCO_GL", "egl")
+            self._depth_renderers[camera.name] = _DepthLabelRenderer(self._mj, self.model, camera, self._geom_label)
+        depth, labels = self._depth_renderers[camera.name].render(self.data)
         depth[(labels == NO_RETURN_LABEL) | (depth >= camera.far)] = 0.0
         labels[depth == 0] = NO_RETURN_LABEL
         return depth, labels
@@ -267,6 +337,7 @@ class MujocoSimulator(SimulatorBase):
 
     def close(self) -> None:
         """Free the GL renderers."""
-        for renderer in self._renderers.values():
+        for renderer in [*self._renderers.values(), *self._depth_renderers.values()]:
             renderer.close()
         self._renderers.clear()
+        self._depth_renderers.clear()

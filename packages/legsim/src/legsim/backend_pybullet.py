@@ -29,14 +29,20 @@ def _wxyz(quat_xyzw) -> np.ndarray:
     return np.array([w, x, y, z], dtype=np.float64)
 
 
+def _cross(a, b) -> np.ndarray:
+    # np.cross costs ~10 us on 3-vectors; this is the hot path of every state read.
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
 class _Body:
     """A PyBullet body id plus the fixed transform between its link frame and its COM frame."""
 
     def __init__(self, pb, client: int, uid: int):
         info = pb.getDynamicsInfo(uid, -1, physicsClientId=client)
         self.uid = uid
-        self.com_pos = np.asarray(info[3], dtype=np.float64)  # link -> COM, link frame
-        self.com_rot = quat_to_matrix(_wxyz(info[4]))  # COM axes in the link frame
+        self.com_pos = tuple(info[3])  # COM frame in the link frame (position, quat x y z w)
+        self.com_orn = tuple(info[4])
+        self.inv_pos, self.inv_orn = pb.invertTransform(self.com_pos, self.com_orn)
 
 
 class PybulletSimulator(SimulatorBase):
@@ -107,7 +113,9 @@ class PybulletSimulator(SimulatorBase):
             uid = pb.createMultiBody(obj.mass, col, vis, [0, 0, 1], [0, 0, 0, 1],
                                      baseInertialFramePosition=com.tolist(),
                                      baseInertialFrameOrientation=_xyzw(matrix_to_quat(axes)), physicsClientId=c)
-            pb.changeDynamics(uid, -1, localInertiaDiagonal=moments.tolist(), physicsClientId=c)
+            # Bullet pads convex hulls by a collision margin (objects would float ~1 mm); MuJoCo has none.
+            pb.changeDynamics(uid, -1, localInertiaDiagonal=moments.tolist(), collisionMargin=0.0,
+                              physicsClientId=c)
         else:
             raise TypeError(f"unsupported scene object {obj!r}")
         pb.changeDynamics(uid, -1, lateralFriction=obj.friction, restitution=0.0, rollingFriction=0.0,
@@ -116,24 +124,23 @@ class PybulletSimulator(SimulatorBase):
 
     # ------------------------------------------------------------------ frame conversions
     def _read_body(self, body: _Body):
+        """(link position, quat x y z w, rotation (3, 3), link-origin velocity, angular velocity), world."""
         pb, c = self._pb, self._client
         p_com, q_com = pb.getBasePositionAndOrientation(body.uid, physicsClientId=c)
         v_com, w_world = pb.getBaseVelocity(body.uid, physicsClientId=c)
-        r_com = quat_to_matrix(_wxyz(q_com))
-        r_link = r_com @ body.com_rot.T
-        p_link = np.asarray(p_com) - r_link @ body.com_pos
-        w_world = np.asarray(w_world, dtype=np.float64)
-        v_link = np.asarray(v_com) + np.cross(w_world, p_link - np.asarray(p_com))
-        return p_link, r_link, v_link, w_world
+        p_link, q_link = pb.multiplyTransforms(p_com, q_com, body.inv_pos, body.inv_orn, physicsClientId=c)
+        rot = np.array(pb.getMatrixFromQuaternion(q_link, physicsClientId=c)).reshape(3, 3)
+        p_link = np.array(p_link)
+        w_world = np.array(w_world)
+        v_link = np.array(v_com) + _cross(w_world, p_link - np.array(p_com))
+        return p_link, q_link, rot, v_link, w_world
 
-    def _write_body(self, body: _Body, pos, quat, lin_vel, ang_vel_world) -> None:
+    def _write_body(self, body: _Body, pos, quat_wxyz, lin_vel, ang_vel_world) -> None:
         pb, c = self._pb, self._client
-        r_link = quat_to_matrix(quat)
-        p_com = np.asarray(pos) + r_link @ body.com_pos
-        r_com = r_link @ body.com_rot
-        pb.resetBasePositionAndOrientation(body.uid, p_com.tolist(), _xyzw(matrix_to_quat(r_com)),
-                                           physicsClientId=c)
-        v_com = np.asarray(lin_vel) + np.cross(ang_vel_world, p_com - np.asarray(pos))
+        p_com, q_com = pb.multiplyTransforms(list(pos), _xyzw(quat_wxyz), body.com_pos, body.com_orn,
+                                             physicsClientId=c)
+        pb.resetBasePositionAndOrientation(body.uid, p_com, q_com, physicsClientId=c)
+        v_com = np.asarray(lin_vel, dtype=float) + _cross(ang_vel_world, np.subtract(p_com, pos))
         pb.resetBaseVelocity(body.uid, v_com.tolist(), list(ang_vel_world), physicsClientId=c)
 
     # ------------------------------------------------------------------ primitives
@@ -150,11 +157,11 @@ class PybulletSimulator(SimulatorBase):
         pb.stepSimulation(physicsClientId=c)
 
     def _base_lin_vel(self) -> np.ndarray:
-        return self._read_body(self._robot)[2]
+        return self._read_body(self._robot)[3]
 
     def _read_base(self):
-        p, r, v, w = self._read_body(self._robot)
-        return p, matrix_to_quat(r), v, r.T @ w
+        p, q, r, v, w = self._read_body(self._robot)
+        return p, _wxyz(q), r, v, r.T @ w
 
     def _read_joints(self):
         states = self._pb.getJointStates(self._robot.uid, self._joints, physicsClientId=self._client)
@@ -182,11 +189,11 @@ class PybulletSimulator(SimulatorBase):
             self._pb.resetJointState(self._robot.uid, j, float(qi), float(dqi), physicsClientId=self._client)
 
     def _read_object(self, index):
-        p, r, _, _ = self._read_body(self._objects[index])
-        return p, matrix_to_quat(r)
+        p, q, _, _, _ = self._read_body(self._objects[index])
+        return p, _wxyz(q)
 
     def _read_object_velocity(self, index):
-        _, _, v, w = self._read_body(self._objects[index])
+        _, _, _, v, w = self._read_body(self._objects[index])
         return v, w
 
     def _write_object(self, index, pos, quat) -> None:
@@ -237,7 +244,7 @@ class PybulletSimulator(SimulatorBase):
         from .camera import CameraConfig as _Cam
 
         width, height = int(width), int(height)
-        pos, _, _, _ = self._read_base()
+        pos = self._read_base()[0]
         if camera == "overview":
             eye = np.array([0.9, -1.1, 0.75])
             forward = pos - eye

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
@@ -113,9 +114,11 @@ class SimulatorBase(ABC):
         self.scene = scene
         self.robot = robot
         self.dt = float(dt)
+        self._inv_dt = 1.0 / self.dt
         self._cameras = {c.name: c for c in cameras}
         self._object_index = {o.name: i for i, o in enumerate(scene.objects)}
         self._torque_limits = robot.torque_limits
+        self._neg_torque_limits = -self._torque_limits
         self._seed = int(seed)
         self._rng = np.random.default_rng(self._seed)
         self._steps = 0
@@ -130,7 +133,11 @@ class SimulatorBase(ABC):
     @abstractmethod
     def _physics_step(self, torques: np.ndarray, push_force: np.ndarray | None) -> None: ...
     @abstractmethod
-    def _read_base(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]: ...
+    def _read_base(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(trunk position, quat w x y z, rotation (3, 3), linear velocity world, angular velocity base)."""
+    @abstractmethod
+    def _base_lin_vel(self) -> np.ndarray:
+        """Trunk-origin linear velocity (3,), world frame."""
     @abstractmethod
     def _read_joints(self) -> tuple[np.ndarray, np.ndarray]: ...
     @abstractmethod
@@ -180,10 +187,9 @@ class SimulatorBase(ABC):
 
     def state(self) -> RobotState:
         """The robot's current state (fresh arrays, never views of simulator memory)."""
-        pos, quat, lin_vel, ang_vel = self._read_base()
+        pos, quat, rot, lin_vel, ang_vel = self._read_base()
         q, dq = self._read_joints()
         forces = self._read_foot_forces()
-        rot = quat_to_matrix(quat)
         specific_force = rot.T @ (self._lin_acc - GRAVITY)
         return RobotState(
             time=self.time,
@@ -202,13 +208,14 @@ class SimulatorBase(ABC):
 
     # ------------------------------------------------------------------ stepping
     def check_torques(self, torques) -> np.ndarray:
-        """``torques`` as a (12,) float64 array, clipped to the torque limits; raises on bad input."""
+        """``torques`` as a new (12,) float64 array clipped to the torque limits; raises on bad input."""
         tau = np.asarray(torques, dtype=np.float64)
         if tau.shape != (12,):
             raise ValueError(f"torques must have shape (12,) in JOINT_NAMES order, got {tau.shape}")
-        if not np.all(np.isfinite(tau)):
+        # The sum is NaN/inf exactly when some entry is (cheaper than np.isfinite(...).all()).
+        if not math.isfinite(tau.sum()):
             raise ValueError(f"torques contain NaN or inf: {tau}")
-        return np.clip(tau, -self._torque_limits, self._torque_limits)
+        return np.minimum(np.maximum(tau, self._neg_torque_limits), self._torque_limits)
 
     def step(self, torques) -> None:
         """Advance one ``dt`` with joint ``torques`` (12,), N m, clipped to ``GO1.torque_limits``."""
@@ -222,8 +229,8 @@ class SimulatorBase(ABC):
         self._steps += 1
         if self._held_pose is not None:
             self._write_base(self._held_pose[0], self._held_pose[1], np.zeros(3), np.zeros(3))
-        _, _, lin_vel, _ = self._read_base()
-        self._lin_acc = (lin_vel - self._prev_lin_vel) / self.dt
+        lin_vel = self._base_lin_vel()
+        self._lin_acc = (lin_vel - self._prev_lin_vel) * self._inv_dt
         self._prev_lin_vel = lin_vel
 
     @property
@@ -304,7 +311,7 @@ class SimulatorBase(ABC):
         move as on a fixed-base robot (the proxy fidelity of DESIGN.md).
         """
         if T is None:
-            pos, quat, _, _ = self._read_base()
+            pos, quat, _, _, _ = self._read_base()
         else:
             pos, quat = check_pose(T, "hold_base pose")
         self._held_pose = (pos, quat)
@@ -337,8 +344,10 @@ class SimulatorBase(ABC):
 
     def camera_pose_world(self, camera: str = "head") -> np.ndarray:
         """T_world_camera (4, 4) of ``camera`` at the trunk's current pose."""
-        pos, quat, _, _ = self._read_base()
-        return pose_matrix(pos, quat) @ self._camera(camera).pose_base
+        pos, _, rot, _, _ = self._read_base()
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = rot, pos
+        return T @ self._camera(camera).pose_base
 
     def capture(self, camera: str = "head", noise: DepthNoise | None = None) -> CameraFrame:
         """Depth (H, W) m, segmentation (H, W) and the labelled point cloud in the BASE frame."""
