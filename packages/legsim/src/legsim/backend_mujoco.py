@@ -275,6 +275,17 @@ class MujocoSimulator(SimulatorBase):
         np.add.at(forces, legs, sign[:, None] * world)
         return forces
 
+    def _read_foot_touching(self) -> np.ndarray:
+        touching = np.zeros(4, dtype=bool)
+        d = self.data
+        for c in range(d.ncon):
+            g1, g2 = d.contact.geom[c]
+            if g1 == self._ground_geom and self._geom_leg[g2] >= 0:
+                touching[self._geom_leg[g2]] |= d.contact.dist[c] <= 1e-3
+            elif g2 == self._ground_geom and self._geom_leg[g1] >= 0:
+                touching[self._geom_leg[g1]] |= d.contact.dist[c] <= 1e-3
+        return touching
+
     def _write_base(self, pos, quat, lin_vel, ang_vel_base) -> None:
         d = self.data
         d.qpos[0:3] = pos

@@ -59,12 +59,17 @@ class PybulletSimulator(SimulatorBase):
 
         self._pb = pb
         self._client = pb.connect(pb.DIRECT)
-        c = self._client
+        self.reset(seed)  # builds the world
+
+    def _build_world(self) -> None:
+        """Create ground, robot and objects in a fresh Bullet world (same order, same ids)."""
+        pb, c, scene, robot = self._pb, self._client, self.scene, self.robot
+        pb.resetSimulation(physicsClientId=c)
         pb.setGravity(0, 0, -9.81, physicsClientId=c)
         pb.setPhysicsEngineParameter(fixedTimeStep=self.dt, numSubSteps=0, numSolverIterations=SOLVER_ITERATIONS,
                                      deterministicOverlappingPairs=1, physicsClientId=c)
-        # Ground: an infinite collision plane; it is not rendered (the camera intersects the plane
-        # analytically, which is exact and avoids rasterising huge triangles).
+        # Ground: an infinite collision plane; the camera takes its depth from the analytic plane
+        # (exact, and free of rasterisation error on huge triangles).
         plane = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
         self._ground = pb.createMultiBody(0.0, plane, -1, [0, 0, 0], [0, 0, 0, 1], physicsClientId=c)
         pb.changeDynamics(self._ground, -1, lateralFriction=scene.ground_friction, restitution=0.0,
@@ -80,7 +85,7 @@ class PybulletSimulator(SimulatorBase):
         for link in range(-1, pb.getNumJoints(uid, physicsClientId=c)):
             pb.changeDynamics(uid, link, lateralFriction=robot.foot_friction, restitution=0.0, rollingFriction=0.0,
                               spinningFriction=0.0, linearDamping=0.0, angularDamping=0.0, jointDamping=0.0,
-                              physicsClientId=c)
+                              activationState=pb.ACTIVATION_STATE_DISABLE_SLEEPING, physicsClientId=c)
         # Bullet's default velocity motors would hold the joints; switch them off for torque control.
         pb.setJointMotorControlArray(uid, self._joints, pb.VELOCITY_CONTROL, forces=[0.0] * 12, physicsClientId=c)
         self._objects: list[_Body] = []
@@ -88,8 +93,6 @@ class PybulletSimulator(SimulatorBase):
             self._objects.append(self._create_object(obj))
         self._uid_label = {self._ground: 0, uid: 1}
         self._uid_label.update({body.uid: 2 + i for i, body in enumerate(self._objects)})
-        self._state_id = pb.saveState(physicsClientId=c)
-        self.reset(seed)
 
     def _create_object(self, obj) -> _Body:
         pb, c = self._pb, self._client
@@ -118,8 +121,11 @@ class PybulletSimulator(SimulatorBase):
                               physicsClientId=c)
         else:
             raise TypeError(f"unsupported scene object {obj!r}")
+        # No sleeping: MuJoCo never freezes bodies, and Bullet's sleep timers survive restoreState,
+        # which would make a reset run differ from a fresh one.
         pb.changeDynamics(uid, -1, lateralFriction=obj.friction, restitution=0.0, rollingFriction=0.0,
-                          spinningFriction=0.0, linearDamping=0.0, angularDamping=0.0, physicsClientId=c)
+                          spinningFriction=0.0, linearDamping=0.0, angularDamping=0.0,
+                          activationState=pb.ACTIVATION_STATE_DISABLE_SLEEPING, physicsClientId=c)
         return _Body(pb, c, uid)
 
     # ------------------------------------------------------------------ frame conversions
@@ -145,8 +151,9 @@ class PybulletSimulator(SimulatorBase):
 
     # ------------------------------------------------------------------ primitives
     def _after_reset(self) -> None:
-        # Restores positions, velocities and Bullet's contact cache: a reset run repeats exactly.
-        self._pb.restoreState(self._state_id, physicsClientId=self._client)
+        # A rebuilt world: restoreState leaves contact caches of free bodies behind (a reset run
+        # then drifts ~1e-6 m from a fresh one); rebuilding repeats a fresh run bit for bit.
+        self._build_world()
 
     def _physics_step(self, torques, push_force) -> None:
         pb, c, uid = self._pb, self._client, self._robot.uid
@@ -179,6 +186,14 @@ class PybulletSimulator(SimulatorBase):
             forces[leg] += (con[9] * np.asarray(con[7]) + con[10] * np.asarray(con[11])
                             + con[12] * np.asarray(con[13]))
         return forces
+
+    def _read_foot_touching(self) -> np.ndarray:
+        touching = np.zeros(4, dtype=bool)
+        for link, leg in self._foot_links.items():
+            close = self._pb.getClosestPoints(self._robot.uid, self._ground, 1e-3, linkIndexA=link,
+                                              physicsClientId=self._client)
+            touching[leg] = len(close) > 0
+        return touching
 
     def _write_base(self, pos, quat, lin_vel, ang_vel_base) -> None:
         ang_world = quat_to_matrix(quat) @ np.asarray(ang_vel_base, dtype=float)

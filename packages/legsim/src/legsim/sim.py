@@ -115,6 +115,7 @@ class SimulatorBase(ABC):
         self.robot = robot
         self.dt = float(dt)
         self._inv_dt = 1.0 / self.dt
+        self._zero3 = np.zeros(3)
         self._cameras = {c.name: c for c in cameras}
         self._object_index = {o.name: i for i, o in enumerate(scene.objects)}
         self._torque_limits = robot.torque_limits
@@ -128,6 +129,7 @@ class SimulatorBase(ABC):
         self._prev_lin_vel = np.zeros(3)
         self._lin_acc = np.zeros(3)
         self._last_torques = np.zeros(12)
+        self._forces_valid = False
 
     # ------------------------------------------------------------------ backend primitives
     @abstractmethod
@@ -142,6 +144,9 @@ class SimulatorBase(ABC):
     def _read_joints(self) -> tuple[np.ndarray, np.ndarray]: ...
     @abstractmethod
     def _read_foot_forces(self) -> np.ndarray: ...
+    @abstractmethod
+    def _read_foot_touching(self) -> np.ndarray:
+        """(4,) bool: each foot within 1 mm of the ground (geometry only, no forces)."""
     @abstractmethod
     def _write_base(self, pos, quat, lin_vel, ang_vel_base) -> None: ...
     @abstractmethod
@@ -189,7 +194,13 @@ class SimulatorBase(ABC):
         """The robot's current state (fresh arrays, never views of simulator memory)."""
         pos, quat, rot, lin_vel, ang_vel = self._read_base()
         q, dq = self._read_joints()
-        forces = self._read_foot_forces()
+        if self._forces_valid:
+            forces = self._read_foot_forces()
+            contact = forces[:, 2] > 1e-6
+        else:
+            # Placed but not stepped yet: no solver forces exist; report geometric contact.
+            forces = np.zeros((4, 3))
+            contact = self._read_foot_touching()
         specific_force = rot.T @ (self._lin_acc - GRAVITY)
         return RobotState(
             time=self.time,
@@ -199,7 +210,7 @@ class SimulatorBase(ABC):
             base_ang_vel=ang_vel,
             q=q,
             dq=dq,
-            foot_contact=forces[:, 2] > 1e-6,
+            foot_contact=contact,
             foot_force=forces,
             imu_acc=specific_force,
             imu_gyro=ang_vel.copy(),
@@ -225,10 +236,11 @@ class SimulatorBase(ABC):
             push = self._push_force
             self._push_steps_left -= 1
         self._physics_step(tau, push)
+        self._forces_valid = True
         self._last_torques = tau
         self._steps += 1
         if self._held_pose is not None:
-            self._write_base(self._held_pose[0], self._held_pose[1], np.zeros(3), np.zeros(3))
+            self._write_base(self._held_pose[0], self._held_pose[1], self._zero3, self._zero3)
         lin_vel = self._base_lin_vel()
         self._lin_acc = (lin_vel - self._prev_lin_vel) * self._inv_dt
         self._prev_lin_vel = lin_vel
@@ -262,6 +274,7 @@ class SimulatorBase(ABC):
         """Recompute derived quantities (kinematics, contacts) after a write; backends override."""
 
     def _place_robot(self, pos, quat, q, dq, lin_vel, ang_vel_base) -> None:
+        self._forces_valid = False
         self._write_base(pos, quat / np.linalg.norm(quat), lin_vel, ang_vel_base)
         self._write_joints(q, dq)
         self._prev_lin_vel = np.asarray(lin_vel, dtype=float).copy()
@@ -302,6 +315,7 @@ class SimulatorBase(ABC):
         index = self._index(name)
         pos, quat = check_pose(T, f"pose of object {name!r}")
         self._write_object(index, pos, quat)
+        self._forces_valid = False
         self._sync()
 
     def hold_base(self, T=None) -> None:
