@@ -1,0 +1,120 @@
+"""Registration benchmark generated on the fly, and per-call timings."""
+
+from __future__ import annotations
+
+import glob
+import os
+import time
+
+import numpy as np
+
+from .geometry import apply_transform
+from .metrics import rotation_error_deg, translation_error
+from .registration import register
+from .shapes import HELDOUT_URDF_INDICES, Shape, load_obj_shape, random_urdf_shape
+from .views import RegistrationCase, make_case
+
+SUCCESS_ROT_DEG = 10.0
+SUCCESS_TRANS_M = 0.01
+
+
+def benchmark_shapes(objects_dir: str | None = None) -> list[Shape]:
+    """Held-out shapes: random_urdfs 900-999 (never trained on), or every .obj (metres) in objects_dir."""
+    if objects_dir:
+        paths = sorted(glob.glob(os.path.join(objects_dir, "**", "*.obj"), recursive=True))
+        if not paths:
+            raise FileNotFoundError(f"no .obj meshes under {objects_dir!r}")
+        return [load_obj_shape(p, seed=k) for k, p in enumerate(paths)]
+    shapes = []
+    for index in HELDOUT_URDF_INDICES:
+        try:
+            shapes.append(random_urdf_shape(index, seed=index))
+        except ValueError:
+            continue
+    return shapes
+
+
+def benchmark_cases(n: int, seed: int, objects_dir: str | None = None, depth_noise: float = 0.0015) -> list[RegistrationCase]:
+    """n cases: a partial view at 0.3-0.6 m with depth noise vs. the full scan moved by a task transform."""
+    shapes = benchmark_shapes(objects_dir)
+    rng = np.random.default_rng(seed)
+    order = rng.permutation(len(shapes))
+    cases = []
+    for k in range(n):
+        shape = shapes[order[k % len(shapes)]]
+        cases.append(make_case(shape, rng, relative="task", n_source=400, n_target=1000, depth_noise=depth_noise))
+    return cases
+
+
+def object_frame_errors(case: RegistrationCase, estimate: np.ndarray) -> tuple[float, float]:
+    """Rotation error (deg) and translation error (m) measured at the object (the source centroid)."""
+    centre = case.source.mean(axis=0)
+    t_est = apply_transform(estimate, centre[None])[0] - centre
+    t_true = apply_transform(case.T_target_source, centre[None])[0] - centre
+    return rotation_error_deg(estimate, case.T_target_source), translation_error(t_est, t_true)
+
+
+def evaluate(methods: list[str], n: int, seed: int, objects_dir: str | None = None, progress: bool = False,
+             **opts) -> dict:
+    """Run each method on the same n cases; -> {"methods": {name: {success_rate, rot_err_deg, ...}}}."""
+    cases = benchmark_cases(n, seed, objects_dir)
+    table = {}
+    for method in methods:
+        rot, trans, seconds = [], [], []
+        for k, case in enumerate(cases):
+            start = time.perf_counter()
+            result = register(case.source, case.target, method, camera_position=case.camera_position, seed=seed + k, **opts)
+            seconds.append(time.perf_counter() - start)
+            r, t = object_frame_errors(case, result.transform)
+            rot.append(r)
+            trans.append(t)
+        rot, trans = np.asarray(rot), np.asarray(trans)
+        success = (rot < SUCCESS_ROT_DEG) & (trans < SUCCESS_TRANS_M)
+        table[method] = {
+            "success_rate": float(success.mean()),
+            "rot_err_deg": {"median": float(np.median(rot)), "mean": float(np.mean(rot))},
+            "trans_err_m": {"median": float(np.median(trans)), "mean": float(np.mean(trans))},
+            "ms_per_call": float(1000 * np.mean(seconds)),
+        }
+        if progress:
+            import sys
+
+            print(method, table[method], file=sys.stderr, flush=True)
+    return {"methods": table}
+
+
+def bench(methods: list[str], n: int = 10, seed: int = 0) -> dict:
+    """Median milliseconds per call of each registration method and of the processing steps."""
+    import torch
+
+    from .processing import downsample_to_count, estimate_normals, hidden_point_removal, segment_objects
+
+    cases = benchmark_cases(n, seed)
+    out: dict = {"machine": "2-core CPU dev machine", "torch_threads": torch.get_num_threads(), "n": n,
+                 "methods": {}, "processing": {}}
+    for method in methods:
+        register(cases[0].source, cases[0].target, method, camera_position=cases[0].camera_position)  # warm-up
+        times = []
+        for case in cases:
+            start = time.perf_counter()
+            register(case.source, case.target, method, camera_position=case.camera_position, seed=seed)
+            times.append(time.perf_counter() - start)
+        out["methods"][method] = {"ms_per_call": 1000 * float(np.median(times)), "ms_mean": 1000 * float(np.mean(times))}
+
+    def timed(fn):
+        times = []
+        for case in cases:
+            start = time.perf_counter()
+            fn(case)
+            times.append(time.perf_counter() - start)
+        return 1000 * float(np.median(times))
+
+    rng = np.random.default_rng(seed)
+    ground = np.column_stack([rng.uniform(-0.3, 0.3, 3000), rng.uniform(-0.3, 0.3, 3000), rng.normal(0, 0.001, 3000)])
+    out["processing"] = {
+        "estimate_normals_400_ms": timed(lambda c: estimate_normals(c.source, c.camera_position, radius=0.01)),
+        "downsample_to_count_fps_1000_to_400_ms": timed(lambda c: downsample_to_count(c.target, 400)),
+        "hidden_point_removal_1000_ms": timed(lambda c: hidden_point_removal(c.target, c.camera_position)),
+        "segment_objects_3400_ms": timed(lambda c: segment_objects(np.vstack([ground, c.source - c.source.min(0) * [0, 0, 1] + [0, 0, 0.004]]))),
+    }
+    return out

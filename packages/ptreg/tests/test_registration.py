@@ -1,0 +1,138 @@
+"""Registration recovers known transforms; multi-hypothesis fixes large rotations; bad input raises."""
+
+import numpy as np
+import pytest
+
+from ptreg import register, rotation_error_deg
+from ptreg.evaluate import object_frame_errors
+from ptreg.geometry import axis_angle_to_matrix, make_transform, rotation_about_point
+from ptreg.shapes import HELDOUT_URDF_INDICES, random_urdf_shape
+from ptreg.views import RegistrationCase, make_case
+
+
+@pytest.fixture(scope="module")
+def shapes():
+    return [random_urdf_shape(i, seed=i) for i in list(HELDOUT_URDF_INDICES)[:8]]
+
+
+def case_with_rotation(shape, rng, rotation, translation=(0.03, -0.02, 0.01), noise=0.001):
+    """A partial view vs. the full scan moved by `rotation` about the object centre plus `translation`."""
+    base = make_case(shape, rng, relative="bounded", max_angle=0.0, depth_noise=noise)
+    centre = base.source.mean(axis=0)
+    delta = make_transform(np.eye(3), translation) @ rotation_about_point(rotation, centre)
+    # base.T_target_source has zero rotation; re-pose the target by delta relative to the source's pose.
+    undo = np.linalg.inv(base.T_target_source)
+    target = (base.target @ undo[:3, :3].T + undo[:3, 3]) @ delta[:3, :3].T + delta[:3, 3]
+    return RegistrationCase(name=base.name, source=base.source, target=target, camera_position=base.camera_position,
+                            target_normals=base.target_normals, T_target_source=delta)
+
+
+def succeeded(case, result, rot=5.0, trans=0.005):
+    r, t = object_frame_errors(case, result.transform)
+    return r < rot and t < trans
+
+
+@pytest.mark.parametrize("method", ["icp", "fpfh", "kiss", "rpmnet", "multi-rpmnet", "multi-icp", "rpmnet+icp"])
+def test_every_method_recovers_an_easy_transform(shapes, method):
+    rng = np.random.default_rng(7)
+    rotation = axis_angle_to_matrix(np.array([0.3, 0.2, 1.0]), np.radians(10))
+    hits = 0
+    for shape in shapes[:3]:
+        case = case_with_rotation(shape, rng, rotation)
+        result = register(case.source, case.target, method, camera_position=case.camera_position, seed=1)
+        assert result.transform.shape == (4, 4) and result.method == method and result.seconds > 0
+        assert 0.0 <= result.fitness <= 1.0
+        hits += succeeded(case, result, rot=8.0, trans=0.008)
+    assert hits >= 2, f"{method} recovered only {hits}/3 easy transforms"
+
+
+def test_point_to_plane_icp_uses_given_normals(shapes):
+    rng = np.random.default_rng(3)
+    case = case_with_rotation(shapes[0], rng, axis_angle_to_matrix(np.array([0, 0, 1.0]), np.radians(8)))
+    result = register(case.source, case.target, "icp", estimation="point_to_plane",
+                      target_normals=case.target_normals, camera_position=case.camera_position)
+    assert succeeded(case, result)
+
+
+def test_multi_hypothesis_recovers_a_120_degree_yaw_that_icp_misses(shapes):
+    rng = np.random.default_rng(11)
+    yaw = axis_angle_to_matrix(np.array([0.0, 0.0, 1.0]), np.radians(120))
+    icp_hits, multi_hits = 0, 0
+    for shape in shapes[:4]:
+        case = case_with_rotation(shape, rng, yaw)
+        icp_hits += succeeded(case, register(case.source, case.target, "icp", camera_position=case.camera_position))
+        multi = register(case.source, case.target, "multi-icp", camera_position=case.camera_position)
+        assert len(multi.hypotheses) == 24 and 0 <= multi.chosen < 24
+        multi_hits += succeeded(case, multi)
+    assert icp_hits <= 1
+    assert multi_hits >= 3
+
+
+def test_random6_set_and_chamfer_weight_are_used(shapes):
+    rng = np.random.default_rng(5)
+    case = case_with_rotation(shapes[1], rng, np.eye(3))
+    result = register(case.source, case.target, "multi-icp", rotations="random6", chamfer_weight=1.0, seed=2)
+    assert len(result.hypotheses) == 6
+    chosen = result.hypotheses[result.chosen]
+    assert chosen.score == min(h.score for h in result.hypotheses)
+
+
+def test_shipped_checkpoint_loads_and_beats_icp_on_large_rotations(shapes):
+    from ptreg.rpmnet import load_model, shipped_checkpoint_info
+
+    model = load_model()
+    assert model.config.n_source > 0
+    info = shipped_checkpoint_info()
+    assert "command" in info and "training_minutes" in info
+    rng = np.random.default_rng(21)
+    icp_hits = rpm_hits = 0
+    for k, shape in enumerate(shapes):
+        axis = rng.normal(size=3)
+        case = case_with_rotation(shape, rng, axis_angle_to_matrix(axis, np.radians(50 + 2 * k)))
+        icp = register(case.source, case.target, "icp", camera_position=case.camera_position)
+        rpm = register(case.source, case.target, "rpmnet", camera_position=case.camera_position)
+        icp_hits += succeeded(case, icp, rot=10.0, trans=0.01)
+        rpm_hits += succeeded(case, rpm, rot=10.0, trans=0.01)
+    assert rpm_hits > icp_hits, f"rpmnet {rpm_hits}/8 vs icp {icp_hits}/8 on 50-64 deg rotations"
+
+
+@pytest.mark.parametrize(
+    "source, message",
+    [
+        (np.zeros((0, 3)), "empty"),
+        (np.full((50, 3), np.nan), "NaN"),
+        (np.random.default_rng(0).normal(size=(5, 3)), "at least 10"),
+        (np.random.default_rng(0).normal(size=(50, 2)), "shape"),
+        (None, "None"),
+    ],
+)
+def test_bad_source_raises(source, message):
+    target = np.random.default_rng(1).normal(size=(100, 3)) * 0.05
+    with pytest.raises(ValueError, match=message):
+        register(source, target, "icp")
+
+
+def test_bad_options_raise():
+    rng = np.random.default_rng(0)
+    cloud = rng.normal(size=(100, 3)) * 0.05
+    with pytest.raises(ValueError, match="unknown registration method"):
+        register(cloud, cloud, "teleport")
+    with pytest.raises(ValueError, match="rotation set"):
+        register(cloud, cloud, "multi-icp", rotations="dodecahedron")
+    with pytest.raises(TypeError, match="unknown register options"):
+        register(cloud, cloud, "icp", voxel_size=3)
+    with pytest.raises(ValueError, match="needs target_normals"):
+        register(cloud, cloud, "icp", estimation="point_to_plane", estimate_missing_normals=False)
+    with pytest.raises(ValueError, match="needs source_normals"):
+        register(cloud, cloud, "rpmnet", estimate_missing_normals=False)
+    with pytest.raises(ValueError, match="source_normals has 99 rows"):
+        register(cloud, cloud, "rpmnet", source_normals=np.ones((99, 3)))
+    with pytest.raises(ValueError, match="zero-length"):
+        register(cloud, cloud, "rpmnet", target_normals=np.zeros((100, 3)))
+
+
+def test_rotation_error_of_result_is_consistent(shapes):
+    rng = np.random.default_rng(2)
+    case = case_with_rotation(shapes[2], rng, np.eye(3), translation=(0.0, 0.0, 0.0))
+    result = register(case.source, case.target, "icp", camera_position=case.camera_position)
+    assert rotation_error_deg(result.transform, np.eye(4)) < 5.0
