@@ -21,12 +21,39 @@ from .mpc import (  # noqa: E402
     StandQPSolution,
     solve_stand_qp,
 )
+from .controller import (  # noqa: E402
+    FSM_STATES,
+    ControllerConfig,
+    ControllerEvent,
+    LegImpedanceExecutor,
+    LocoManipController,
+    default_config,
+)
+from .estimation import GroundTruthEstimator, KalmanConfig, KalmanEstimator  # noqa: E402
+from .gait import GaitConfig, GaitSchedule, bezier_swing, raibert_foothold  # noqa: E402
+from .impedance import ImpedanceGains, impedance_torques  # noqa: E402
 from .state import RobotState  # noqa: E402
+from . import state  # noqa: E402,F401
 
 __all__ = [
     "__version__",
     "LEG_NAMES",
     "COMShiftPose",
+    "ControllerConfig",
+    "ControllerEvent",
+    "FSM_STATES",
+    "GaitConfig",
+    "GaitSchedule",
+    "GroundTruthEstimator",
+    "ImpedanceGains",
+    "KalmanConfig",
+    "KalmanEstimator",
+    "LegImpedanceExecutor",
+    "LocoManipController",
+    "bezier_swing",
+    "default_config",
+    "impedance_torques",
+    "raibert_foothold",
     "ConvexMPC",
     "IKResult",
     "LegKinematics",

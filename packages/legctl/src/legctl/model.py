@@ -104,6 +104,7 @@ class RobotModel:
         self._idx_q = np.array([self.model.joints[j].idx_q for j in joint_ids])
         self._idx_v = np.array([self.model.joints[j].idx_v for j in joint_ids])
         self._foot_ids = [self.model.getFrameId(n) for n in self.foot_frames]
+        self._leg_cols = [self._idx_v[3 * leg:3 * leg + 3] for leg in range(4)]
         self._q_pin = pin.neutral(self.model)  # base at the identity: world quantities are base quantities
         self.mass = float(pin.computeTotalMass(self.model))
         self.joint_lower = self.model.lowerPositionLimit[self._idx_q].copy()
@@ -139,7 +140,7 @@ class RobotModel:
     # --- kinematics -----------------------------------------------------------------------------------
     def _check_q(self, q: np.ndarray, name: str = "q") -> np.ndarray:
         q = np.asarray(q, dtype=np.float64)
-        if q.shape != (12,) or not np.all(np.isfinite(q)):
+        if q.shape != (12,) or not np.isfinite(q @ q):
             raise ValueError(f"{name} must be a finite (12,) vector, got shape {q.shape}")
         return q
 
@@ -153,20 +154,18 @@ class RobotModel:
         qp = self._q_pin
         qp[self._idx_q] = q
         model, data = self.model, self.data
-        pin.computeJointJacobians(model, data, qp)
+        # One pass gives the CoM, its Jacobian and all joint Jacobians; gravity torques follow from the CoM
+        # Jacobian (dV/dq = -m g^T J_com, exact for the joints of a floating-base tree).
+        jac_com = pin.jacobianCenterOfMass(model, data, qp, False)
         pin.updateFramePlacements(model, data)
-        foot_pos = np.empty((4, 3))
-        jac = np.empty((4, 3, 3))
-        for leg, fid in enumerate(self._foot_ids):
-            foot_pos[leg] = data.oMf[fid].translation
-            full = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-            jac[leg] = full[:3, self._idx_v[3 * leg:3 * leg + 3]]
+        frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        oMf = data.oMf
+        foot_pos = np.array([oMf[f].translation for f in self._foot_ids])
+        jac = np.array([pin.getFrameJacobian(model, data, f, frame)[:3, cols]
+                        for f, cols in zip(self._foot_ids, self._leg_cols, strict=True)])
         foot_vel = np.einsum("lij,lj->li", jac, dq.reshape(4, 3))
-        com = pin.centerOfMass(model, data, qp, False).copy()
-        model.gravity.linear = g
-        gravity = pin.computeGeneralizedGravity(model, data, qp)[self._idx_v].copy()
-        model.gravity.linear = GRAVITY_WORLD
-        return LegKinematics(foot_pos=foot_pos, foot_vel=foot_vel, jacobians=jac, com=com,
+        gravity = -self.mass * (g @ jac_com[:, self._idx_v])
+        return LegKinematics(foot_pos=foot_pos, foot_vel=foot_vel, jacobians=jac, com=data.com[0].copy(),
                              gravity_torques=gravity)
 
     def foot_positions_base(self, q: np.ndarray) -> np.ndarray:

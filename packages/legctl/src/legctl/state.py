@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 
@@ -16,6 +17,12 @@ __all__ = [
     "skew",
     "wrap_angle",
 ]
+
+
+_SHAPES = {
+    "base_pos": (3,), "base_quat": (4,), "base_lin_vel": (3,), "base_ang_vel": (3,), "q": (12,), "dq": (12,),
+    "foot_contact": (4,), "foot_force": (4, 3), "imu_acc": (3,), "imu_gyro": (3,), "imu_quat": (4,),
+}
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -36,34 +43,33 @@ class RobotState:
     imu_quat: np.ndarray = dataclasses.field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
 
     def __post_init__(self):
-        shapes = {
-            "base_pos": (3,), "base_quat": (4,), "base_lin_vel": (3,), "base_ang_vel": (3,), "q": (12,),
-            "dq": (12,), "foot_contact": (4,), "foot_force": (4, 3), "imu_acc": (3,), "imu_gyro": (3,),
-            "imu_quat": (4,),
-        }
-        for name, shape in shapes.items():
+        values = []
+        for name, shape in _SHAPES.items():
             value = np.asarray(getattr(self, name), dtype=bool if name == "foot_contact" else np.float64)
             if value.shape != shape:
                 raise ValueError(f"RobotState.{name} must have shape {shape}, got {value.shape}")
-            if name != "foot_contact" and not np.all(np.isfinite(value)):
-                raise ValueError(f"RobotState.{name} contains non-finite values: {value}")
             object.__setattr__(self, name, value)
-        if not np.isfinite(self.time):
-            raise ValueError(f"RobotState.time must be finite, got {self.time}")
-        norm = np.linalg.norm(self.base_quat)
+            if name != "foot_contact":
+                values.append(value.reshape(-1))
+        flat = np.concatenate(values)
+        if not np.isfinite(flat @ flat + self.time):
+            bad = [n for n in _SHAPES if n != "foot_contact" and not np.all(np.isfinite(getattr(self, n)))]
+            raise ValueError(f"RobotState fields contain non-finite values: {bad or ['time']}")
+        norm = float(np.sqrt(self.base_quat @ self.base_quat))
         if not 0.5 < norm < 1.5:
             raise ValueError(f"RobotState.base_quat is not a unit quaternion (norm {norm:.3f})")
-        object.__setattr__(self, "base_quat", self.base_quat / norm)
+        if abs(norm - 1.0) > 1e-12:
+            object.__setattr__(self, "base_quat", self.base_quat / norm)
 
-    @property
+    @functools.cached_property
     def rotation(self) -> np.ndarray:
         """(3,3) rotation base->world."""
         return quat_to_matrix(self.base_quat)
 
-    @property
+    @functools.cached_property
     def rpy(self) -> np.ndarray:
         """(3,) roll, pitch, yaw (ZYX convention), rad."""
-        return quat_to_rpy(self.base_quat)
+        return rotation_to_rpy(self.rotation)
 
     @property
     def base_ang_vel_world(self) -> np.ndarray:
@@ -104,7 +110,11 @@ def matrix_to_quat(rot: np.ndarray) -> np.ndarray:
 
 def quat_to_rpy(quat: np.ndarray) -> np.ndarray:
     """(4,) w x y z -> (3,) roll, pitch, yaw with R = Rz(yaw) Ry(pitch) Rx(roll)."""
-    m = quat_to_matrix(quat)
+    return rotation_to_rpy(quat_to_matrix(quat))
+
+
+def rotation_to_rpy(m: np.ndarray) -> np.ndarray:
+    """(3,3) rotation -> (3,) roll, pitch, yaw with R = Rz(yaw) Ry(pitch) Rx(roll)."""
     pitch = np.arcsin(np.clip(-m[2, 0], -1.0, 1.0))
     roll = np.arctan2(m[2, 1], m[2, 2])
     yaw = np.arctan2(m[1, 0], m[0, 0])

@@ -1,0 +1,833 @@
+"""The loco-manipulation controller: the paper's FSM around a convex MPC, with impedance-controlled legs.
+
+QP Stand -> COM Shift -> Manipulation -> Post-Act COM Shift -> (Walking ->) QP Stand. `step(state)` is called
+every simulator step (1 kHz) and returns 12 joint torques; stance legs get tau = g(q) - J^T R^T f with f from
+the MPC (re-solved every `mpc.solve_every` steps, or when the contact set changes), the manipulating or
+swinging leg gets Cartesian impedance control plus gravity compensation.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections import deque
+
+import numpy as np
+
+from .estimation import make_estimator
+from .gait import GaitConfig, GaitSchedule, bezier_swing, min_jerk, raibert_foothold
+from .impedance import ImpedanceGains, clip_torques, impedance_torques, joint_limit_torques
+from .model import RobotModel, UnreachableError
+from .mpc import GRAVITY, ConvexMPC, MPCConfig, MPCError, StandQPConfig, solve_stand_qp
+from .state import RobotState, quat_to_rpy, wrap_angle, yaw_matrix
+from .trajectory import FootTrajectory, Segment
+
+__all__ = [
+    "ControllerConfig",
+    "ControllerEvent",
+    "LocoManipController",
+    "LegImpedanceExecutor",
+    "default_config",
+    "FSM_STATES",
+]
+
+FSM_STATES = ("qp_stand", "com_shift", "manipulation", "post_com_shift", "walking", "fallen")
+MANIPULATION_LEGS = ("FL", "FR")
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class ControllerConfig:
+    """All controller settings (SI units); `default_config()` gives the paper's gains and weights."""
+
+    dt: float = 0.001  # control period = simulator step, s
+    stand_height: float = 0.28  # trunk origin above the ground, m
+    # Input blocking 2 x 25 ms equals the 50 ms force-update period: the QP plans exactly what is executed.
+    mpc: MPCConfig = MPCConfig(dt=0.025, horizon=10, solve_every=50, input_blocking=2)
+    stand_qp: StandQPConfig = StandQPConfig()
+    gains: ImpedanceGains = ImpedanceGains()  # manipulating leg (paper: Kp 450, Kd 10)
+    swing_gains: ImpedanceGains = ImpedanceGains()  # walking swing legs
+    gait: GaitConfig = GaitConfig()
+    com_shift_margin: float = 0.05  # m, CoM inside the support triangle
+    com_shift_time: float = 0.8  # s
+    lift_height: float = 0.06  # m, foot raised before moving to the pre-contact point
+    lift_time: float = 0.4  # s
+    precontact_offset: float = 0.04  # m, pre-contact point before the contact along the approach
+    approach_speed: float = 0.4  # m/s, lifted point -> pre-contact
+    touch_time: float = 0.25  # s, pre-contact -> contact
+    push_speed: float = 0.15  # m/s along the motion vector
+    push_hold_time: float = 0.3  # s at the end of the push
+    retract_time: float = 0.4  # s
+    place_time: float = 0.6  # s, per move of a held foot (lift_leg)
+    manipulation_timeout: float = 10.0  # s
+    walk_speed: float = 0.25  # m/s, maximum commanded base speed
+    walk_yaw_rate: float = 0.5  # rad/s, maximum commanded yaw rate
+    walk_position_gain: float = 1.5  # 1/s, velocity command per metre of error
+    walk_yaw_gain: float = 1.5  # 1/s
+    walk_position_tolerance: float = 0.02  # m
+    walk_yaw_tolerance: float = 0.03  # rad
+    walk_timeout: float = 40.0  # s
+    settle_time: float = 0.5  # s in post-act COM shift / after walking before "done"
+    fall_tilt: float = float(np.radians(45.0))
+    fall_height: float = 0.12  # m
+    limp_damping: float = 0.5  # N m s / rad once fallen
+    # N s/m: stance-foot damping relative to the trunk at 1 kHz; with forces held 50 ms, 10 left a slowly
+    # growing roll oscillation in MuJoCo, 30 damps it (measured, see BENCHMARKS.md).
+    stance_kd: tuple[float, float, float] = (30.0, 30.0, 30.0)
+    stand_kp: tuple[float, float, float] = (400.0, 400.0, 600.0)  # stand-QP fallback PD on the CoM
+    stand_kd: tuple[float, float, float] = (40.0, 40.0, 60.0)
+    stand_rot_kp: float = 200.0
+    stand_rot_kd: float = 20.0
+    on_mpc_failure: str = "fallback"  # "fallback": last good forces, then the stand QP; "raise": MPCError
+    max_plan_reuse: int = 2  # re-solve periods a last good plan may be reused after failures
+    estimator: str = "ground_truth"  # or "kalman"
+    foot_radius: float = 0.02  # m: foot centre height when standing on the ground
+
+    def __post_init__(self):
+        if self.on_mpc_failure not in ("fallback", "raise"):
+            raise ValueError(f"on_mpc_failure must be 'fallback' or 'raise', got {self.on_mpc_failure!r}")
+        if self.estimator not in ("ground_truth", "kalman"):
+            raise ValueError(f"unknown estimator {self.estimator!r}")
+        if not (0.1 < self.stand_height < 0.5):
+            raise ValueError(f"stand_height {self.stand_height} m is outside the leg's range")
+
+
+def default_config() -> ControllerConfig:
+    """The paper's settings: MPC weights, Kp diag(450), Kd diag(10), forces every 50 steps at 1 kHz."""
+    return ControllerConfig()
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class ControllerEvent:
+    """Something the controller reports: kind is done, unreachable, timeout, fell or mpc_fallback."""
+
+    time: float
+    kind: str
+    command: str
+    detail: str = ""
+
+
+@dataclasses.dataclass
+class _Plan:
+    forces: np.ndarray  # (horizon, 4, 3)
+    start_time: float
+    schedule: np.ndarray  # (horizon, 4)
+
+
+class LocoManipController:
+    """The FSM controller. Commands: stand(), manipulate(), lift_leg(), walk_to(); call step() every tick."""
+
+    def __init__(self, model: RobotModel, config: ControllerConfig | None = None):
+        self.model = model
+        self.config = config or default_config()
+        cfg = self.config
+        self._stand_q = np.tile([0.0, 0.9, -1.8], 4)
+        self.mpc = ConvexMPC(model.mass, model.centroidal_inertia(self._stand_q), cfg.mpc)
+        self.estimator = make_estimator(cfg.estimator, model, cfg.dt)
+        self._events: deque[ControllerEvent] = deque()
+        self._event_log: list[ControllerEvent] = []
+        self.solve_times_ms: list[float] = []
+        self._stance_kd = np.asarray(cfg.stance_kd, dtype=np.float64)
+        self.reset()
+
+    # --- public API -----------------------------------------------------------------------------------
+    def reset(self) -> None:
+        """Back to QP Stand with no command; forgets plans and events."""
+        self._fsm = "qp_stand"
+        self._phase = ""
+        self._phase_start = 0.0
+        self._state_start = 0.0
+        self._command = "stand"
+        self._pending: list[tuple] = []
+        self._height = self.config.stand_height
+        self._com_ref = None  # (3,) world
+        self._com_from = None
+        self._com_to = None
+        self._com_move_time = 0.0
+        self._yaw_ref = None
+        self._vel_ref = np.zeros(3)
+        self._com_vel_ref = np.zeros(3)
+        self._yaw_rate_ref = 0.0
+        self._stance = np.ones(4, bool)
+        self._manip_leg: str | None = None
+        self._foot_traj: FootTrajectory | None = None
+        self._hold_targets: deque = deque()
+        self._holding = False
+        self._walk_target = None
+        self._gait: GaitSchedule | None = None
+        self._swing_start = [None] * 4
+        self._stopping = False
+        self._plan: _Plan | None = None
+        self._last_good: _Plan | None = None
+        self._failures = 0
+        self._steps = 0
+        self._time = 0.0
+        self._last_state: RobotState | None = None
+        self._events.clear()
+        self._event_log.clear()
+        self.solve_times_ms.clear()
+        self._foot_des_world = np.full((4, 3), np.nan)
+        self.estimator.reset()
+
+    @property
+    def fsm_state(self) -> str:
+        """Current FSM state: one of FSM_STATES."""
+        return self._fsm
+
+    @property
+    def phase(self) -> str:
+        """Sub-phase inside the current FSM state (e.g. lift, approach, touch, push, retract, hold)."""
+        return self._phase
+
+    @property
+    def events(self) -> tuple[ControllerEvent, ...]:
+        """All events since the last reset, oldest first."""
+        return tuple(self._event_log)
+
+    def poll_event(self) -> ControllerEvent | None:
+        """The oldest unread event, or None."""
+        return self._events.popleft() if self._events else None
+
+    @property
+    def busy(self) -> bool:
+        """Whether a command is still being executed."""
+        return self._fsm not in ("qp_stand", "fallen") or bool(self._pending)
+
+    @property
+    def foot_targets_world(self) -> np.ndarray:
+        """(4,3) desired world positions of impedance-controlled feet at the last step (NaN for stance)."""
+        return self._foot_des_world.copy()
+
+    @property
+    def manipulating_leg(self) -> str | None:
+        """The leg under impedance control in manipulation, if any."""
+        return self._manip_leg
+
+    def stand(self, height: float | None = None) -> None:
+        """Stand on four legs (QP Stand) at height (m, trunk above ground; default from the config).
+
+        A lifted leg is first put down through Post-Act COM Shift."""
+        if height is not None and not (0.1 < height < 0.5 and np.isfinite(height)):
+            raise ValueError(f"stand height must be in (0.1, 0.5) m, got {height}")
+        self._check_not_fallen("stand")
+        self._height = self.config.stand_height if height is None else float(height)
+        self._pending.clear()
+        if self._fsm == "manipulation":
+            self._start_retract()
+        elif self._fsm == "walking":
+            self._stopping = True
+            self._walk_target = None
+        elif self._fsm == "qp_stand":
+            self._command = "stand"
+            self._emit("done", "stand", "standing")
+
+    def manipulate(self, leg: str, contact_point_base: np.ndarray, motion_base: np.ndarray) -> bool:
+        """Move leg (FL or FR) to 4 cm before contact_point_base (3,) along motion_base (3,), touch, push by
+        motion_base (both base frame at the time of the call, m). A motion beyond the reachable workspace is
+        clamped to it; a motion into an object sets the contact force (Kp x overshoot), as in HACMan.
+
+        Returns False (and reports an `unreachable` event, staying in QP Stand) when the contact point or the
+        pre-contact point is out of the leg's reach after the COM shift."""
+        contact, motion = self._check_manipulation_args(leg, contact_point_base, motion_base)
+        state = self._require_state("manipulate")
+        if self._fsm != "qp_stand":
+            self._pending.append(("manipulate", leg, contact, motion))
+            return True
+        return self._begin_manipulation(state, leg, contact, motion)
+
+    def lift_leg(self, leg: str, foot_target_base: np.ndarray) -> bool:
+        """COM shift, lift leg (FL or FR) and hold its foot at foot_target_base (3,) (base frame at the time of
+        the call, m) until the next lift_leg (moves it) or stand() (puts it down). False + `unreachable` event
+        if the target is out of reach."""
+        contact, _ = self._check_manipulation_args(leg, foot_target_base, np.array([0.0, 0.0, 1e-3]))
+        state = self._require_state("lift_leg")
+        if self._fsm == "manipulation" and self._manip_leg == leg and self._holding:
+            return self._queue_hold_target(state, contact)
+        if self._fsm != "qp_stand":
+            self._pending.append(("lift_leg", leg, contact))
+            return True
+        return self._begin_manipulation(state, leg, contact, None)
+
+    def walk_to(self, x: float, y: float, yaw: float) -> None:
+        """Trot to the world pose (x, y, yaw) (m, m, rad), then stand; reports `done` when there."""
+        if not all(np.isfinite([x, y, yaw])):
+            raise ValueError(f"walk target must be finite, got {(x, y, yaw)}")
+        self._check_not_fallen("walk_to")
+        target = (float(x), float(y), float(yaw))
+        if self._fsm == "qp_stand":
+            self._begin_walk(target)
+        elif self._fsm == "walking":
+            self._walk_target = target
+            self._stopping = False
+        else:
+            self._pending.append(("walk_to", *target))
+
+    # --- main loop ------------------------------------------------------------------------------------
+    def step(self, state: RobotState) -> np.ndarray:
+        """Joint torques (12,) for this control tick, clipped to the torque limits."""
+        if not isinstance(state, RobotState):
+            raise TypeError(f"step() needs a legctl.RobotState, got {type(state).__name__}")
+        est = self.estimator.update(state)
+        self._last_state = est
+        self._time = est.time
+        cfg = self.config
+        if self._fsm == "fallen":
+            return clip_torques(-cfg.limp_damping * est.dq, self.model.torque_limits)
+        if self._fallen(est):
+            self._fsm = "fallen"
+            self._phase = ""
+            self._emit("fell", self._command, f"tilt or height beyond limits at t={est.time:.3f}")
+            return clip_torques(-cfg.limp_damping * est.dq, self.model.torque_limits)
+        rot = est.rotation
+        kin = self.model.kinematics(est.q, est.dq, gravity_base=-GRAVITY * rot[2])
+        feet_w = est.base_pos + kin.foot_pos @ rot.T
+        com_w = est.base_pos + rot @ kin.com
+        if self._com_ref is None:
+            self._init_references(est, com_w, kin)
+        self._update_fsm(est, kin, feet_w, com_w)
+        forces = self._stance_forces(est, kin, feet_w, com_w)
+        body_vel_ref = self._vel_ref if self._fsm == "walking" else self._com_vel_ref
+        # Stance legs: MPC force feed-forward plus Cartesian damping of the foot relative to the trunk at the
+        # control rate (the forces themselves only change every solve_every steps).
+        foot_force_b = -(forces @ rot) + self._stance_kd * (-(body_vel_ref @ rot) - kin.foot_vel)
+        tau = kin.gravity_torques + np.einsum("lij,li->lj", kin.jacobians, foot_force_b).reshape(12)
+        self._foot_des_world[:] = np.nan
+        for leg in np.flatnonzero(~self._stance):
+            sl = slice(3 * leg, 3 * leg + 3)
+            p_des_w, v_des_w = self._foot_reference(leg, est, feet_w)
+            self._foot_des_world[leg] = p_des_w
+            p_des_b = (p_des_w - est.base_pos) @ rot
+            omega_w = rot @ est.base_ang_vel
+            v_des_b = (v_des_w - est.base_lin_vel - np.cross(omega_w, p_des_w - est.base_pos)) @ rot
+            gains = self.config.gains if self._fsm == "manipulation" else self.config.swing_gains
+            tau[sl] = impedance_torques(kin.jacobians[leg], kin.foot_pos[leg], kin.foot_vel[leg], p_des_b,
+                                        v_des_b, gains, kin.gravity_torques[sl])
+        tau += joint_limit_torques(est.q, est.dq, self.model.joint_lower, self.model.joint_upper)
+        self._steps += 1
+        return clip_torques(tau, self.model.torque_limits)
+
+    # --- internals: events and checks -----------------------------------------------------------------
+    def _emit(self, kind: str, command: str, detail: str = "") -> None:
+        event = ControllerEvent(time=self._time, kind=kind, command=command, detail=detail)
+        self._events.append(event)
+        self._event_log.append(event)
+
+    def _check_not_fallen(self, command: str) -> None:
+        if self._fsm == "fallen":
+            raise RuntimeError(f"{command}(): the robot has fallen; reset the controller first")
+
+    def _require_state(self, command: str) -> RobotState:
+        self._check_not_fallen(command)
+        if self._last_state is None:
+            raise RuntimeError(f"{command}(): call step() at least once first (the controller needs a state)")
+        return self._last_state
+
+    def _check_manipulation_args(self, leg, point, motion) -> tuple[np.ndarray, np.ndarray]:
+        if leg not in MANIPULATION_LEGS:
+            raise ValueError(f"manipulation leg must be one of {MANIPULATION_LEGS}, got {leg!r}")
+        point = np.asarray(point, dtype=np.float64)
+        motion = np.asarray(motion, dtype=np.float64)
+        if point.shape != (3,) or not np.all(np.isfinite(point)):
+            raise ValueError(f"contact point must be a finite (3,) vector in the base frame, got {point}")
+        if motion.shape != (3,) or not np.all(np.isfinite(motion)):
+            raise ValueError(f"motion must be a finite (3,) vector in the base frame, got {motion}")
+        if np.linalg.norm(motion) < 1e-6:
+            raise ValueError("motion vector must be non-zero (it sets the approach direction)")
+        return point, motion
+
+    def _fallen(self, est: RobotState) -> bool:
+        rot = est.rotation
+        tilt = np.arccos(np.clip(rot[2, 2], -1.0, 1.0))
+        return bool(tilt > self.config.fall_tilt or est.base_pos[2] < self.config.fall_height)
+
+    # --- internals: references ------------------------------------------------------------------------
+    def _init_references(self, est: RobotState, com_w: np.ndarray, kin) -> None:
+        yaw = est.rpy[2]
+        self._yaw_ref = yaw
+        self._com_ref = np.array([com_w[0], com_w[1], self._height + kin.com[2]])
+        self._com_from = self._com_ref.copy()
+        self._com_to = self._com_ref.copy()
+        self._com_move_time = 0.0
+        self._state_start = est.time
+
+    def _move_com(self, target: np.ndarray, duration: float) -> None:
+        self._com_from = self._com_ref.copy()
+        self._com_to = np.asarray(target, dtype=np.float64).copy()
+        self._com_move_start = self._time
+        self._com_move_time = max(duration, 1e-3)
+
+    def _com_reference(self) -> tuple[np.ndarray, np.ndarray]:
+        if self._com_move_time <= 0:
+            self._com_vel_ref = np.zeros(3)
+            return self._com_ref, np.zeros(3)
+        s = (self._time - self._com_move_start) / self._com_move_time
+        pos, vel = min_jerk(self._com_from, self._com_to, s, self._com_move_time)
+        if s >= 1.0:
+            self._com_move_time = 0.0
+            pos, vel = self._com_to.copy(), np.zeros(3)
+        self._com_ref = pos
+        self._com_vel_ref = vel
+        return pos, vel
+
+    def _stand_com_target(self, kin, feet_w, com_w) -> np.ndarray:
+        """CoM target for four-leg stance: over the feet centroid (xy) at the commanded trunk height."""
+        centre = feet_w.mean(axis=0)
+        return np.array([centre[0] + (com_w[0] - self._last_state.base_pos[0]) * 0.0,
+                         centre[1], self._height + kin.com[2]])
+
+    # --- internals: FSM -------------------------------------------------------------------------------
+    def _set_state(self, name: str, phase: str = "") -> None:
+        self._fsm = name
+        self._phase = phase
+        self._state_start = self._time
+        self._phase_start = self._time
+
+    def _set_phase(self, phase: str) -> None:
+        self._phase = phase
+        self._phase_start = self._time
+
+    def _begin_manipulation(self, state: RobotState, leg: str, contact_b: np.ndarray,
+                            motion_b: np.ndarray | None) -> bool:
+        cfg = self.config
+        command = "manipulate" if motion_b is not None else "lift_leg"
+        try:
+            pose = self.model.com_shift_pose(leg, state.base_pos, state.base_quat, state.q,
+                                             margin=cfg.com_shift_margin)
+        except UnreachableError as err:
+            self._emit("unreachable", command, str(err))
+            return False
+        rot0 = state.rotation
+        to_world = lambda p: state.base_pos + rot0 @ p  # noqa: E731
+        rot_s = yaw_matrix(quat_to_rpy(pose.base_quat)[2])
+        to_shift_base = lambda p: rot_s.T @ (p - pose.base_pos)  # noqa: E731
+        from_shift_base = lambda p: pose.base_pos + rot_s @ p  # noqa: E731
+        contact_w = to_world(contact_b)
+        if motion_b is None:
+            points = [contact_w]
+        else:
+            motion_w = rot0 @ motion_b
+            direction = motion_w / np.linalg.norm(motion_w)
+            precontact_w = contact_w - cfg.precontact_offset * direction
+            points = [precontact_w, contact_w]
+        for p in points:
+            res = self.model.inverse_kinematics(leg, to_shift_base(p), q_init=pose.q)
+            if not res.success:
+                self._emit("unreachable", command,
+                           f"{leg} cannot reach {np.round(p, 3).tolist()} (world) after the COM shift: "
+                           f"{res.error * 100:.1f} cm short")
+                return False
+        li = self.model.leg_index(leg)
+        feet_w = self.model.foot_positions_world(state.base_pos, state.base_quat, state.q)
+        self._manip_leg = leg
+        self._manip_home = feet_w[li].copy()
+        self._manip_home[2] = min(self._manip_home[2], cfg.foot_radius + 0.005)
+        self._manip_command = command
+        lift_w = feet_w[li] + np.array([0.0, 0.0, cfg.lift_height])
+        segments = [Segment(start=feet_w[li], end=lift_w, duration=cfg.lift_time, label="lift")]
+        if motion_b is None:
+            target = from_shift_base(self.model.inverse_kinematics(leg, to_shift_base(contact_w),
+                                                                   q_init=pose.q).foot_pos)
+            segments.append(Segment(start=lift_w, end=target, duration=self._move_time(lift_w, target),
+                                    label="place"))
+            self._holding = True
+        else:
+            segments.append(Segment(start=lift_w, end=precontact_w,
+                                    duration=self._move_time(lift_w, precontact_w), label="approach"))
+            segments.append(Segment(start=precontact_w, end=contact_w, duration=cfg.touch_time, label="touch"))
+            # The push: straight line at constant speed, clamped sample by sample to the reachable workspace.
+            n_samples = max(2, int(np.ceil(np.linalg.norm(motion_w) / 0.01)))
+            path = [contact_w]
+            for s in np.linspace(0.0, 1.0, n_samples + 1)[1:]:
+                p = contact_w + s * motion_w
+                res = self.model.inverse_kinematics(leg, to_shift_base(p), q_init=pose.q)
+                path.append(from_shift_base(res.foot_pos) if not res.success else p)
+            for a, b in zip(path[:-1], path[1:], strict=True):
+                length = np.linalg.norm(b - a)
+                if length > 1e-6:
+                    segments.append(Segment(start=a, end=b, duration=length / cfg.push_speed, profile="linear",
+                                            label="push"))
+            segments.append(Segment(start=path[-1], end=path[-1], duration=cfg.push_hold_time, label="hold"))
+            self._holding = False
+        self._pending_segments = segments
+        self._shift_pose = pose
+        self._set_state("com_shift")
+        self._move_com(pose.com, cfg.com_shift_time)
+        self._command = command
+        return True
+
+    def _move_time(self, a: np.ndarray, b: np.ndarray) -> float:
+        return max(0.3, float(np.linalg.norm(b - a)) / self.config.approach_speed)
+
+    def _queue_hold_target(self, state: RobotState, target_b: np.ndarray) -> bool:
+        leg = self._manip_leg
+        target_w = state.base_pos + state.rotation @ target_b
+        rot = state.rotation
+        res = self.model.inverse_kinematics(leg, rot.T @ (target_w - state.base_pos), q_init=state.q)
+        if not res.success:
+            self._emit("unreachable", "lift_leg", f"{leg} cannot reach {np.round(target_b, 3).tolist()} (base)")
+            return False
+        now_w, _ = self._foot_traj.sample(self._time)
+        self._foot_traj = FootTrajectory([Segment(start=now_w, end=target_w, duration=self._move_time(now_w,
+                                                                                                    target_w),
+                                                  label="place")], self._time)
+        self._set_phase("place")
+        return True
+
+    def _start_retract(self) -> None:
+        cfg = self.config
+        now_w, _ = self._foot_traj.sample(self._time) if self._foot_traj else (self._manip_home, None)
+        above_home = self._manip_home + np.array([0.0, 0.0, cfg.lift_height])
+        back = now_w + np.array([0.0, 0.0, 0.03])
+        if self._foot_traj is not None and self._foot_traj.segments[0].label == "lift":
+            # Step back out of the object along the approach before travelling home.
+            first_touch = [s for s in self._foot_traj.segments if s.label == "touch"]
+            if first_touch:
+                direction = first_touch[0].end - first_touch[0].start
+                direction = direction / max(np.linalg.norm(direction), 1e-9)
+                back = now_w - cfg.precontact_offset * direction + np.array([0.0, 0.0, 0.03])
+        segments = [Segment(start=now_w, end=back, duration=cfg.retract_time / 2, label="retract"),
+                    Segment(start=back, end=above_home, duration=self._move_time(back, above_home),
+                            label="return"),
+                    Segment(start=above_home, end=self._manip_home, duration=cfg.lift_time, label="lower")]
+        self._foot_traj = FootTrajectory(segments, self._time)
+        self._set_state("manipulation", "retract")
+
+    def _begin_walk(self, target) -> None:
+        self._walk_target = target
+        self._stopping = False
+        # Start the gait on a force-update boundary so that gait switches and QP blocks line up.
+        self._gait = None
+        self._set_state("walking", "start")
+        self._command = "walk_to"
+        self._walk_started = self._time
+
+    def _update_fsm(self, est: RobotState, kin, feet_w, com_w) -> None:
+        cfg = self.config
+        t = est.time
+        if self._fsm == "qp_stand":
+            self._stance[:] = True
+            if self._pending:
+                command = self._pending.pop(0)
+                if command[0] == "manipulate":
+                    self._begin_manipulation(est, *command[1:])
+                elif command[0] == "lift_leg":
+                    self._begin_manipulation(est, command[1], command[2], None)
+                elif command[0] == "walk_to":
+                    self._begin_walk(command[1:])
+            elif abs(self._com_to[2] - (self._height + kin.com[2])) > 1e-4 and self._com_move_time == 0.0:
+                target = self._com_ref.copy()
+                target[2] = self._height + kin.com[2]
+                self._move_com(target, 0.5)
+        elif self._fsm == "com_shift":
+            self._stance[:] = True
+            if t - self._state_start >= cfg.com_shift_time and np.linalg.norm((com_w - self._com_to)[:2]) < 0.015:
+                self._stance[self.model.leg_index(self._manip_leg)] = False
+                self._foot_traj = FootTrajectory(self._pending_segments, t)
+                self._set_state("manipulation", "lift")
+                self._plan = None  # contact set changed: re-solve now
+            elif t - self._state_start > cfg.com_shift_time + 2.0:
+                self._emit("timeout", self._command, "COM shift did not converge")
+                self._manip_leg = None
+                self._set_state("qp_stand")
+        elif self._fsm == "manipulation":
+            li = self.model.leg_index(self._manip_leg)
+            self._stance[:] = True
+            self._stance[li] = False
+            label = self._foot_traj.segment_at(t).label
+            if self._phase != "retract":
+                if not self._foot_traj.finished(t):
+                    self._phase = label
+                elif self._holding:
+                    self._phase = "hold"
+                else:
+                    self._start_retract()
+                if t - self._state_start > cfg.manipulation_timeout and not self._holding:
+                    self._emit("timeout", self._command, "manipulation exceeded its time limit")
+                    self._start_retract()
+            elif self._foot_traj.finished(t):
+                # Foot back on the ground: Post-Act COM Shift to the four-foot centre.
+                self._stance[:] = True
+                self._foot_traj = None
+                self._set_state("post_com_shift")
+                self._plan = None
+                self._move_com(self._stand_com_target(kin, feet_w, com_w), cfg.com_shift_time)
+        elif self._fsm == "post_com_shift":
+            self._stance[:] = True
+            if t - self._state_start >= cfg.com_shift_time + cfg.settle_time:
+                finished = self._manip_command if self._manip_leg else self._command
+                self._manip_leg = None
+                self._set_state("qp_stand")
+                self._emit("done", finished, "manipulation finished, standing on four legs")
+                self._command = "stand"
+        elif self._fsm == "walking":
+            self._update_walk(est, kin, feet_w, com_w)
+
+    def _update_walk(self, est: RobotState, kin, feet_w, com_w) -> None:
+        cfg = self.config
+        t = est.time
+        if self._gait is None:
+            self._stance[:] = True
+            if self._steps % cfg.mpc.solve_every == 0:
+                self._gait = GaitSchedule(cfg.gait, start_time=t)
+                self._swing_start = [None] * 4
+                self._plan = None
+            return
+        yaw = est.rpy[2]
+        if self._walk_target is not None:
+            tx, ty, tyaw = self._walk_target
+            error = np.array([tx - est.base_pos[0], ty - est.base_pos[1], 0.0])
+            yaw_error = wrap_angle(tyaw - yaw)
+            dist = np.linalg.norm(error)
+            speed = min(cfg.walk_speed, cfg.walk_position_gain * dist)
+            self._vel_ref = error / dist * speed if dist > 1e-6 else np.zeros(3)
+            self._yaw_rate_ref = float(np.clip(cfg.walk_yaw_gain * yaw_error, -cfg.walk_yaw_rate, cfg.walk_yaw_rate))
+            if dist < cfg.walk_position_tolerance and abs(yaw_error) < cfg.walk_yaw_tolerance:
+                self._stopping = True
+            if t - self._walk_started > cfg.walk_timeout:
+                self._emit("timeout", "walk_to", f"target not reached after {cfg.walk_timeout} s")
+                self._stopping = True
+                self._walk_target = None
+        else:
+            self._vel_ref = np.zeros(3)
+            self._yaw_rate_ref = 0.0
+        if self._stopping:
+            self._vel_ref = np.zeros(3) if self._walk_target is None else self._vel_ref * 0.0
+            self._yaw_rate_ref = 0.0
+        contact = self._gait.contact(t)
+        # Stop only at a half-cycle boundary, when all feet are down together.
+        phase_in_half = ((t - self._gait.start_time) % (cfg.gait.period / 2.0))
+        if self._stopping and phase_in_half < cfg.dt * 0.5 and t > self._gait.start_time + cfg.dt:
+            self._gait = None
+            self._stance[:] = True
+            self._plan = None
+            self._set_state("qp_stand")
+            target = np.array([com_w[0], com_w[1], self._height + kin.com[2]])
+            self._com_ref = target.copy()
+            self._move_com(target, 0.3)
+            self._yaw_ref = yaw
+            self._vel_ref = np.zeros(3)
+            self._yaw_rate_ref = 0.0
+            if self._walk_target is not None:
+                self._emit("done", "walk_to", "reached the walk target")
+            self._walk_target = None
+            self._command = "stand"
+            return
+        for leg in range(4):
+            if not contact[leg] and self._stance[leg]:
+                self._swing_start[leg] = feet_w[leg].copy()  # lift-off
+        self._stance = contact.copy()
+        self._com_ref = np.array([com_w[0], com_w[1], self._height + kin.com[2]])
+        self._yaw_ref = yaw
+
+    def _foot_reference(self, leg: int, est: RobotState, feet_w) -> tuple[np.ndarray, np.ndarray]:
+        cfg = self.config
+        t = est.time
+        if self._fsm == "manipulation":
+            return self._foot_traj.sample(t)
+        # Walking swing leg: Bezier from lift-off to the Raibert foothold.
+        gait = self._gait
+        start = self._swing_start[leg] if self._swing_start[leg] is not None else feet_w[leg]
+        s = float(gait.swing_progress(t)[leg])
+        swing_left = (1.0 - s) * gait.swing_duration
+        rot_yaw = yaw_matrix(est.rpy[2])
+        hip_w = est.base_pos + rot_yaw @ self.model.hip_positions[leg]
+        hip_w = hip_w + rot_yaw @ np.array([0.0, 0.08 if self.model.hip_positions[leg][1] > 0 else -0.08, 0.0])
+        foothold = raibert_foothold(hip_w, est.base_pos, est.base_lin_vel, self._vel_ref, self._yaw_rate_ref,
+                                    gait.stance_duration, swing_left, cfg.gait.raibert_gain,
+                                    ground_height=start[2])
+        return bezier_swing(start, foothold, cfg.gait.swing_height, s, gait.swing_duration)
+
+    # --- internals: forces ----------------------------------------------------------------------------
+    def _schedule(self, t0: float) -> np.ndarray:
+        cfg = self.config.mpc
+        if self._fsm == "walking" and self._gait is not None:
+            sched = self._gait.horizon(t0, cfg.horizon, cfg.dt)
+            if self._stopping:
+                sched[:] = sched | False
+            return sched
+        return np.tile(self._stance, (cfg.horizon, 1))
+
+    def _stance_forces(self, est: RobotState, kin, feet_w, com_w) -> np.ndarray:
+        cfg = self.config
+        t = est.time
+        need = self._plan is None or self._steps % cfg.mpc.solve_every == 0
+        if not need:
+            index = min(int((t - self._plan.start_time + 1e-9) / cfg.mpc.dt), cfg.mpc.horizon - 1)
+            if not np.array_equal(self._plan.schedule[index], self._stance):
+                need = True
+        if need:
+            self._solve(est, kin, feet_w, com_w)
+        index = min(int((t - self._plan.start_time + 1e-9) / cfg.mpc.dt), cfg.mpc.horizon - 1)
+        forces = self._plan.forces[index].copy()
+        forces[~self._stance] = 0.0
+        return forces
+
+    def _mpc_state(self, est: RobotState, kin, com_w) -> np.ndarray:
+        rot = est.rotation
+        omega_w = rot @ est.base_ang_vel
+        com_vel = est.base_lin_vel + np.cross(omega_w, rot @ kin.com)
+        return np.concatenate([est.rpy, com_w, omega_w, com_vel, [GRAVITY]])
+
+    def _solve(self, est: RobotState, kin, feet_w, com_w) -> None:
+        cfg = self.config
+        n = cfg.mpc.horizon
+        x0 = self._mpc_state(est, kin, com_w)
+        com_ref, com_vel_ref = self._com_reference()
+        if self._fsm == "walking":
+            com_vel_ref = self._vel_ref
+        steps = (np.arange(n) + 1.0) * cfg.mpc.dt
+        x_ref = np.zeros((n, 13))
+        x_ref[:, 2] = x0[2] + np.array([wrap_angle(self._yaw_ref - x0[2])] * n) + self._yaw_rate_ref * steps
+        x_ref[:, 3:6] = com_ref + np.outer(steps, com_vel_ref)
+        x_ref[:, 8] = self._yaw_rate_ref
+        x_ref[:, 9:12] = com_vel_ref
+        x_ref[:, 12] = GRAVITY
+        schedule = self._schedule(est.time)
+        schedule[0] = self._stance  # what is true now wins over the nominal gait
+        if not schedule.any(axis=1).all():
+            schedule[~schedule.any(axis=1)] = self._stance
+        foot_rel = feet_w - com_w
+        try:
+            sol = self.mpc.solve(x0, x_ref, foot_rel, schedule)
+            self.solve_times_ms.append(sol.solve_ms)
+            self._plan = _Plan(forces=sol.forces, start_time=est.time, schedule=schedule)
+            self._last_good = self._plan
+            self._failures = 0
+            return
+        except MPCError as err:
+            if cfg.on_mpc_failure == "raise":
+                raise
+            self._failures += 1
+            reason = str(err)
+        if self._last_good is not None and self._failures <= cfg.max_plan_reuse:
+            # Last good forces, shifted to now; feet not in stance now get none.
+            forces = np.repeat(self._last_good.forces[:1], n, axis=0).copy()
+            forces[:, ~self._stance] = 0.0
+            self._plan = _Plan(forces=forces, start_time=est.time, schedule=np.tile(self._stance, (n, 1)))
+            self._emit("mpc_fallback", self._command, f"reusing last good forces: {reason}")
+            return
+        forces = self._stand_qp_forces(est, kin, com_w, com_ref, com_vel_ref, foot_rel)
+        self._plan = _Plan(forces=np.repeat(forces[None], n, axis=0), start_time=est.time,
+                           schedule=np.tile(self._stance, (n, 1)))
+        self._emit("mpc_fallback", self._command, f"static stand QP: {reason}")
+
+    def _stand_qp_forces(self, est, kin, com_w, com_ref, com_vel_ref, foot_rel) -> np.ndarray:
+        cfg = self.config
+        x0 = self._mpc_state(est, kin, com_w)
+        accel = np.asarray(cfg.stand_kp) * (com_ref - com_w) + np.asarray(cfg.stand_kd) * (com_vel_ref - x0[9:12])
+        rpy_err = np.array([-x0[0], -x0[1], wrap_angle(self._yaw_ref - x0[2])])
+        ang = self.mpc.inertia_body @ (cfg.stand_rot_kp * rpy_err - cfg.stand_rot_kd * x0[6:9])
+        sol = solve_stand_qp(self.model.mass, foot_rel, self._stance, accel=accel, angular_accel_term=ang,
+                             config=cfg.stand_qp)
+        return sol.forces
+
+
+class LegImpedanceExecutor:
+    """Proxy fidelity: only the manipulating leg moves (same impedance gains, limits and foot path as the full
+    controller); the other nine joints are held by a joint PD at their current angles. For a trunk held in the
+    simulator at the COM-shifted pose; no QP is solved."""
+
+    def __init__(self, model: RobotModel, config: ControllerConfig | None = None, hold_kp: float = 60.0,
+                 hold_kd: float = 2.0):
+        self.model = model
+        self.config = config or default_config()
+        self.hold_kp = hold_kp
+        self.hold_kd = hold_kd
+        self._traj: FootTrajectory | None = None
+        self._leg: str | None = None
+        self._q_hold: np.ndarray | None = None
+        self._time = 0.0
+        self._events: deque[ControllerEvent] = deque()
+        self._last_state: RobotState | None = None
+
+    @property
+    def done(self) -> bool:
+        """Whether the current primitive has finished (True when idle)."""
+        return self._traj is None or self._traj.finished(self._time)
+
+    def poll_event(self) -> ControllerEvent | None:
+        """The oldest unread event, or None."""
+        return self._events.popleft() if self._events else None
+
+    def foot_target_base(self) -> np.ndarray | None:
+        """(3,) current desired foot position in the base frame, or None when idle."""
+        if self._traj is None or self._last_state is None:
+            return None
+        p, _ = self._traj.sample(self._time)
+        return self._last_state.rotation.T @ (p - self._last_state.base_pos)
+
+    def manipulate(self, state: RobotState, leg: str, contact_point_base: np.ndarray,
+                   motion_base: np.ndarray) -> bool:
+        """Plan lift -> pre-contact -> touch -> push -> retract for leg from the current state; False (and an
+        `unreachable` event) if the contact or pre-contact point is out of reach."""
+        cfg = self.config
+        if leg not in MANIPULATION_LEGS:
+            raise ValueError(f"manipulation leg must be one of {MANIPULATION_LEGS}, got {leg!r}")
+        contact_b = np.asarray(contact_point_base, dtype=np.float64)
+        motion_b = np.asarray(motion_base, dtype=np.float64)
+        if contact_b.shape != (3,) or motion_b.shape != (3,) or not (np.all(np.isfinite(contact_b))
+                                                                    and np.all(np.isfinite(motion_b))):
+            raise ValueError("contact point and motion must be finite (3,) vectors in the base frame")
+        if np.linalg.norm(motion_b) < 1e-6:
+            raise ValueError("motion vector must be non-zero")
+        self._time = state.time
+        rot = state.rotation
+        to_world = lambda p: state.base_pos + rot @ p  # noqa: E731
+        to_base = lambda p: rot.T @ (p - state.base_pos)  # noqa: E731
+        direction = motion_b / np.linalg.norm(motion_b)
+        pre_b = contact_b - cfg.precontact_offset * direction
+        for p in (pre_b, contact_b):
+            if not self.model.inverse_kinematics(leg, p, q_init=state.q).success:
+                self._events.append(ControllerEvent(time=state.time, kind="unreachable", command="manipulate",
+                                                    detail=f"{leg} cannot reach {np.round(p, 3).tolist()}"))
+                return False
+        li = self.model.leg_index(leg)
+        foot_b = self.model.foot_positions_base(state.q)[li]
+        lift_b = foot_b + np.array([0.0, 0.0, cfg.lift_height])
+        path = [contact_b]
+        n_samples = max(2, int(np.ceil(np.linalg.norm(motion_b) / 0.01)))
+        for s in np.linspace(0.0, 1.0, n_samples + 1)[1:]:
+            res = self.model.inverse_kinematics(leg, contact_b + s * motion_b, q_init=state.q)
+            path.append(res.foot_pos)
+        segs = [Segment(start=foot_b, end=lift_b, duration=cfg.lift_time, label="lift"),
+                Segment(start=lift_b, end=pre_b, duration=max(0.3, np.linalg.norm(pre_b - lift_b)
+                                                              / cfg.approach_speed), label="approach"),
+                Segment(start=pre_b, end=contact_b, duration=cfg.touch_time, label="touch")]
+        for a, b in zip(path[:-1], path[1:], strict=True):
+            if np.linalg.norm(b - a) > 1e-6:
+                segs.append(Segment(start=a, end=b, duration=np.linalg.norm(b - a) / cfg.push_speed,
+                                    profile="linear", label="push"))
+        back = path[-1] - cfg.precontact_offset * direction + np.array([0.0, 0.0, 0.03])
+        segs += [Segment(start=path[-1], end=path[-1], duration=cfg.push_hold_time, label="hold"),
+                 Segment(start=path[-1], end=back, duration=cfg.retract_time / 2, label="retract"),
+                 Segment(start=back, end=lift_b, duration=max(0.3, np.linalg.norm(lift_b - back)
+                                                              / cfg.approach_speed), label="return")]
+        # Paths are planned in the base frame and stored in the world of the (held) trunk at planning time.
+        self._traj = FootTrajectory([dataclasses.replace(s, start=to_world(s.start), end=to_world(s.end))
+                                     for s in segs], state.time)
+        self._to_base = to_base
+        self._leg = leg
+        self._q_hold = state.q.copy()
+        return True
+
+    def step(self, state: RobotState) -> np.ndarray:
+        """Torques (12,): impedance + gravity compensation on the manipulating leg, joint PD elsewhere."""
+        self._time = state.time
+        self._last_state = state
+        if self._q_hold is None:
+            self._q_hold = state.q.copy()
+        rot = state.rotation
+        kin = self.model.kinematics(state.q, state.dq, gravity_base=rot.T @ np.array([0.0, 0.0, -GRAVITY]))
+        tau = self.hold_kp * (self._q_hold - state.q) - self.hold_kd * state.dq + kin.gravity_torques
+        if self._leg is not None and self._traj is not None:
+            li = self.model.leg_index(self._leg)
+            sl = self.model.leg_joints(self._leg)
+            p_w, v_w = self._traj.sample(state.time)
+            p_b = rot.T @ (p_w - state.base_pos)
+            v_b = rot.T @ (v_w - state.base_lin_vel)
+            tau[sl] = impedance_torques(kin.jacobians[li], kin.foot_pos[li], kin.foot_vel[li], p_b, v_b,
+                                        self.config.gains, kin.gravity_torques[sl])
+            if self._traj.finished(state.time) and not getattr(self, "_reported", False):
+                self._events.append(ControllerEvent(time=state.time, kind="done", command="manipulate"))
+                self._reported = True
+        tau += joint_limit_torques(state.q, state.dq, self.model.joint_lower, self.model.joint_upper)
+        return clip_torques(tau, self.model.torque_limits)
