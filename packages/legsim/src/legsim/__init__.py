@@ -7,6 +7,11 @@ labelled point cloud in the robot's base frame.
 
 __version__ = "0.1.0"
 
+import os as _os
+
+# Headless rendering by default: MuJoCo picks its GL platform when it is first imported.
+_os.environ.setdefault("MUJOCO_GL", "egl")
+
 from .camera import HEAD_CAMERA, CameraConfig, CameraFrame, DepthNoise
 from .factory import BACKENDS, make
 from .generate import mjcf_path, urdf_path

@@ -4,21 +4,71 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 
 
+def info() -> dict:
+    """Version, backends, robot summary and object sets."""
+    from . import GO1, __version__, mjcf_path, urdf_path
+    from .factory import BACKENDS
+    from .objects import multi_test_names, multi_train_names
+
+    return {
+        "version": __version__,
+        "backends": list(BACKENDS),
+        "robot": {
+            "name": GO1.name,
+            "mass_kg": GO1.mass,
+            "urdf_path": str(urdf_path()),
+            "mjcf_path": str(mjcf_path()),
+            "legs": list(GO1.leg_names),
+            "joints": list(GO1.joint_names),
+        },
+        "object_sets": {"multi": {"train": len(multi_train_names()), "test": len(multi_test_names())}},
+    }
+
+
+def _print(result: dict, as_json: bool) -> None:
+    if as_json:
+        print(json.dumps(result, indent=2))
+        return
+    for key, value in result.items():
+        print(f"{key}: {value}")
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Run one legsim command; JSON goes to stdout."""
+    """Run one legsim command; with --json the result goes to stdout as JSON."""
+    os.environ.setdefault("MUJOCO_GL", "egl")
     parser = argparse.ArgumentParser(prog="python -m legsim")
     sub = parser.add_subparsers(dest="command", required=True)
-    gen = sub.add_parser("generate", help="regenerate the shipped go1.urdf / go1.xml")
+    gen = sub.add_parser("generate", help="regenerate the shipped go1.urdf / go1.xml from legsim.GO1")
     gen.add_argument("--out", default=None, help="directory (default: the package's assets)")
+    for name, text in (("info", "version, backends, robot, object sets"),
+                       ("crosscheck", "MuJoCo vs PyBullet agreement checks"),
+                       ("bench", "step / capture cost per backend")):
+        p = sub.add_parser(name, help=text)
+        p.add_argument("--json", action="store_true", help="print JSON")
     args = parser.parse_args(argv)
     if args.command == "generate":
         from .generate import write_assets
 
         paths = write_assets(args.out)
         print(json.dumps({"written": [str(p) for p in paths]}))
+        return 0
+    if args.command == "info":
+        _print(info(), args.json)
+        return 0
+    if args.command == "crosscheck":
+        from .crosscheck import run_crosscheck
+
+        result = run_crosscheck()
+        _print(result, args.json)
+        return 0 if result["pass"] else 1
+    if args.command == "bench":
+        from .bench import run_bench
+
+        _print(run_bench(), args.json)
         return 0
     return 2
 

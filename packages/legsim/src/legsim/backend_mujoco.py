@@ -116,32 +116,40 @@ def scene_mjcf(scene: SceneConfig, robot: RobotDescription = GO1, *, dt: float =
     )
 
 
-class _DepthLabelRenderer:
-    """One off-screen pass that reads the ID-colour image and the depth buffer together.
+def _gl_context(mujoco, width: int, height: int):
+    """An off-screen GL context: EGL unless MUJOCO_GL names another platform (headless by default,
+    even when mujoco was imported before legsim could set MUJOCO_GL)."""
+    if os.environ.get("MUJOCO_GL", "egl").lower() == "egl":
+        from mujoco.egl import GLContext
+
+        return GLContext(width, height)
+    return mujoco.GLContext(width, height)
+
+
+class _OffscreenRenderer:
+    """Renders one model camera off-screen: RGB, or ID colours and depth read from one pass.
 
     mujoco.Renderer renders twice for depth plus segmentation; this reads both buffers of one
-    segmentation pass (same public mjr/mjv calls), which halves the cost of a capture.
+    segmentation pass (the same public mjv/mjr calls), which halves the cost of a capture.
     """
 
-    def __init__(self, mujoco, model, camera: CameraConfig, geom_label: np.ndarray):
+    def __init__(self, mujoco, model, camera_name: str, width: int, height: int, geom_label: np.ndarray):
         self._mj = mujoco
         self._model = model
         self._geom_label = geom_label
-        self._gl = mujoco.GLContext(camera.width, camera.height)
+        self._gl = _gl_context(mujoco, width, height)
         self._gl.make_current()
         self._ctx = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150.value)
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self._ctx)
         self._ctx.readDepthMap = mujoco.mjtDepthMap.mjDEPTH_ZEROFAR
         self._scene = mujoco.MjvScene(model, maxgeom=2000)
-        self._scene.flags[mujoco.mjtRndFlag.mjRND_SEGMENT] = True
-        self._scene.flags[mujoco.mjtRndFlag.mjRND_IDCOLOR] = True
         self._option = mujoco.MjvOption()
         self._camera = mujoco.MjvCamera()
         self._camera.type = mujoco.mjtCamera.mjCAMERA_FIXED
-        self._camera.fixedcamid = model.camera(camera.name).id
-        self._rect = mujoco.MjrRect(0, 0, camera.width, camera.height)
-        self._rgb = np.empty((camera.height, camera.width, 3), dtype=np.uint8)
-        self._depth = np.empty((camera.height, camera.width), dtype=np.float32)
+        self._camera.fixedcamid = model.camera(camera_name).id
+        self._rect = mujoco.MjrRect(0, 0, width, height)
+        self._rgb = np.empty((height, width, 3), dtype=np.uint8)
+        self._depth = np.empty((height, width), dtype=np.float32)
         near = np.float32(model.vis.map.znear * model.stat.extent)
         far = np.float32(model.vis.map.zfar * model.stat.extent)
         # Reversed-Z perspective depth -> metric depth (the conversion mujoco.Renderer applies).
@@ -149,16 +157,28 @@ class _DepthLabelRenderer:
         d_coef = -(np.float32(2) * far * near) / (far - near)
         self._c = float(np.float32(-0.5) * c_coef - np.float32(0.5))
         self._d = float(np.float32(-0.5) * d_coef)
-        self.camera = camera
 
-    def render(self, data) -> tuple[np.ndarray, np.ndarray]:
+    def _draw(self, data, segment: bool) -> None:
         mj = self._mj
         self._gl.make_current()
+        self._scene.flags[mj.mjtRndFlag.mjRND_SEGMENT] = segment
+        self._scene.flags[mj.mjtRndFlag.mjRND_IDCOLOR] = segment
         mj.mjv_updateScene(self._model, data, self._option, None, self._camera, mj.mjtCatBit.mjCAT_ALL.value,
                            self._scene)
         mj.mjr_render(self._rect, self._scene, self._ctx)
+
+    def rgb(self, data) -> np.ndarray:
+        """RGB image (H, W, 3) uint8."""
+        self._draw(data, segment=False)
+        self._mj.mjr_readPixels(self._rgb, None, self._rect, self._ctx)
+        return self._rgb[::-1].copy()  # GL rows run bottom-up
+
+    def depth_labels(self, data) -> tuple[np.ndarray, np.ndarray]:
+        """(metric depth (H, W) float32, label ids (H, W) int32) from one segmentation pass."""
+        mj = self._mj
+        self._draw(data, segment=True)
         mj.mjr_readPixels(self._rgb, self._depth, self._rect, self._ctx)
-        rgb = self._rgb[::-1].astype(np.int64)  # GL rows run bottom-up
+        rgb = self._rgb[::-1].astype(np.int64)
         segid = rgb[..., 0] + (rgb[..., 1] << 8) + (rgb[..., 2] << 16)
         n = self._scene.ngeom
         seg_to_label = np.full(n + 2, NO_RETURN_LABEL, dtype=np.int32)
@@ -171,6 +191,7 @@ class _DepthLabelRenderer:
         return depth, labels
 
     def close(self) -> None:
+        """Free the GL resources."""
         self._gl.make_current()
         self._ctx.free()
         self._gl.free()
@@ -210,8 +231,7 @@ class MujocoSimulator(SimulatorBase):
                 self._geom_label[g] = 1
         for i, obj in enumerate(scene.objects):
             self._geom_label[m.geom(f"{obj.name}_geom").id] = 2 + i
-        self._renderers: dict[tuple[int, int], object] = {}
-        self._depth_renderers: dict[str, _DepthLabelRenderer] = {}
+        self._renderers: dict[tuple[str, int, int], _OffscreenRenderer] = {}
         self.reset(seed)
 
     def _is_robot_body(self, body: int) -> bool:
@@ -315,11 +335,10 @@ class MujocoSimulator(SimulatorBase):
         self.data.qvel[v:v + 6] = 0.0
 
     # ------------------------------------------------------------------ rendering
-    def _renderer(self, width: int, height: int):
-        key = (width, height)
+    def _renderer(self, camera: str, width: int, height: int) -> _OffscreenRenderer:
+        key = (camera, width, height)
         if key not in self._renderers:
-            os.environ.setdefault("MUJOCO_GL", "egl")
-            self._renderers[key] = self._mj.Renderer(self.model, height=height, width=width)
+            self._renderers[key] = _OffscreenRenderer(self._mj, self.model, camera, width, height, self._geom_label)
         return self._renderers[key]
 
     def _update_kinematics(self) -> None:
@@ -329,10 +348,8 @@ class MujocoSimulator(SimulatorBase):
 
     def _render_depth_labels(self, camera: CameraConfig):
         self._update_kinematics()
-        if camera.name not in self._depth_renderers:
-            os.environ.setdefault("MUJOCO_GL", "egl")
-            self._depth_renderers[camera.name] = _DepthLabelRenderer(self._mj, self.model, camera, self._geom_label)
-        depth, labels = self._depth_renderers[camera.name].render(self.data)
+        renderer = self._renderer(camera.name, camera.width, camera.height)
+        depth, labels = renderer.depth_labels(self.data)
         depth[(labels == NO_RETURN_LABEL) | (depth >= camera.far)] = 0.0
         labels[depth == 0] = NO_RETURN_LABEL
         return depth, labels
@@ -342,13 +359,13 @@ class MujocoSimulator(SimulatorBase):
         if camera != "overview" and camera not in self._cameras:
             raise KeyError(f"unknown camera {camera!r}; cameras are {['overview', *self._cameras]}")
         self._update_kinematics()
-        renderer = self._renderer(int(width), int(height))
-        renderer.update_scene(self.data, camera=camera)
-        return renderer.render().copy()
+        width, height = int(width), int(height)
+        if not (0 < width <= 1280 and 0 < height <= 960):
+            raise ValueError(f"render size must be within 1280 x 960, got {width} x {height}")
+        return self._renderer(camera, width, height).rgb(self.data)
 
     def close(self) -> None:
         """Free the GL renderers."""
-        for renderer in [*self._renderers.values(), *self._depth_renderers.values()]:
+        for renderer in self._renderers.values():
             renderer.close()
         self._renderers.clear()
-        self._depth_renderers.clear()

@@ -222,7 +222,12 @@ class PybulletSimulator(SimulatorBase):
         forward = T_world_camera[:3, 2]
         up = -T_world_camera[:3, 1]
         view = pb.computeViewMatrix(eye.tolist(), (eye + forward).tolist(), up.tolist(), physicsClientId=self._client)
-        proj = pb.computeProjectionMatrixFOV(vfov_deg, width / height, near, far, physicsClientId=self._client)
+        proj = list(pb.computeProjectionMatrixFOV(vfov_deg, width / height, near, far, physicsClientId=self._client))
+        # TinyRenderer samples pixel (u, v) half a pixel off the pinhole model in both axes (measured:
+        # 0.5 mm mean error on an 8 cm box at 0.45 m); shifting the principal point by half a pixel
+        # makes its rays those of CameraConfig.intrinsics (error < 1 um), like MuJoCo's.
+        proj[8] += 1.0 / width
+        proj[9] += 1.0 / height
         return view, proj
 
     def _raster(self, T_world_camera, width, height, vfov_deg, near, far, *, rgb: bool):

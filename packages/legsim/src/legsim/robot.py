@@ -216,6 +216,27 @@ class RobotDescription:
         rot_x = np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
         return self.hip_position(leg) + rot_x @ p_hip
 
+    def leg_ik(self, leg: str, foot_trunk) -> np.ndarray:
+        """Joint angles (3,) rad that put the foot centre of ``leg`` at ``foot_trunk`` (3,), trunk frame, m
+        (knee-backward branch); raises ValueError when the point is out of reach."""
+        p = np.asarray(foot_trunk, dtype=float) - self.hip_position(leg)
+        offset = self.thigh_offset if leg[1] == "L" else -self.thigh_offset
+        l1, l2 = self.thigh_length, self.calf_length
+        yz2 = p[1] ** 2 + p[2] ** 2 - offset**2
+        if yz2 <= 0:
+            raise ValueError(f"foot target {foot_trunk} is inside the abduction offset of {leg}")
+        depth = np.sqrt(yz2)
+        # (y, z) of the foot is the abduction rotation of (offset, -depth).
+        q0 = np.arctan2(p[2], p[1]) - np.arctan2(-depth, offset)
+        q0 = (q0 + np.pi) % (2 * np.pi) - np.pi
+        x, z = p[0], -depth
+        cos_knee = (x * x + z * z - l1 * l1 - l2 * l2) / (2 * l1 * l2)
+        if not -1.0 <= cos_knee <= 1.0:
+            raise ValueError(f"foot target {foot_trunk} is out of reach of leg {leg}")
+        q2 = -np.arccos(cos_knee)
+        q1 = np.arctan2(-x, -z) - np.arctan2(l2 * np.sin(q2), l1 + l2 * np.cos(q2))
+        return np.array([q0, q1, q2])
+
 
 def _go1() -> RobotDescription:
     hip_x, hip_y = 0.1881, 0.04675
