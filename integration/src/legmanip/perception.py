@@ -56,9 +56,13 @@ def split_clouds(frame, object_name: str, config: PerceptionConfig, seed: int = 
         is_object = frame.point_labels == ids[object_name]
         is_background = frame.point_labels == ids.get("ground", -1)
     elif config.segmentation == "ptreg":
+        # No simulator labels: RANSAC ground plane, then the largest cluster above it is the object.
+        # The robot's own leg may be in view; clusters are chosen by ptreg (largest first).
         segmented = ptreg.segment_objects(points)
-        is_object = segmented.labels == segmented.largest_cluster
-        is_background = segmented.plane_mask
+        is_object = np.zeros(len(points), dtype=bool)
+        is_object[segmented.object_indices] = True
+        is_background = np.zeros(len(points), dtype=bool)
+        is_background[segmented.ground_indices] = True
     else:
         raise ValueError(f"unknown segmentation {config.segmentation!r}; expected 'labels' or 'ptreg'")
 
@@ -73,8 +77,8 @@ def split_clouds(frame, object_name: str, config: PerceptionConfig, seed: int = 
         raise PerceptionError(f"the camera sees only {len(background)} background points")
 
     # Downsample to the policy's exact counts
-    object_sampled = ptreg.downsample_to_count(object_points, config.n_object, seed=seed)
-    background_sampled = ptreg.downsample_to_count(background, config.n_background, seed=seed + 1)
+    object_sampled = object_points[ptreg.downsample_to_count(object_points, config.n_object, seed=seed)]
+    background_sampled = background[ptreg.downsample_to_count(background, config.n_background, seed=seed + 1)]
     return Perceived(
         object_points=np.asarray(object_sampled, dtype=np.float32),
         background_points=np.asarray(background_sampled, dtype=np.float32),

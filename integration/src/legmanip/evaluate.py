@@ -1,0 +1,147 @@
+"""`legmanip eval`: success rate of a policy or baseline on a task, with a 95 % interval.
+
+Episode i of seed S is the same drawn episode for every method (tasks.episodes), so methods are compared
+on identical objects, goals and start poses.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pcpolicy
+
+from legmanip.env import EnvConfig, LegManipEnv
+from legmanip.report import wilson_interval
+from legmanip.tasks import episodes
+
+METHODS = ("ours", "ours-left-leg", "random-location", "flow", "planning")
+CHECKPOINT_DIR = Path(__file__).parent / "checkpoints"
+
+
+def method_legs(method: str) -> tuple[str, ...]:
+    """Returns the legs a method may use: leg selection for 'ours', the front-left leg otherwise (paper)."""
+    return ("FL", "FR") if method == "ours" else ("FL",)
+
+
+def bundled_checkpoint(task: str, method: str) -> Path | None:
+    """Returns the shipped checkpoint of a learned method on a task, or None where none ships."""
+    for name in (f"{task}__{method}.zip", f"any__{method}.zip"):
+        path = CHECKPOINT_DIR / name
+        if path.exists():
+            return path
+    return None
+
+
+def make_policy(method: str, task: str, checkpoint: str | Path | None, seed: int, motion_scale_m: float):
+    """Returns an object with `act(Observation) -> Action` for a method."""
+    legs = method_legs(method)
+    if method == "planning":
+        return pcpolicy.PlanningPolicy(legs=legs, motion_scale_m=motion_scale_m, flip="flip" in task)
+    path = Path(checkpoint) if checkpoint else bundled_checkpoint(task, method)
+    if path is None:
+        raise FileNotFoundError(
+            f"no checkpoint for method {method!r} on task {task!r}: pass --checkpoint or train one with "
+            f"`legmanip train --task {task} --method {method}`")
+    return pcpolicy.Policy.from_checkpoint(path)
+
+
+@dataclass(frozen=True, kw_only=True)
+class EpisodeOutcome:
+    """One evaluated episode."""
+
+    index: int
+    success: bool
+    final_flow_m: float
+    steps: int
+    falls: int
+    unreachable: int
+    wall_s: float
+
+
+def run_episodes(env: LegManipEnv, policy, n: int, seed: int, progress: bool = False) -> list[EpisodeOutcome]:
+    """Returns the outcomes of `n` episodes of `env` under `policy` (episode i drawn from (seed, i))."""
+    drawn = episodes(env.task, n, seed, object_names=env._object_names())
+    outcomes = []
+    for i, episode in enumerate(drawn):
+        started = time.perf_counter()
+        obs, info = env.reset(seed=seed * 100_003 + i, options={"episode": episode})
+        falls = unreachable = steps = 0
+        done = info["is_success"]
+        while not done:
+            action = policy.act(pcpolicy.Observation.from_dict(obs))
+            vector = pcpolicy.spaces.encode_action(action, env.config.legs)
+            obs, _, terminated, truncated, info = env.step(vector)
+            steps += 1
+            falls += int(info["fell"])
+            unreachable += int(info["unreachable"])
+            done = terminated or truncated
+        outcomes.append(EpisodeOutcome(index=i, success=bool(info["is_success"]), final_flow_m=info["mean_flow_m"],
+                                       steps=steps, falls=falls, unreachable=unreachable,
+                                       wall_s=time.perf_counter() - started))
+        if progress:
+            print(f"episode {i}: success={outcomes[-1].success} flow={outcomes[-1].final_flow_m:.3f} m "
+                  f"steps={steps}", file=sys.stderr)
+    return outcomes
+
+
+def summarise(outcomes: list[EpisodeOutcome], **header) -> dict:
+    """Returns the eval JSON of a list of outcomes."""
+    n = len(outcomes)
+    successes = sum(o.success for o in outcomes)
+    lo, hi = wilson_interval(successes, n)
+    return header | {
+        "episodes": n,
+        "success_rate": successes / n,
+        "ci95": [lo, hi],
+        "mean_final_flow_m": float(np.mean([o.final_flow_m for o in outcomes])),
+        "mean_steps": float(np.mean([o.steps for o in outcomes])),
+        "falls": int(sum(o.falls for o in outcomes)),
+        "unreachable": int(sum(o.unreachable for o in outcomes)),
+        "wall_s": float(sum(o.wall_s for o in outcomes)),
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Evaluates a method on a task and prints (or writes) the JSON summary."""
+    parser = argparse.ArgumentParser(prog="legmanip eval", description=__doc__)
+    parser.add_argument("--task", required=True)
+    parser.add_argument("--method", required=True, choices=METHODS)
+    parser.add_argument("--sim", default="mujoco", choices=("mujoco", "pybullet"))
+    parser.add_argument("--fidelity", default="full", choices=("full", "proxy"))
+    parser.add_argument("--episodes", type=int, default=40)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--objects", default=None, help="a directory of .obj meshes (m) replacing the object set")
+    parser.add_argument("--split", default="test", choices=("train", "test"), help="multi-object split")
+    parser.add_argument("--lateral-offset", type=float, nargs=2, default=None, metavar=("LO", "HI"),
+                        help="extra lateral object offset range (m), for the leg-selection ablation")
+    parser.add_argument("--checkpoint", default=None)
+    parser.add_argument("--json", action="store_true")
+    parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
+    parser.add_argument("--progress", action="store_true")
+    args = parser.parse_args(argv)
+
+    overrides = {"object_split": args.split}
+    if args.objects:
+        overrides["objects_dir"] = args.objects
+    if args.lateral_offset:
+        overrides["lateral_offset_m"] = tuple(args.lateral_offset)
+    config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(args.method),
+                       task_overrides=tuple(overrides.items()))
+    env = LegManipEnv(config)
+    policy = make_policy(args.method, args.task, args.checkpoint, args.seed, config.executor.motion_scale_m)
+    outcomes = run_episodes(env, policy, args.episodes, args.seed, progress=args.progress)
+    env.close()
+    result = summarise(outcomes, task=args.task, method=args.method, sim=args.sim, fidelity=args.fidelity,
+                       seed=args.seed, split=args.split if "multi" in args.task else None)
+    text = json.dumps(result, indent=None if args.json else 2)
+    print(text)
+    if args.out:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        args.out.write_text(text + "\n")
+    return 0

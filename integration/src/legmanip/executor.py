@@ -1,0 +1,263 @@
+"""The primitive executor, in the two fidelities of the design notes.
+
+- `full`: the whole Go1 on the ground under legctl's FSM (QP Stand, COM Shift, Manipulation, Post-Act COM
+  Shift): MPC on the stance legs, impedance control on the manipulating leg. Evaluation reports this.
+- `proxy`: the trunk held at the COM-shifted three-leg pose, the same leg impedance controller and
+  manipulation trajectory, stance joints held by PD: no QP, several times cheaper, for training.
+
+An unreachable contact or a fall ends the primitive early and is reported in the result, never hidden.
+"""
+
+from __future__ import annotations
+
+import functools
+import time
+from dataclasses import dataclass
+
+import legctl
+import legsim
+import numpy as np
+
+from legmanip.geometry import invert, make_transform, matrix_to_quat, quat_to_matrix
+
+
+@dataclass(frozen=True, kw_only=True)
+class ExecutorConfig:
+    """Timing, scaling and gains of one primitive (s, m, N/m)."""
+
+    motion_scale_m: float = 0.12  # action motion in [-1, 1]^3 times this is the push vector, m
+    settle_s: float = 0.4  # after the primitive, wait at most this long for the object to stop
+    settle_speed_mps: float = 0.005
+    stand_settle_s: float = 0.5  # full fidelity: QP stand time before the first observation
+    stance_kp: float = 60.0  # proxy: joint PD that holds the stance legs, N m/rad
+    stance_kd: float = 2.0
+    primitive_timeout_s: float = 6.0
+
+
+@dataclass(frozen=True, kw_only=True)
+class PrimitiveResult:
+    """What happened when one primitive ran."""
+
+    leg: str
+    contact_base: np.ndarray  # (3,) commanded contact point, base frame at observation time, m
+    motion_base: np.ndarray  # (3,) commanded push vector, m
+    unreachable: bool = False
+    fell: bool = False
+    timed_out: bool = False
+    sim_time_s: float = 0.0
+    wall_time_s: float = 0.0
+    contact_error_m: float = float("nan")  # closest approach of the foot to the commanded contact point, m
+    foot_path_world: np.ndarray | None = None  # (K, 3) foot positions sampled during the primitive
+    reason: str = ""
+
+    def summary(self) -> dict:
+        """Returns the JSON-friendly part of the result."""
+        return {
+            "leg": self.leg, "unreachable": self.unreachable, "fell": self.fell, "timed_out": self.timed_out,
+            "sim_time_s": round(self.sim_time_s, 4), "wall_time_s": round(self.wall_time_s, 4),
+            "contact_error_m": None if np.isnan(self.contact_error_m) else round(float(self.contact_error_m), 5),
+            "reason": self.reason,
+        }
+
+
+@functools.lru_cache(maxsize=1)
+def robot_model() -> legctl.RobotModel:
+    """Returns legctl's model of the Go1, loaded from legsim's URDF with legsim's naming."""
+    return legctl.RobotModel.from_urdf(str(legsim.urdf_path()), leg_names=legsim.LEG_NAMES,
+                                       joint_names=legsim.JOINT_NAMES, foot_frames=legsim.FOOT_NAMES)
+
+
+def to_controller_state(sim_state) -> legctl.RobotState:
+    """Returns legctl's RobotState from legsim's (the two share field names)."""
+    import dataclasses
+
+    names = [f.name for f in dataclasses.fields(legctl.RobotState)]
+    return legctl.RobotState(**{name: getattr(sim_state, name) for name in names})
+
+
+def make_executor(fidelity: str, config: ExecutorConfig):
+    """Returns the executor of a fidelity ('proxy' or 'full')."""
+    if fidelity == "proxy":
+        return ProxyExecutor(config)
+    if fidelity == "full":
+        return FullExecutor(config)
+    raise ValueError(f"unknown fidelity {fidelity!r}; expected 'proxy' or 'full'")
+
+
+def _settle_object(scene, hold_step, max_s: float, speed: float) -> None:
+    """Steps the simulator with `hold_step` until the object is at rest (or `max_s` passes)."""
+    sim = scene.sim
+    steps = int(round(max_s / 0.001))
+    for i in range(steps):
+        hold_step()
+        if i % 20 == 19:
+            linear, angular = sim.object_velocity(scene.object_name)
+            if np.linalg.norm(linear) < speed and np.linalg.norm(angular) < 10 * speed:
+                break
+
+
+class ProxyExecutor:
+    """Trunk held at the COM-shifted pose; the manipulating leg under legctl's impedance executor."""
+
+    fidelity = "proxy"
+
+    def __init__(self, config: ExecutorConfig):
+        self.config = config
+        self.model = robot_model()
+        self.controller_config = legctl.default_config()
+
+    def nominal_base_height(self) -> float:
+        """Returns the trunk height (m) the controller stands at."""
+        return self.controller_config.stand_height
+
+    def prepare(self, scene) -> None:
+        """Holds the trunk at the standing pose, feet on the ground, and lets the object settle."""
+        sim = scene.sim
+        state = sim.state()
+        stand_pose = make_transform(quat_to_matrix(state.base_quat), state.base_pos)
+        stand_q = self._standing_q(state.base_pos[2])
+        sim.set_robot_state(state.base_pos, state.base_quat, stand_q)
+        sim.hold_base(stand_pose)
+        scene.executor_state["stand_pose"] = stand_pose
+        scene.executor_state["stand_q"] = stand_q
+        hold = legctl.LegImpedanceExecutor(self.model, self.controller_config, hold_kp=self.config.stance_kp,
+                                           hold_kd=self.config.stance_kd)
+        _settle_object(scene, lambda: sim.step(hold.step(to_controller_state(sim.state()))), 1.0,
+                       self.config.settle_speed_mps)
+
+    def _standing_q(self, base_height: float) -> np.ndarray:
+        """Returns joint angles that put each foot under its hip on the ground at this trunk height."""
+        q = np.tile(legsim.robot.STANDING_LEG_Q, 4).astype(float)
+        feet = self.model.foot_positions_base(q)
+        for leg in self.model.leg_names:
+            li = self.model.leg_index(leg)
+            target = feet[li].copy()
+            target[2] = -base_height + self.controller_config.foot_radius
+            q[self.model.leg_joints(leg)] = self.model.inverse_kinematics(leg, target, q_init=q).q_leg
+        return q
+
+    def execute(self, scene, leg: str, contact_base: np.ndarray, motion: np.ndarray, frames=None) -> PrimitiveResult:
+        """Runs one primitive: COM-shift pose, lift, pre-contact, touch, push, retract, back to stand."""
+        started = time.perf_counter()
+        sim, config = scene.sim, self.config
+        t0 = sim.time
+        push = np.asarray(motion, dtype=np.float64) * config.motion_scale_m
+        stand_pose, stand_q = scene.executor_state["stand_pose"], scene.executor_state["stand_q"]
+
+        def result(**fields) -> PrimitiveResult:
+            return PrimitiveResult(leg=leg, contact_base=contact_base, motion_base=push, sim_time_s=sim.time - t0,
+                                   wall_time_s=time.perf_counter() - started, **fields)
+
+        # COM shift: the (held) trunk moves to the three-leg pose
+        try:
+            shifted = self.model.com_shift_pose(leg, stand_pose[:3, 3], matrix_to_quat(stand_pose[:3, :3]),
+                                                stand_q, margin=self.controller_config.com_shift_margin)
+        except legctl.UnreachableError as error:
+            return result(unreachable=True, reason=str(error))
+        shifted_pose = make_transform(quat_to_matrix(shifted.base_quat), shifted.base_pos)
+        sim.set_robot_state(shifted.base_pos, shifted.base_quat, shifted.q)
+        sim.hold_base(shifted_pose)
+        stand_to_shifted = invert(shifted_pose) @ stand_pose
+        contact_shifted = stand_to_shifted[:3, :3] @ contact_base + stand_to_shifted[:3, 3]
+        push_shifted = stand_to_shifted[:3, :3] @ push
+
+        # Manipulation: legctl's leg impedance executor tracks lift, pre-contact, touch, push, retract
+        leg_controller = legctl.LegImpedanceExecutor(self.model, self.controller_config,
+                                                     hold_kp=config.stance_kp, hold_kd=config.stance_kd)
+        if not leg_controller.manipulate(to_controller_state(sim.state()), leg, contact_shifted, push_shifted):
+            event = leg_controller.poll_event()
+            self._return_to_stand(scene)
+            return result(unreachable=True, reason=event.detail if event else "unreachable")
+        li = self.model.leg_index(leg)
+        path, contact_error = [], float("nan")
+        for k in range(int(round(config.primitive_timeout_s / 0.001))):
+            state = to_controller_state(sim.state())
+            sim.step(leg_controller.step(state))
+            if k % 10 == 0:
+                path.append(self.model.foot_positions_world(state.base_pos, state.base_quat, state.q)[li])
+            if k % 5 == 0:  # closest approach of the foot to the commanded contact point
+                gap = float(np.linalg.norm(self.model.foot_positions_base(state.q)[li] - contact_shifted))
+                contact_error = gap if np.isnan(contact_error) else min(contact_error, gap)
+            if frames is not None and k % 40 == 0:
+                frames.append(sim.render(320, 240))
+            if leg_controller.done:
+                break
+        else:
+            self._return_to_stand(scene)
+            return result(timed_out=True, contact_error_m=contact_error, foot_path_world=np.array(path))
+
+        # Post-act: back to the four-leg stand; the object settles
+        self._return_to_stand(scene)
+        return result(contact_error_m=contact_error, foot_path_world=np.array(path))
+
+    def _return_to_stand(self, scene) -> None:
+        sim = scene.sim
+        stand_pose, stand_q = scene.executor_state["stand_pose"], scene.executor_state["stand_q"]
+        sim.set_robot_state(stand_pose[:3, 3], matrix_to_quat(stand_pose[:3, :3]), stand_q)
+        sim.hold_base(stand_pose)
+        hold = legctl.LegImpedanceExecutor(self.model, self.controller_config, hold_kp=self.config.stance_kp,
+                                           hold_kd=self.config.stance_kd)
+        _settle_object(scene, lambda: sim.step(hold.step(to_controller_state(sim.state()))), self.config.settle_s,
+                       self.config.settle_speed_mps)
+
+
+class FullExecutor:
+    """The whole robot on the ground under legctl's loco-manipulation FSM."""
+
+    fidelity = "full"
+
+    def __init__(self, config: ExecutorConfig):
+        self.config = config
+        self.model = robot_model()
+        self.controller_config = legctl.default_config()
+
+    def nominal_base_height(self) -> float:
+        """Returns the trunk height (m) the controller stands at."""
+        return self.controller_config.stand_height
+
+    def prepare(self, scene) -> None:
+        """Stands the robot up under the QP stand and lets the object settle."""
+        controller = legctl.LocoManipController(self.model, self.controller_config)
+        scene.executor_state["controller"] = controller
+        controller.stand()
+        self._run(scene, controller, self.config.stand_settle_s)
+        _settle_object(scene, lambda: self._control_step(scene, controller), 1.0, self.config.settle_speed_mps)
+
+    def _control_step(self, scene, controller) -> None:
+        scene.sim.step(controller.step(to_controller_state(scene.sim.state())))
+
+    def _run(self, scene, controller, seconds: float) -> None:
+        for _ in range(int(round(seconds / 0.001))):
+            self._control_step(scene, controller)
+
+    def execute(self, scene, leg: str, contact_base: np.ndarray, motion: np.ndarray, frames=None) -> PrimitiveResult:
+        """Runs one primitive through the FSM until it reports done, unreachable, timeout or a fall."""
+        started = time.perf_counter()
+        sim, config = scene.sim, self.config
+        controller = scene.executor_state["controller"]
+        t0 = sim.time
+        push = np.asarray(motion, dtype=np.float64) * config.motion_scale_m
+        controller.manipulate(leg, contact_base, push)
+        path = []
+        event = None
+        n_max = int(round(config.primitive_timeout_s / 0.001))
+        for k in range(n_max):
+            self._control_step(scene, controller)
+            if k % 10 == 0:
+                state = sim.state()
+                li = self.model.leg_index(leg)
+                path.append(self.model.foot_positions_world(state.base_pos, state.base_quat, state.q)[li])
+            if frames is not None and k % 40 == 0:
+                frames.append(sim.render(320, 240))
+            event = controller.poll_event()
+            if event is not None and event.kind in ("done", "unreachable", "fell", "timeout"):
+                break
+        kind = event.kind if event is not None else "timeout"
+        if kind != "fell":
+            _settle_object(scene, lambda: self._control_step(scene, controller), config.settle_s,
+                           config.settle_speed_mps)
+        return PrimitiveResult(
+            leg=leg, contact_base=contact_base, motion_base=push, unreachable=kind == "unreachable",
+            fell=kind == "fell", timed_out=kind == "timeout", sim_time_s=sim.time - t0,
+            wall_time_s=time.perf_counter() - started,
+            foot_path_world=np.array(path), reason=event.detail if event is not None else "no event")
