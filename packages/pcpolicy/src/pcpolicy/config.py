@@ -107,22 +107,22 @@ def paper_network_config() -> NetworkConfig:
 
 
 def cpu_network_config() -> NetworkConfig:
-    """CPU scale: same three-level layout, narrower layers and 16 neighbours; 64-D per-point features."""
+    """CPU scale: same three-level layout, 1/16 and 1/4 sampling, one-layer MLPs; 32-D per-point features."""
     return NetworkConfig(
         name="cpu",
         backbone=BackboneConfig(
             set_abstraction=(
-                SetAbstractionConfig(ratio=0.125, radius=0.2, n_neighbours=16, mlp=(32, 32)),
-                SetAbstractionConfig(ratio=0.25, radius=0.4, n_neighbours=16, mlp=(64, 64)),
-                SetAbstractionConfig(ratio=None, mlp=(64, 128)),
+                SetAbstractionConfig(ratio=1 / 16, radius=0.2, n_neighbours=16, mlp=(32,)),
+                SetAbstractionConfig(ratio=0.25, radius=0.4, n_neighbours=8, mlp=(64,)),
+                SetAbstractionConfig(ratio=None, mlp=(128,)),
             ),
             feature_propagation=(
-                FeaturePropagationConfig(k=3, mlp=(64, 64)),
+                FeaturePropagationConfig(k=3, mlp=(32,)),
                 FeaturePropagationConfig(k=3, mlp=(64,)),
                 FeaturePropagationConfig(k=1, mlp=(64,)),
             ),
         ),
-        head_mlp=(64, 64),
+        head_mlp=(32, 32),
     )
 
 

@@ -75,6 +75,26 @@ class ActorMap(nn.Module):
         return out.reshape(*out.shape[:2], self.n_legs, 3)
 
 
+class CriticHead(nn.Module):
+    """MLP on [point feature, motion] -> one Q per leg; first layer split so point features project once."""
+
+    def __init__(self, in_features: int, hidden: tuple[int, ...], n_legs: int):
+        super().__init__()
+        width = hidden[0] if hidden else n_legs
+        self.feature_projection = nn.Linear(in_features, width)
+        self.motion_projection = nn.Linear(3, width, bias=False)
+        self.rest = nn.Sequential(nn.ReLU(), *mlp(width, hidden[1:], n_legs)) if hidden else nn.Identity()
+
+    def forward(self, point_features: torch.Tensor, motion: torch.Tensor) -> torch.Tensor:
+        """point_features (..., F) and motion (..., 3) with equal leading shape -> (..., L)."""
+        return self.rest(self.feature_projection(point_features) + self.motion_projection(motion))
+
+    def per_leg(self, point_features: torch.Tensor, motion: torch.Tensor) -> torch.Tensor:
+        """point_features (B, T, F), motion (B, T, L, 3) -> Q (B, T, L) of leg l at motion[..., l, :]."""
+        hidden = self.feature_projection(point_features).unsqueeze(2) + self.motion_projection(motion)
+        return self.rest(hidden).diagonal(dim1=-2, dim2=-1)
+
+
 class CriticMap(nn.Module):
     """Twin critics sharing one PointNet++ backbone (as SB3's ContinuousCritic shares its extractor).
 
@@ -88,7 +108,7 @@ class CriticMap(nn.Module):
         self.n_critics = n_critics
         self.backbone = PointNet2Segmentation(network.backbone, IN_FEATURES)
         self.heads = nn.ModuleList(
-            [mlp(self.backbone.out_features + 3, network.head_mlp, n_legs) for _ in range(n_critics)]
+            [CriticHead(self.backbone.out_features, network.head_mlp, n_legs) for _ in range(n_critics)]
         )
 
     def point_features(
@@ -103,16 +123,12 @@ class CriticMap(nn.Module):
 
     def q_maps(self, point_features: torch.Tensor, motion: torch.Tensor, n_heads: int | None = None) -> list[torch.Tensor]:
         """point_features (B, T, F), motion (B, T, L, 3) -> per head Q (B, T, L), leg l at motion[..., l, :]."""
-        legs = motion.shape[2]
-        expanded = point_features.unsqueeze(2).expand(-1, -1, legs, -1)
-        inputs = torch.cat([expanded, motion], dim=-1)
         heads = self.heads if n_heads is None else self.heads[:n_heads]
-        return [head(inputs).diagonal(dim1=-2, dim2=-1) for head in heads]
+        return [head.per_leg(point_features, motion) for head in heads]
 
     def q_at(self, point_features: torch.Tensor, motion: torch.Tensor, leg: torch.Tensor) -> list[torch.Tensor]:
         """point_features (B, F) of the chosen point, motion (B, 3), leg (B,) long -> per head Q (B,)."""
-        inputs = torch.cat([point_features, motion], dim=-1)
-        return [head(inputs).gather(1, leg.unsqueeze(1)).squeeze(1) for head in self.heads]
+        return [head(point_features, motion).gather(1, leg.unsqueeze(1)).squeeze(1) for head in self.heads]
 
     def forward(
         self, observation: dict[str, torch.Tensor], indices: dict[str, torch.Tensor], motion: torch.Tensor

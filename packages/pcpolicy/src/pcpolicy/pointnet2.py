@@ -21,10 +21,10 @@ _INVERSE_DISTANCE_EPS = 1e-8
 
 def batched_gather(values: torch.Tensor, index: torch.Tensor) -> torch.Tensor:
     """values (B, N, C), index (B, *S) long in [0, N) -> (B, *S, C)."""
-    batch, _, channels = values.shape
-    flat = index.reshape(batch, -1)
-    gathered = torch.gather(values, 1, flat.unsqueeze(-1).expand(-1, -1, channels))
-    return gathered.reshape(*index.shape, channels)
+    batch, n_points, channels = values.shape
+    offsets = (torch.arange(batch, device=index.device) * n_points).view(batch, *([1] * (index.ndim - 1)))
+    flat = values.reshape(batch * n_points, channels).index_select(0, (index + offsets).reshape(-1))
+    return flat.reshape(*index.shape, channels)
 
 
 def normalise_points(points: torch.Tensor) -> torch.Tensor:
@@ -140,12 +140,18 @@ def shared_mlp(widths: tuple[int, ...], in_features: int) -> nn.Sequential:
 
 
 class SetAbstraction(nn.Module):
-    """Group neighbours of sampled centres, run a shared MLP on [relative xyz, features], max-pool."""
+    """Group neighbours of sampled centres, run a shared MLP on [relative xyz, features], max-pool.
+
+    The first MLP layer is linear, so it runs once per point on [xyz, features] before grouping and the
+    centre's share (W_xyz @ centre) is subtracted after: identical to Linear(cat(xyz - centre, features)),
+    with K times fewer rows.
+    """
 
     def __init__(self, in_features: int, mlp: tuple[int, ...], global_pool: bool):
         super().__init__()
         self.global_pool = global_pool
-        self.mlp = shared_mlp(mlp, in_features + 3)
+        self.first = nn.Linear(in_features + 3, mlp[0])
+        self.rest = nn.Sequential(nn.ReLU(), *shared_mlp(mlp[1:], mlp[0]))
 
     def forward(
         self,
@@ -155,23 +161,30 @@ class SetAbstraction(nn.Module):
         neighbours: torch.Tensor | None = None,
     ) -> tuple[torch.Tensor, torch.Tensor]:
         """points (B,N,3), features (B,N,C) -> centre points (B,M,3) and features (B,M,C')."""
+        per_point = self.first(torch.cat([points, features], dim=-1))
+        xyz_weight = self.first.weight[:, :3]
         if self.global_pool:
             centre_points = points.mean(dim=1, keepdim=True)
-            grouped = torch.cat([points - centre_points, features], dim=-1)
-            return centre_points, self.mlp(grouped).amax(dim=1, keepdim=True)
+            grouped = per_point - centre_points @ xyz_weight.T
+            return centre_points, self.rest(grouped).amax(dim=1, keepdim=True)
         assert centres is not None and neighbours is not None
         centre_points = batched_gather(points, centres)
-        relative = batched_gather(points, neighbours) - centre_points.unsqueeze(2)
-        grouped = torch.cat([relative, batched_gather(features, neighbours)], dim=-1)
-        return centre_points, self.mlp(grouped).amax(dim=2)
+        grouped = batched_gather(per_point, neighbours) - (centre_points @ xyz_weight.T).unsqueeze(2)
+        return centre_points, self.rest(grouped).amax(dim=2)
 
 
 class FeaturePropagation(nn.Module):
-    """Interpolate coarse features to finer points (inverse distance), concatenate skip features, MLP."""
+    """Interpolate coarse features to finer points (inverse distance), concatenate skip features, MLP.
+
+    The first layer is linear, so it is applied to the coarse points before interpolating (fewer rows) and
+    to the skip features separately: identical to Linear(cat(interpolated, skip)), only cheaper.
+    """
 
     def __init__(self, coarse_features: int, skip_features: int, mlp: tuple[int, ...]):
         super().__init__()
-        self.mlp = shared_mlp(mlp, coarse_features + skip_features)
+        self.coarse_projection = nn.Linear(coarse_features, mlp[0], bias=False)
+        self.skip_projection = nn.Linear(skip_features, mlp[0])
+        self.mlp = nn.Sequential(nn.ReLU(), *shared_mlp(mlp[1:], mlp[0]))
 
     def forward(
         self,
@@ -181,11 +194,14 @@ class FeaturePropagation(nn.Module):
         weight: torch.Tensor | None = None,
     ) -> torch.Tensor:
         """coarse (B,M,C), skip (B,T,Cs), index/weight (B,T,k) (None: broadcast a global feature)."""
+        projected = self.coarse_projection(coarse)
         if index is None:
-            interpolated = coarse.expand(-1, skip.shape[1], -1)
+            interpolated = projected.expand(-1, skip.shape[1], -1)
         else:
-            interpolated = (batched_gather(coarse, index) * weight.unsqueeze(-1)).sum(dim=2)
-        return self.mlp(torch.cat([interpolated, skip], dim=-1))
+            # A dense (T, M) interpolation matrix and one bmm beat gathering k rows per target on CPU.
+            matrix = projected.new_zeros(index.shape[0], index.shape[1], projected.shape[1])
+            interpolated = matrix.scatter_add_(2, index, weight) @ projected
+        return self.mlp(interpolated + self.skip_projection(skip))
 
 
 class PointNet2Segmentation(nn.Module):
@@ -200,12 +216,15 @@ class PointNet2Segmentation(nn.Module):
         for sa in config.set_abstraction:
             self.set_abstraction.append(SetAbstraction(widths[-1], sa.mlp, global_pool=sa.ratio is None))
             widths.append(sa.mlp[-1])
-        # fp[i] maps level i+1 (already propagated, width of fp[i+1] or of the deepest SA) to level i.
+        # fp[i] maps level i+1 (already propagated, width of fp[i+1] or of the deepest SA) to level i. The
+        # level-0 skip is [xyz, input features]: without its own position a point's feature would only be
+        # interpolated from the coarse centres, and points of one face would look alike.
         self.feature_propagation = nn.ModuleList([None] * len(config.feature_propagation))  # type: ignore[list-item]
         coarse = widths[-1]
         for i in reversed(range(len(config.feature_propagation))):
             fp = config.feature_propagation[i]
-            self.feature_propagation[i] = FeaturePropagation(coarse, widths[i], fp.mlp)
+            skip_width = widths[i] + 3 if i == 0 else widths[i]
+            self.feature_propagation[i] = FeaturePropagation(coarse, skip_width, fp.mlp)
             coarse = fp.mlp[-1]
 
     @property
@@ -226,6 +245,7 @@ class PointNet2Segmentation(nn.Module):
         ``targets`` (B, T) long indices into the first ``n_targets`` points (default: all of them).
         """
         level_points, level_features = [points], [features]
+        skip0 = torch.cat([points, features], dim=-1)
         for i, layer in enumerate(self.set_abstraction):
             if layer.global_pool:
                 p, f = layer(level_points[-1], level_features[-1])
@@ -238,7 +258,7 @@ class PointNet2Segmentation(nn.Module):
             layer = self.feature_propagation[i]
             index = indices.get(f"fp{i}_index")
             weight = indices.get(f"fp{i}_weight")
-            skip = level_features[i]
+            skip = skip0 if i == 0 else level_features[i]
             if i == 0:
                 n_targets = index.shape[1] if index is not None else None
                 if targets is None:

@@ -1,0 +1,159 @@
+import dataclasses
+
+import numpy as np
+import pytest
+import torch
+
+from pcpolicy import HybridTD3, default_config
+from pcpolicy.td3 import critic_target_values
+from pcpolicy.testing import PushBoxEnv, make_push_vec_env, tiny_env_config
+
+
+def _tiny_model(n_envs=2, env_config=None, **overrides):
+    env_config = env_config or tiny_env_config()
+    config = default_config(
+        legs=env_config.legs,
+        n_object=env_config.n_object,
+        n_background=env_config.n_background,
+        **{"learning_starts": 20, "buffer_size": 500, "batch_size": 16, **overrides},
+    )
+    env = make_push_vec_env(n_envs, env_config, seed=0)
+    return HybridTD3("PointCloudPolicy", env, config, seed=0), env
+
+
+def test_target_is_clamped_to_paper_range():
+    q = torch.zeros(3, 4, 2)
+    rewards = torch.tensor([-30.0, 5.0, -1.0])
+    dones = torch.tensor([1.0, 1.0, 1.0])
+    target = critic_target_values(rewards, dones, q, q, beta=0.1, gamma=0.99, q_clamp=(-20.0, 0.0))
+    torch.testing.assert_close(target, torch.tensor([-20.0, 0.0, -1.0]))
+    very_low = torch.full((1, 4, 2), -1000.0)
+    target = critic_target_values(torch.tensor([-1.0]), torch.tensor([0.0]), very_low, very_low, beta=0.1,
+                                  gamma=0.99, q_clamp=(-20.0, 0.0))
+    torch.testing.assert_close(target, torch.tensor([-20.0]))
+
+
+def test_target_is_softmax_expectation_of_twin_minimum():
+    q1 = torch.tensor([[[-1.0], [-2.0], [-3.0]]])
+    q2 = torch.tensor([[[-1.5], [-1.0], [-4.0]]])
+    minimum = torch.tensor([-1.5, -2.0, -4.0])
+    for beta in (0.05, 1.0, 100.0):
+        weights = torch.softmax(minimum / beta, dim=0)
+        expected = -0.5 + 0.99 * (weights * minimum).sum()
+        target = critic_target_values(torch.tensor([-0.5]), torch.tensor([0.0]), q1, q2, beta=beta, gamma=0.99,
+                                      q_clamp=(-20.0, 0.0))
+        torch.testing.assert_close(target, expected.reshape(1))
+    # Small β: close to the max of the minimum map; large β: close to its mean.
+    sharp = critic_target_values(torch.zeros(1), torch.zeros(1), q1, q2, beta=1e-3, gamma=1.0, q_clamp=(-20, 0))
+    flat = critic_target_values(torch.zeros(1), torch.zeros(1), q1, q2, beta=1e3, gamma=1.0, q_clamp=(-20, 0))
+    assert sharp.item() == pytest.approx(-1.5, abs=1e-3)
+    assert flat.item() == pytest.approx(minimum.mean().item(), abs=1e-2)
+
+
+def test_beta_defaults_follow_leg_count():
+    assert default_config(("FL",)).location_temperature == 0.1
+    assert default_config(("FL", "FR")).location_temperature == 0.05
+    assert default_config(("FL",), beta=0.3).location_temperature == 0.3
+
+
+def test_space_mismatch_is_rejected():
+    env = make_push_vec_env(1, tiny_env_config(), seed=0)
+    with pytest.raises(ValueError, match="shape"):
+        HybridTD3("PointCloudPolicy", env, default_config(n_object=400, n_background=400))
+    with pytest.raises(ValueError, match="action space"):
+        HybridTD3("PointCloudPolicy", env, default_config(legs=("FL", "FR"), n_object=32, n_background=32))
+
+
+def test_warmup_uniform_then_policy_with_noise_batched():
+    model, env = _tiny_model(n_envs=3, learning_starts=10_000, epsilon=0.0, exploration_noise=0.2, beta=1e-7)
+    model._last_obs = env.reset()
+    model._last_obs_indices = None
+    warm = np.concatenate([model._sample_action(10_000, n_envs=3)[0] for _ in range(100)])
+    assert warm.shape == (300, 5)
+    assert len(np.unique(warm[:, 0])) > 25  # locations uniform over the 32 object points
+    assert abs(warm[:, 2:].mean()) < 0.1 and warm[:, 2:].std() == pytest.approx(1 / np.sqrt(3), abs=0.05)
+    model.num_timesteps = 10_000  # past warm-up: softmax location (β tiny -> argmax), noisy motion
+    greedy, _ = model.predict(model._last_obs, deterministic=True)
+    samples = np.stack([model._sample_action(10_000, n_envs=3)[0] for _ in range(50)])  # (50, 3, 5)
+    assert np.all(samples[:, :, 0] == greedy[None, :, 0])
+    noise = samples[:, :, 2:] - greedy[None, :, 2:]
+    assert 0.1 < noise.std() < 0.25  # clipping at +-1 only shrinks it
+
+
+def test_epsilon_explores_uniformly():
+    model, env = _tiny_model(n_envs=1, epsilon=1.0, exploration_noise=0.0)
+    model._last_obs = env.reset()
+    model._last_obs_indices = None
+    model.num_timesteps = 100
+    points = [model._sample_action(20, n_envs=1)[0][0, 0] for _ in range(200)]
+    assert len(np.unique(points)) > 20
+
+
+def test_replay_buffer_holds_indices_point_leg_and_terminal_observations():
+    env_config = dataclasses.replace(tiny_env_config(), max_steps=1, rotation_gain=0.0)
+    model, env = _tiny_model(n_envs=2, env_config=env_config, learning_starts=1000)
+    model.learn(40)
+    buffer = model.replay_buffer
+    n = buffer.pos
+    assert n == 20
+    actions = buffer.actions[:n]
+    np.testing.assert_array_equal(actions[..., :2], np.rint(actions[..., :2]))  # point index and leg stored
+    for t in (0, 7, 19):
+        obs = {k: v[t] for k, v in buffer.observations.items()}
+        next_obs = {k: v[t] for k, v in buffer.next_observations.items()}
+        recomputed, recomputed_next = model.compute_indices(obs), model.compute_indices(next_obs)
+        for name in buffer.index_shapes:
+            np.testing.assert_allclose(buffer.indices[name][t], recomputed[name], atol=1e-6)
+            np.testing.assert_allclose(buffer.next_indices[name][t], recomputed_next[name], atol=1e-6)
+        # Every step ends its episode: next_obs is the terminal observation, not the next episode's start.
+        assert not np.allclose(next_obs["object_points"], buffer.observations["object_points"][t + 1])
+        flow = np.linalg.norm(next_obs["goal_flow"], axis=-1).mean(axis=-1)
+        np.testing.assert_allclose(-flow, buffer.rewards[t], atol=1e-5)
+    assert np.all(buffer.dones[:n] == 1.0)
+    # Truncated (time limit) transitions are bootstrapped; only real successes terminate.
+    success = -buffer.rewards[:n] < env_config.success_threshold
+    np.testing.assert_array_equal(buffer.timeouts[:n] == 0.0, success)
+
+
+def test_update_rates_per_env_step():
+    model, _ = _tiny_model(n_envs=2, learning_starts=20)
+    model.learn(60)
+    trained_env_steps = 60 - 20  # trains after each rollout that ends past learning_starts
+    assert model._n_updates == 2 * trained_env_steps
+    assert model._n_actor_updates == trained_env_steps // 2
+    assert model._n_target_updates == trained_env_steps // 2
+    custom, _ = _tiny_model(n_envs=2, learning_starts=20, critic_updates_per_env_step=1.0,
+                            actor_updates_per_env_step=1.0, target_updates_per_env_step=0.25)
+    custom.learn(60)
+    assert (custom._n_updates, custom._n_actor_updates, custom._n_target_updates) == (40, 40, 10)
+
+
+def test_critic_update_changes_only_critic_and_actor_update_only_actor():
+    model, _ = _tiny_model(n_envs=2, learning_starts=20)
+    model.learn(24)
+    data = model.replay_buffer.sample(16)
+    actor_before = [p.detach().clone() for p in model.actor.parameters()]
+    critic_before = [p.detach().clone() for p in model.critic.parameters()]
+    model.critic_update(data)
+    assert all(torch.equal(a, b) for a, b in zip(actor_before, model.actor.parameters()))
+    assert any(not torch.equal(a, b) for a, b in zip(critic_before, model.critic.parameters()))
+    critic_mid = [p.detach().clone() for p in model.critic.parameters()]
+    model.actor_update(data)
+    assert all(torch.equal(a, b) for a, b in zip(critic_mid, model.critic.parameters()))
+    assert any(not torch.equal(a, b) for a, b in zip(actor_before, model.actor.parameters()))
+
+
+def test_env_raises_on_nan_observation():
+    model, env = _tiny_model(n_envs=1)
+    obs = env.reset()
+    obs["goal_flow"][0, 0, 0] = np.nan
+    with pytest.raises(ValueError, match="goal_flow contains NaN"):
+        model.predict(obs)
+
+
+def test_single_observation_predict():
+    model, _ = _tiny_model(n_envs=1)
+    obs, _ = PushBoxEnv(tiny_env_config(), seed=3).reset(seed=3)
+    vector, _ = model.predict(obs, deterministic=True)
+    assert vector.shape == (5,)
+    assert model.action_space.contains(vector)
