@@ -71,7 +71,11 @@ class PybulletSimulator(SimulatorBase):
         # Ground: an infinite collision plane; the camera takes its depth from the analytic plane
         # (exact, and free of rasterisation error on huge triangles).
         plane = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
-        self._ground = pb.createMultiBody(0.0, plane, -1, [0, 0, 0], [0, 0, 0, 1], physicsClientId=c)
+        # A body without a visual shape is drawn from its collision shape; a tiny visual far below
+        # the ground keeps TinyRenderer from rasterising the plane (a third of a capture's cost).
+        hidden = pb.createVisualShape(pb.GEOM_SPHERE, radius=1e-4, visualFramePosition=[0, 0, -100],
+                                      physicsClientId=c)
+        self._ground = pb.createMultiBody(0.0, plane, hidden, [0, 0, 0], [0, 0, 0, 1], physicsClientId=c)
         pb.changeDynamics(self._ground, -1, lateralFriction=scene.ground_friction, restitution=0.0,
                           rollingFriction=0.0, spinningFriction=0.0, physicsClientId=c)
         uid = pb.loadURDF(str(urdf_path()), [0, 0, 0.5], flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=c)
@@ -157,7 +161,8 @@ class PybulletSimulator(SimulatorBase):
 
     def _physics_step(self, torques, push_force) -> None:
         pb, c, uid = self._pb, self._client, self._robot.uid
-        pb.setJointMotorControlArray(uid, self._joints, pb.TORQUE_CONTROL, forces=torques, physicsClientId=c)
+        clipped = np.minimum(np.maximum(torques, self._neg_torque_limits), self._torque_limits)
+        pb.setJointMotorControlArray(uid, self._joints, pb.TORQUE_CONTROL, forces=clipped, physicsClientId=c)
         if push_force is not None:
             p_com, _ = pb.getBasePositionAndOrientation(uid, physicsClientId=c)
             pb.applyExternalForce(uid, -1, list(push_force), p_com, pb.WORLD_FRAME, physicsClientId=c)

@@ -7,6 +7,7 @@ pixels without a return (dropout) have depth 0 and label -1.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -126,25 +127,41 @@ class CameraFrame:
         return self.points[self.point_labels == self.label_id(name)]
 
 
-def backproject(depth: np.ndarray, labels: np.ndarray, camera: CameraConfig) -> tuple[np.ndarray, np.ndarray]:
-    """Points (N, 3) float32 in the BASE frame and their labels (N,) for pixels with depth > 0."""
-    v, u = np.nonzero(depth > 0)
-    z = depth[v, u].astype(np.float64)
+@functools.lru_cache(maxsize=16)
+def _pixel_rays(camera: CameraConfig) -> tuple[np.ndarray, np.ndarray]:
+    """Normalised image coordinates ((u - cx) / fx, (v - cy) / fy), each (H, W) float64, read-only."""
     K = camera.intrinsics
-    x = (u - K[0, 2]) / K[0, 0] * z
-    y = (v - K[1, 2]) / K[1, 1] * z
+    u = (np.arange(camera.width) - K[0, 2]) / K[0, 0]
+    v = (np.arange(camera.height) - K[1, 2]) / K[1, 1]
+    ru, rv = np.meshgrid(u, v)
+    ru.setflags(write=False)
+    rv.setflags(write=False)
+    return ru, rv
+
+
+def backproject(depth: np.ndarray, labels: np.ndarray, camera: CameraConfig) -> tuple[np.ndarray, np.ndarray]:
+    """Points (N, 3) float32 in the BASE frame and their labels (N,) for pixels with depth > 0.
+
+    ``depth`` (H, W) is the optical-frame z in metres; ``labels`` (H, W) int label ids.
+    """
+    valid = depth > 0
+    ru, rv = _pixel_rays(camera)
+    z = depth[valid].astype(np.float64)
+    x = ru[valid] * z
+    y = rv[valid] * z
     T = camera.pose_base
-    pts = np.stack([x, y, z], axis=1) @ T[:3, :3].T + T[:3, 3]
-    return pts.astype(np.float32), labels[v, u].astype(np.int32)
+    # Explicit 3x3 product: a BLAS matmul on (N, 3) wakes OpenBLAS threads that spin on a busy CPU.
+    pts = np.empty((len(z), 3), dtype=np.float32)
+    for row in range(3):
+        pts[:, row] = T[row, 0] * x + T[row, 1] * y + T[row, 2] * z + T[row, 3]
+    return pts, labels[valid].astype(np.int32)
 
 
 def plane_depth(camera: CameraConfig, T_world_camera: np.ndarray) -> np.ndarray:
     """Depth (H, W) of the ground plane z = 0 seen by the camera at pose ``T_world_camera``; 0 where
     the ray misses it or the hit lies beyond the far plane."""
-    K = camera.intrinsics
-    u, v = np.meshgrid(np.arange(camera.width), np.arange(camera.height))
-    rays_cam = np.stack([(u - K[0, 2]) / K[0, 0], (v - K[1, 2]) / K[1, 1], np.ones_like(u, float)], axis=-1)
-    rays_world_z = rays_cam @ T_world_camera[2, :3]
+    ru, rv = _pixel_rays(camera)
+    rays_world_z = T_world_camera[2, 0] * ru + T_world_camera[2, 1] * rv + T_world_camera[2, 2]
     origin_z = T_world_camera[2, 3]
     with np.errstate(divide="ignore", invalid="ignore"):
         depth = -origin_z / rays_world_z

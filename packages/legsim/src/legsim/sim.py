@@ -127,8 +127,7 @@ class SimulatorBase(ABC):
         self._push_force = np.zeros(3)
         self._push_steps_left = 0
         self._prev_lin_vel = np.zeros(3)
-        self._lin_acc = np.zeros(3)
-        self._last_torques = np.zeros(12)
+        self._last_command = np.zeros(12)
         self._forces_valid = False
 
     # ------------------------------------------------------------------ backend primitives
@@ -197,11 +196,14 @@ class SimulatorBase(ABC):
         if self._forces_valid:
             forces = self._read_foot_forces()
             contact = forces[:, 2] > 1e-6
+            # Finite difference over the last step of the trunk-origin velocity (both backends).
+            accel = (lin_vel - self._prev_lin_vel) * self._inv_dt
         else:
             # Placed but not stepped yet: no solver forces exist; report geometric contact.
             forces = np.zeros((4, 3))
             contact = self._read_foot_touching()
-        specific_force = rot.T @ (self._lin_acc - GRAVITY)
+            accel = self._zero3
+        specific_force = rot.T @ (accel - GRAVITY)
         return RobotState(
             time=self.time,
             base_pos=pos,
@@ -230,25 +232,28 @@ class SimulatorBase(ABC):
 
     def step(self, torques) -> None:
         """Advance one ``dt`` with joint ``torques`` (12,), N m, clipped to ``GO1.torque_limits``."""
-        tau = self.check_torques(torques)
+        tau = np.array(torques, dtype=np.float64)  # a copy: the caller may reuse its buffer
+        if tau.shape != (12,):
+            raise ValueError(f"torques must have shape (12,) in JOINT_NAMES order, got {tau.shape}")
+        if not math.isfinite(tau.sum()):  # NaN/inf anywhere makes the sum non-finite
+            raise ValueError(f"torques contain NaN or inf: {tau}")
         push = None
         if self._push_steps_left > 0:
             push = self._push_force
             self._push_steps_left -= 1
+        self._prev_lin_vel = self._base_lin_vel()
+        # Backends clip to the limits (MuJoCo through the motors' ctrlrange, Bullet explicitly).
         self._physics_step(tau, push)
+        self._last_command = tau
         self._forces_valid = True
-        self._last_torques = tau
         self._steps += 1
         if self._held_pose is not None:
             self._write_base(self._held_pose[0], self._held_pose[1], self._zero3, self._zero3)
-        lin_vel = self._base_lin_vel()
-        self._lin_acc = (lin_vel - self._prev_lin_vel) * self._inv_dt
-        self._prev_lin_vel = lin_vel
 
     @property
     def last_torques(self) -> np.ndarray:
         """The torques (12,) applied in the last step, after clipping, N m."""
-        return self._last_torques.copy()
+        return np.clip(self._last_command, self._neg_torque_limits, self._torque_limits)
 
     # ------------------------------------------------------------------ placement
     def reset(self, seed: int | None = None) -> RobotState:
@@ -259,7 +264,7 @@ class SimulatorBase(ABC):
         self._steps = 0
         self._held_pose = None
         self._push_steps_left = 0
-        self._last_torques = np.zeros(12)
+        self._last_command = np.zeros(12)
         self._after_reset()
         q = self.robot.standing_q if self.scene.robot_q is None else np.asarray(self.scene.robot_q, float)
         self._place_robot(np.asarray(self.scene.robot_base_position, float),
@@ -277,8 +282,6 @@ class SimulatorBase(ABC):
         self._forces_valid = False
         self._write_base(pos, quat / np.linalg.norm(quat), lin_vel, ang_vel_base)
         self._write_joints(q, dq)
-        self._prev_lin_vel = np.asarray(lin_vel, dtype=float).copy()
-        self._lin_acc = np.zeros(3)
 
     def set_robot_state(self, base_pos, base_quat, q, dq=None, base_lin_vel=None, base_ang_vel=None) -> None:
         """Place the robot: trunk pose (world, quat w x y z), joints (12,), optional velocities."""

@@ -10,6 +10,7 @@
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><box size="0.44 0.19 0.11"/></geometry>
+      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -25,6 +26,7 @@
     <visual>
       <origin xyz="0 0.045 0" rpy="1.57079633 0 0"/>
       <geometry><cylinder radius="0.046" length="0.04"/></geometry>
+      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0.045 0" rpy="1.57079633 0 0"/>
@@ -48,6 +50,7 @@
     <visual>
       <origin xyz="-0.012 0 -0.105" rpy="0 0 0"/>
       <geometry><box size="0.035 0.03 0.19"/></geometry>
+      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="-0.012 0 -0.105" rpy="0 0 0"/>
@@ -71,6 +74,7 @@
     <visual>
       <origin xyz="0.008 0 -0.1" rpy="0 0 0"/>
       <geometry><box size="0.02 0.02 0.16"/></geometry>
+      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0.008 0 -0.1" rpy="0 0 0"/>
@@ -94,6 +98,7 @@
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.023"/></geometry>
+      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -114,6 +119,7 @@
     <visual>
       <origin xyz="0 -0.045 0" rpy="1.57079633 0 0"/>
       <geometry><cylinder radius="0.046" length="0.04"/></geometry>
+      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 -0.045 0" rpy="1.57079633 0 0"/>
@@ -137,6 +143,7 @@
     <visual>
       <origin xyz="-0.012 0 -0.105" rpy="0 0 0"/>
       <geometry><box size="0.035 0.03 0.19"/></geometry>
+      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="-0.012 0 -0.105" rpy="0 0 0"/>
@@ -160,6 +167,7 @@
     <visual>
       <origin xyz="0.008 0 -0.1" rpy="0 0 0"/>
       <geometry><box size="0.02 0.02 0.16"/></geometry>
+      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0.008 0 -0.1" rpy="0 0 0"/>
@@ -183,6 +191,7 @@
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.023"/></geometry>
+      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -203,6 +212,7 @@
     <visual>
       <origin xyz="0 0.045 0" rpy="1.57079633 0 0"/>
       <geometry><cylinder radius="0.046" length="0.04"/></geometry>
+      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0.045 0" rpy="1.57079633 0 0"/>
@@ -226,6 +236,7 @@
     <visual>
       <origin xyz="-0.012 0 -0.105" rpy="0 0 0"/>
       <geometry><box size="0.035 0.03 0.19"/></geometry>
+      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="-0.012 0 -0.105" rpy="0 0 0"/>
@@ -249,6 +260,7 @@
     <visual>
       <origin xyz="0.008 0 -0.1" rpy="0 0 0"/>
       <geometry><box size="0.02 0.02 0.16"/></geometry>
+      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0.008 0 -0.1" rpy="0 0 0"/>
@@ -272,6 +284,7 @@
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.023"/></geometry>
+      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -292,6 +305,7 @@
     <visual>
       <origin xyz="0 -0.045 0" rpy="1.57079633 0 0"/>
       <geometry><cylinder radius="0.046" length="0.04"/></geometry>
+      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 -0.045 0" rpy="1.57079633 0 0"/>
@@ -315,6 +329,7 @@
     <visual>
       <origin xyz="-0.012 0 -0.105" rpy="0 0 0"/>
       <geometry><box size="0.035 0.03 0.19"/></geometry>
+      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="-0.012 0 -0.105" rpy="0 0 0"/>
@@ -338,6 +353,7 @@
     <visual>
       <origin xyz="0.008 0 -0.1" rpy="0 0 0"/>
       <geometry><box size="0.02 0.02 0.16"/></geometry>
+      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0.008 0 -0.1" rpy="0 0 0"/>
@@ -361,6 +377,7 @@
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.023"/></geometry>
+      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
