@@ -80,3 +80,13 @@ def test_urdf_loads_in_pybullet():
         assert sum(masses) == pytest.approx(GO1.mass)
     finally:
         pybullet.disconnect(cid)
+
+
+def test_leg_ik_inverts_forward_kinematics():
+    rng = np.random.default_rng(0)
+    for leg in LEG_NAMES:
+        for _ in range(50):
+            q = np.array([rng.uniform(-0.5, 0.5), rng.uniform(-0.3, 1.8), rng.uniform(-2.6, -0.95)])
+            np.testing.assert_allclose(GO1.leg_ik(leg, GO1.foot_position_leg(leg, q)), q, atol=1e-7)
+    with pytest.raises(ValueError, match="out of reach"):
+        GO1.leg_ik("FL", [0.8, 0.1, -0.2])
