@@ -19,7 +19,7 @@ from .gait import GaitConfig, GaitSchedule, bezier_swing, min_jerk, raibert_foot
 from .impedance import ImpedanceGains, clip_torques, impedance_torques, joint_limit_torques
 from .model import RobotModel, UnreachableError
 from .mpc import GRAVITY, ConvexMPC, MPCConfig, MPCError, StandQPConfig, solve_stand_qp
-from .state import RobotState, quat_to_rpy, wrap_angle, yaw_matrix
+from .state import RobotState, cross3, quat_to_rpy, wrap_angle, yaw_matrix
 from .trajectory import FootTrajectory, Segment
 
 __all__ = [
@@ -198,6 +198,16 @@ class LocoManipController:
         return self._foot_des_world.copy()
 
     @property
+    def velocity_command(self) -> tuple[float, float, float]:
+        """(vx, vy, yaw_rate) the walking state currently commands (world frame, m/s and rad/s)."""
+        return float(self._vel_ref[0]), float(self._vel_ref[1]), float(self._yaw_rate_ref)
+
+    @property
+    def com_reference(self) -> np.ndarray | None:
+        """(3,) CoM position the MPC tracks now (world, m), None before the first step."""
+        return None if self._com_ref is None else self._com_ref.copy()
+
+    @property
     def manipulating_leg(self) -> str | None:
         """The leg under impedance control in manipulation, if any."""
         return self._manip_leg
@@ -297,7 +307,7 @@ class LocoManipController:
             self._foot_des_world[leg] = p_des_w
             p_des_b = (p_des_w - est.base_pos) @ rot
             omega_w = rot @ est.base_ang_vel
-            v_des_b = (v_des_w - est.base_lin_vel - np.cross(omega_w, p_des_w - est.base_pos)) @ rot
+            v_des_b = (v_des_w - est.base_lin_vel - cross3(omega_w, p_des_w - est.base_pos)) @ rot
             gains = self.config.gains if self._fsm == "manipulation" else self.config.swing_gains
             tau[sl] = impedance_torques(kin.jacobians[leg], kin.foot_pos[leg], kin.foot_vel[leg], p_des_b,
                                         v_des_b, gains, kin.gravity_torques[sl])
@@ -664,7 +674,7 @@ class LocoManipController:
     def _mpc_state(self, est: RobotState, kin, com_w) -> np.ndarray:
         rot = est.rotation
         omega_w = rot @ est.base_ang_vel
-        com_vel = est.base_lin_vel + np.cross(omega_w, rot @ kin.com)
+        com_vel = est.base_lin_vel + cross3(omega_w, rot @ kin.com)
         return np.concatenate([est.rpy, com_w, omega_w, com_vel, [GRAVITY]])
 
     def _solve(self, est: RobotState, kin, feet_w, com_w) -> None:

@@ -91,7 +91,7 @@ class KalmanEstimator:
         y = np.zeros(28)
         r = np.zeros(28)
         omega_w = rot @ omega_b
-        rel_vel_w = kin.foot_vel @ rot.T + np.cross(omega_w, feet_rel_w)
+        rel_vel_w = kin.foot_vel @ rot.T + np.cross(omega_w[None, :], feet_rel_w)
         for leg in range(4):
             rows = slice(3 * leg, 3 * leg + 3)
             h[rows, 0:3] = -np.eye(3)

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-from math import comb
-
 import numpy as np
 
 __all__ = ["GaitConfig", "GaitSchedule", "raibert_foothold", "bezier_swing", "min_jerk"]
@@ -81,46 +79,35 @@ def raibert_foothold(hip_world: np.ndarray, base_pos: np.ndarray, base_vel: np.n
     v = np.asarray(base_vel, dtype=np.float64)
     v_des = np.asarray(desired_vel, dtype=np.float64)
     offset = hip_world - np.asarray(base_pos, dtype=np.float64)
-    turning = np.cross([0.0, 0.0, yaw_rate], offset)
+    turning = np.array([-yaw_rate * offset[1], yaw_rate * offset[0], 0.0])  # yaw_rate e_z x offset
     hip_future = hip_world + (v_des + turning) * swing_time_left
     foothold = hip_future + (v_des + turning) * stance_duration / 2.0 + gain * (v - v_des)
     foothold[2] = ground_height
     return foothold
 
 
-def _bezier(points: np.ndarray, s: float) -> tuple[np.ndarray, np.ndarray]:
-    """Position and d/ds of a Bezier curve with control points (n+1, d) at s in [0, 1]."""
-    n = points.shape[0] - 1
-    pos = sum(comb(n, i) * (1 - s) ** (n - i) * s ** i * points[i] for i in range(n + 1))
-    deriv = n * sum(comb(n - 1, i) * (1 - s) ** (n - 1 - i) * s ** i * (points[i + 1] - points[i])
-                    for i in range(n))
-    return pos, deriv
-
-
 def bezier_swing(start: np.ndarray, end: np.ndarray, height: float, s: float,
                  duration: float) -> tuple[np.ndarray, np.ndarray]:
     """Swing-foot position (3,) and velocity (3,) at progress s in [0,1] of a swing lasting duration (s).
 
-    Horizontal motion: a quintic Bezier with zero end velocities and accelerations; vertical: a Bezier rising
-    `height` above the higher end point at mid-swing, with zero vertical speed at lift-off and touch-down.
+    Both are quintic Bezier curves. Horizontal: control points (start x3, end x3), so velocity and
+    acceleration vanish at both ends. Vertical: (z0, z0, c, c, z1, z1) with c chosen so that the foot is
+    `height` above the higher end point at mid-swing; vertical speed is zero at lift-off and touch-down.
     """
     start = np.asarray(start, dtype=np.float64)
     end = np.asarray(end, dtype=np.float64)
-    s = float(np.clip(s, 0.0, 1.0))
-    horizontal = np.array([start, start, start, end, end, end])
-    pos_h, d_h = _bezier(horizontal, s)
-    top = max(start[2], end[2]) + height
-    # Control heights chosen so that the apex is at `height` above the higher end: z(0.5) = top.
-    vertical = np.array([[start[2]], [start[2]], [top + (top - start[2]) / 2.0], [top + (top - end[2]) / 2.0],
-                         [end[2]], [end[2]]])
-    # Rescale the two middle control points so that the curve peaks exactly at `top` when s = 0.5.
-    base_half, _ = _bezier(np.array([[start[2]], [start[2]], [0.0], [0.0], [end[2]], [end[2]]]), 0.5)
-    unit_half, _ = _bezier(np.array([[0.0], [0.0], [1.0], [1.0], [0.0], [0.0]]), 0.5)
-    mid = (top - base_half[0]) / unit_half[0]
-    vertical[2, 0] = vertical[3, 0] = mid
-    pos_v, d_v = _bezier(vertical, s)
-    pos = np.array([pos_h[0], pos_h[1], pos_v[0]])
-    vel = np.array([d_h[0], d_h[1], d_v[0]]) / duration
+    s = min(max(float(s), 0.0), 1.0)
+    r = 1.0 - s
+    z0, z1 = start[2], end[2]
+    top = max(z0, z1) + height
+    c = (32.0 * top - 6.0 * z0 - 6.0 * z1) / 20.0  # Bernstein weights at s = 1/2: 6/32, 20/32, 6/32
+    shape = 10 * s ** 3 * r ** 2 + 5 * s ** 4 * r + s ** 5
+    shape_rate = 30 * s ** 2 * r ** 2
+    pos = start + (end - start) * shape
+    vel = (end - start) * (shape_rate / duration)
+    b = (r ** 5, 5 * s * r ** 4, 10 * s ** 2 * r ** 3, 10 * s ** 3 * r ** 2, 5 * s ** 4 * r, s ** 5)
+    pos[2] = z0 * (b[0] + b[1]) + c * (b[2] + b[3]) + z1 * (b[4] + b[5])
+    vel[2] = 5.0 * ((c - z0) * 4 * s * r ** 3 + (z1 - c) * 4 * s ** 3 * r) / duration
     return pos, vel
 
 

@@ -15,6 +15,7 @@ __all__ = [
     "rpy_to_matrix",
     "yaw_matrix",
     "skew",
+    "cross3",
     "wrap_angle",
 ]
 
@@ -141,6 +142,11 @@ def yaw_matrix(yaw: float) -> np.ndarray:
 def skew(v: np.ndarray) -> np.ndarray:
     """(3,) -> (3,3) cross-product matrix, skew(a) @ b = a x b."""
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def cross3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b for two (3,) vectors (numpy.cross is slow on single vectors)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
 def wrap_angle(angle: float) -> float:

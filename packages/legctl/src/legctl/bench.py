@@ -1,0 +1,128 @@
+"""`python -m legctl bench --json`: MPC solve times per contact pattern, impedance and kinematics timings."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import os
+import platform
+import time
+
+import numpy as np
+
+from .controller import LocoManipController, default_config
+from .impedance import ImpedanceGains, impedance_torques
+from .model import RobotModel
+from .mpc import GRAVITY, ConvexMPC
+from .state import RobotState
+
+__all__ = ["run_benchmarks", "main"]
+
+_DEFAULT_URDF = os.path.join(os.path.dirname(__file__), "..", "..", "tests", "data", "go1.urdf")
+
+
+def _schedules(horizon: int) -> dict[str, np.ndarray]:
+    half = horizon // 2
+    return {
+        "stand": np.ones((horizon, 4), bool),
+        "three_leg": np.tile([False, True, True, True], (horizon, 1)),
+        "trot": np.array([[True, False, False, True]] * half + [[False, True, True, False]] * (horizon - half)),
+    }
+
+
+def _mpc_times(model: RobotModel, config, n: int, seed: int) -> dict:
+    stand_q = np.tile([0.0, 0.9, -1.8], 4)
+    mpc = ConvexMPC(model.mass, model.centroidal_inertia(stand_q), config)
+    feet = model.foot_positions_base(stand_q)
+    com = model.com_base(stand_q)
+    rng = np.random.default_rng(seed)
+    out = {}
+    for name, schedule in _schedules(config.horizon).items():
+        shift = np.array([-0.04, -0.03, 0.0]) if name == "three_leg" else np.zeros(3)
+        times = []
+        for _ in range(n):
+            x0 = np.zeros(13)
+            x0[0:3] = rng.normal(0, 0.02, 3)
+            x0[3:6] = np.array([0.0, 0.0, 0.28 + com[2]]) + shift + rng.normal(0, 0.005, 3)
+            x0[6:9] = rng.normal(0, 0.1, 3)
+            x0[9:12] = rng.normal(0, 0.05, 3)
+            x0[12] = GRAVITY
+            x_ref = np.tile(x0, (config.horizon, 1))
+            x_ref[:, 0:3] = 0.0
+            x_ref[:, 3:6] = np.array([0.0, 0.0, 0.28 + com[2]]) + shift
+            x_ref[:, 6:12] = 0.0
+            foot_rel = feet - com - shift + rng.normal(0, 0.005, (4, 3))
+            start = time.perf_counter()
+            mpc.solve(x0, x_ref, foot_rel, schedule)
+            times.append((time.perf_counter() - start) * 1e3)
+        times = np.array(times)
+        out[name] = {"median": float(np.median(times)), "p95": float(np.percentile(times, 95)),
+                     "n_variables": int(3 * sum(int(schedule[b0].sum()) for b0, _ in mpc._blocks(schedule)))}
+    return out
+
+
+def _time_us(fn, n: int) -> float:
+    fn()
+    start = time.perf_counter()
+    for _ in range(n):
+        fn()
+    return (time.perf_counter() - start) / n * 1e6
+
+
+def run_benchmarks(urdf_path: str, n: int = 300, seed: int = 0) -> dict:
+    """All timings as a dict (ms for the MPC, us for the rest)."""
+    model = RobotModel.from_urdf(urdf_path)
+    cfg = default_config()
+    stand_q = np.tile([0.0, 0.9, -1.8], 4)
+    result = {"mpc_solve_ms": _mpc_times(model, cfg.mpc, n, seed)}
+    unblocked = dataclasses.replace(cfg.mpc, input_blocking=1)
+    result["mpc_solve_ms_unblocked"] = _mpc_times(model, unblocked, max(50, n // 3), seed)
+    kin = model.kinematics(stand_q)
+    gains = ImpedanceGains()
+    target = kin.foot_pos[0] + np.array([0.05, 0.0, 0.05])
+    result["impedance_us"] = _time_us(lambda: impedance_torques(kin.jacobians[0], kin.foot_pos[0], kin.foot_vel[0],
+                                                                target, np.zeros(3), gains,
+                                                                kin.gravity_torques[:3]), 5 * n)
+    result["kinematics_us"] = _time_us(lambda: model.kinematics(stand_q, np.zeros(12)), 5 * n)
+    controller = LocoManipController(model, cfg)
+    state = RobotState(time=0.0, base_pos=np.array([0.0, 0.0, 0.28]), base_quat=np.array([1.0, 0, 0, 0]),
+                       base_lin_vel=np.zeros(3), base_ang_vel=np.zeros(3), q=stand_q, dq=np.zeros(12),
+                       foot_contact=np.ones(4, bool))
+    steps = [0]
+
+    def control_step():
+        steps[0] += 1
+        controller.step(dataclasses.replace(state, time=steps[0] * cfg.dt))
+
+    # Amortised over solves: one MPC solve every cfg.mpc.solve_every steps, as in closed loop.
+    result["controller_step_us"] = _time_us(control_step, 10 * cfg.mpc.solve_every)
+    result["config"] = {"horizon": cfg.mpc.horizon, "mpc_dt_s": cfg.mpc.dt, "input_blocking": cfg.mpc.input_blocking,
+                        "solve_every_steps": cfg.mpc.solve_every}
+    result["machine"] = {"cpus": os.cpu_count(), "python": platform.python_version(),
+                         "load_avg_1min": os.getloadavg()[0]}
+    return result
+
+
+def main(argv: list[str] | None = None) -> int:
+    """CLI entry: bench [--json] [--urdf PATH] [-n N]."""
+    parser = argparse.ArgumentParser(prog="python -m legctl")
+    sub = parser.add_subparsers(dest="command", required=True)
+    bench = sub.add_parser("bench", help="time the MPC, impedance law and kinematics")
+    bench.add_argument("--json", action="store_true")
+    bench.add_argument("--urdf", default=os.path.normpath(_DEFAULT_URDF),
+                       help="robot URDF (default: the Go1 copy in legctl's tests/data)")
+    bench.add_argument("-n", type=int, default=300, help="solves per contact pattern")
+    args = parser.parse_args(argv)
+    if not os.path.isfile(args.urdf):
+        parser.error(f"URDF not found: {args.urdf}; pass --urdf (e.g. the output of legsim.urdf_path())")
+    result = run_benchmarks(args.urdf, n=args.n)
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        for name, stats in result["mpc_solve_ms"].items():
+            print(f"mpc {name:10s} median {stats['median']:.3f} ms  p95 {stats['p95']:.3f} ms  "
+                  f"({stats['n_variables']} variables)")
+        print(f"impedance {result['impedance_us']:.1f} us, kinematics {result['kinematics_us']:.1f} us, "
+              f"controller step {result['controller_step_us']:.1f} us")
+    return 0

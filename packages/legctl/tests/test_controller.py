@@ -1,0 +1,230 @@
+"""FSM transitions, events and MPC failure handling on scripted (kinematic) state streams."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from legctl import LocoManipController, MPCError, RobotState, default_config
+from legctl.state import matrix_to_quat, rpy_to_matrix, yaw_matrix
+
+FAST = dict(com_shift_time=0.3, lift_time=0.15, touch_time=0.1, push_speed=0.4, push_hold_time=0.05,
+            retract_time=0.15, settle_time=0.1, approach_speed=0.8, place_time=0.2)
+
+
+class KinematicPlant:
+    """A scripted robot that tracks the controller's references perfectly (no dynamics): the CoM follows the
+    MPC's CoM reference, an impedance-controlled foot follows its target (by IK), walking integrates the
+    velocity command. Enough to drive the FSM through its states."""
+
+    def __init__(self, model, height=0.28):
+        self.model = model
+        self.q = np.tile([0.0, 0.9, -1.8], 4)
+        feet = model.foot_positions_base(self.q)
+        self.base_pos = np.array([0.0, 0.0, height])
+        del feet
+        self.yaw = 0.0
+        self.time = 0.0
+        self.rpy_override = None
+        self.track_feet = True  # IK the impedance-controlled feet onto their targets
+
+    def state(self) -> RobotState:
+        rpy = self.rpy_override if self.rpy_override is not None else np.array([0.0, 0.0, self.yaw])
+        return RobotState(time=self.time, base_pos=self.base_pos.copy(),
+                          base_quat=matrix_to_quat(rpy_to_matrix(rpy)), base_lin_vel=np.zeros(3),
+                          base_ang_vel=np.zeros(3), q=self.q.copy(), dq=np.zeros(12),
+                          foot_contact=np.ones(4, bool))
+
+    def step(self, controller) -> np.ndarray:
+        tau = controller.step(self.state())
+        dt = controller.config.dt
+        com_ref = controller.com_reference
+        rot = yaw_matrix(self.yaw)
+        if controller.fsm_state == "walking":
+            vx, vy, wz = controller.velocity_command
+            self.base_pos[:2] += np.array([vx, vy]) * dt
+            self.yaw += wz * dt
+        elif com_ref is not None:
+            com_w = self.base_pos + rot @ self.model.com_base(self.q)
+            self.base_pos[:2] += (com_ref - com_w)[:2]
+        targets = controller.foot_targets_world if self.track_feet else np.full((4, 3), np.nan)
+        for leg, name in enumerate(self.model.leg_names):
+            if np.all(np.isfinite(targets[leg])):
+                target_b = rot.T @ (targets[leg] - self.base_pos)
+                res = self.model.inverse_kinematics(name, target_b, q_init=self.q, max_iter=5)
+                self.q[self.model.leg_joints(name)] = res.q_leg
+        self.time += dt
+        return tau
+
+
+def _run(plant, controller, seconds, until=None):
+    visited = []
+    for _ in range(int(round(seconds / controller.config.dt))):
+        tau = plant.step(controller)
+        assert tau.shape == (12,) and np.all(np.isfinite(tau))
+        assert np.all(np.abs(tau) <= controller.model.torque_limits + 1e-9)
+        key = (controller.fsm_state, controller.phase)
+        if not visited or visited[-1] != key:
+            visited.append(key)
+        if until is not None and until(controller):
+            break
+    return visited
+
+
+@pytest.fixture()
+def fast_controller(model):
+    return LocoManipController(model, dataclasses.replace(default_config(), **FAST))
+
+
+def test_manipulation_runs_the_paper_fsm(model, fast_controller):
+    ctl = fast_controller
+    plant = KinematicPlant(model)
+    _run(plant, ctl, 0.1)
+    assert ctl.fsm_state == "qp_stand"
+    hip = model.hip_positions[0]
+    contact = np.array([hip[0] + 0.1, 0.13, -0.2])
+    assert ctl.manipulate("FL", contact, np.array([0.06, 0.0, 0.0]))
+    visited = _run(plant, ctl, 8.0, until=lambda c: not c.busy)
+    states = [v[0] for v in visited]
+    # QP Stand -> COM Shift -> Manipulation -> Post-Act COM Shift -> QP Stand, in that order
+    order = [s for i, s in enumerate(states) if i == 0 or states[i - 1] != s]
+    assert order == ["com_shift", "manipulation", "post_com_shift", "qp_stand"]
+    phases = [p for s, p in visited if s == "manipulation"]
+    for expected in ("lift", "approach", "touch", "push", "hold", "retract"):
+        assert expected in phases, (expected, phases)
+    assert phases.index("approach") < phases.index("touch") < phases.index("push") < phases.index("retract")
+    kinds = [(e.kind, e.command) for e in ctl.events]
+    assert ("done", "manipulate") in kinds
+    event = ctl.poll_event()
+    assert event.kind == "done" and ctl.poll_event() is None
+
+
+def test_precontact_point_is_offset_along_the_motion(model, fast_controller):
+    ctl = fast_controller
+    plant = KinematicPlant(model)
+    _run(plant, ctl, 0.05)
+    state = plant.state()
+    contact_b = np.array([0.3, 0.13, -0.2])
+    motion_b = np.array([0.0, 0.08, 0.0])
+    assert ctl.manipulate("FL", contact_b, motion_b)
+    _run(plant, ctl, 5.0, until=lambda c: c.phase == "touch")
+    seg = ctl._foot_traj.segment_at(plant.time)
+    contact_w = state.base_pos + state.rotation @ contact_b
+    np.testing.assert_allclose(seg.end, contact_w, atol=1e-9)
+    np.testing.assert_allclose(seg.start, contact_w - 0.04 * np.array([0, 1.0, 0]), atol=1e-9)
+
+
+def test_unreachable_contact_is_reported_not_executed(model, fast_controller):
+    ctl = fast_controller
+    plant = KinematicPlant(model)
+    _run(plant, ctl, 0.05)
+    assert not ctl.manipulate("FL", np.array([0.8, 0.1, -0.1]), np.array([0.1, 0, 0]))
+    assert ctl.fsm_state == "qp_stand"
+    event = ctl.poll_event()
+    assert event.kind == "unreachable" and "cannot reach" in event.detail
+
+
+def test_bad_commands_raise(model, fast_controller):
+    ctl = fast_controller
+    with pytest.raises(RuntimeError, match="step"):
+        ctl.manipulate("FL", np.array([0.3, 0.1, -0.2]), np.array([0.1, 0, 0]))
+    plant = KinematicPlant(model)
+    _run(plant, ctl, 0.01)
+    with pytest.raises(ValueError, match="manipulation leg"):
+        ctl.manipulate("RL", np.array([0.3, 0.1, -0.2]), np.array([0.1, 0, 0]))
+    with pytest.raises(ValueError, match="finite"):
+        ctl.manipulate("FL", np.array([np.nan, 0.1, -0.2]), np.array([0.1, 0, 0]))
+    with pytest.raises(ValueError, match="non-zero"):
+        ctl.manipulate("FL", np.array([0.3, 0.1, -0.2]), np.zeros(3))
+    with pytest.raises(ValueError, match="finite"):
+        ctl.walk_to(np.inf, 0.0, 0.0)
+    with pytest.raises(TypeError, match="RobotState"):
+        ctl.step("not a state")
+
+
+def test_manipulation_timeout_retracts(model):
+    cfg = dataclasses.replace(default_config(), **{**FAST, "manipulation_timeout": 0.3, "push_speed": 0.05})
+    ctl = LocoManipController(model, cfg)
+    plant = KinematicPlant(model)
+    _run(plant, ctl, 0.05)
+    assert ctl.manipulate("FR", np.array([0.3, -0.13, -0.2]), np.array([0.1, 0, 0]))
+    _run(plant, ctl, 10.0, until=lambda c: not c.busy)
+    kinds = [e.kind for e in ctl.events]
+    assert "timeout" in kinds and kinds[-1] == "done"
+    assert ctl.fsm_state == "qp_stand"
+
+
+def test_lift_leg_holds_and_moves_then_stands(model, fast_controller):
+    ctl = fast_controller
+    plant = KinematicPlant(model)
+    _run(plant, ctl, 0.05)
+    target = model.foot_positions_base(plant.q)[1] + np.array([0.06, 0.0, 0.08])
+    assert ctl.lift_leg("FR", target)
+    _run(plant, ctl, 3.0, until=lambda c: c.phase == "hold")
+    assert ctl.fsm_state == "manipulation" and ctl.manipulating_leg == "FR"
+    _run(plant, ctl, 0.1)
+    assert ctl.phase == "hold"  # holds until told otherwise
+    assert ctl.lift_leg("FR", target + np.array([0.03, 0.0, 0.02]))
+    _run(plant, ctl, 2.0, until=lambda c: c.phase == "hold")
+    ctl.stand()
+    _run(plant, ctl, 5.0, until=lambda c: not c.busy)
+    assert ctl.fsm_state == "qp_stand"
+    assert ("done", "lift_leg") in [(e.kind, e.command) for e in ctl.events]
+
+
+def test_walk_to_commands_velocity_and_stops(model, fast_controller):
+    ctl = fast_controller
+    plant = KinematicPlant(model)
+    plant.track_feet = False  # the FSM only needs the base to follow the velocity command
+    _run(plant, ctl, 0.05)
+    ctl.walk_to(0.2, -0.08, 0.3)
+    _run(plant, ctl, 0.3)
+    assert ctl.fsm_state == "walking"
+    vx, vy, wz = ctl.velocity_command
+    assert vx > 0 and vy < 0 and wz > 0
+    assert np.hypot(vx, vy) <= ctl.config.walk_speed + 1e-9
+    _run(plant, ctl, 20.0, until=lambda c: not c.busy)
+    assert ctl.fsm_state == "qp_stand"
+    assert ("done", "walk_to") in [(e.kind, e.command) for e in ctl.events]
+    assert np.hypot(plant.base_pos[0] - 0.2, plant.base_pos[1] + 0.08) < 0.03
+    assert abs(plant.yaw - 0.3) < 0.04
+
+
+def test_fall_goes_limp(model, fast_controller):
+    ctl = fast_controller
+    plant = KinematicPlant(model)
+    _run(plant, ctl, 0.05)
+    plant.rpy_override = np.array([np.radians(50.0), 0.0, 0.0])
+    state = dataclasses.replace(plant.state(), dq=np.full(12, 2.0))
+    tau = ctl.step(state)
+    assert ctl.fsm_state == "fallen"
+    np.testing.assert_allclose(tau, -ctl.config.limp_damping * 2.0)
+    assert ctl.poll_event().kind == "fell"
+    low = dataclasses.replace(plant.state(), base_pos=np.array([0.0, 0.0, 0.1]))
+    ctl2 = LocoManipController(model, dataclasses.replace(default_config(), **FAST))
+    ctl2.step(low)
+    assert ctl2.fsm_state == "fallen"
+    with pytest.raises(RuntimeError, match="fallen"):
+        ctl2.walk_to(1.0, 0.0, 0.0)
+
+
+def test_mpc_failure_falls_back_then_raises_when_asked(model, monkeypatch):
+    ctl = LocoManipController(model, dataclasses.replace(default_config(), **FAST))
+    plant = KinematicPlant(model)
+    _run(plant, ctl, 0.2)  # some good solves first
+
+    def broken(*args, **kwargs):
+        raise MPCError("MPC QP failed: status PIQP_NUMERICS (injected)")
+
+    monkeypatch.setattr(ctl.mpc, "solve", broken)
+    _run(plant, ctl, 0.5)
+    details = [e.detail for e in ctl.events if e.kind == "mpc_fallback"]
+    assert any("last good forces" in d for d in details)
+    assert any("static stand QP" in d for d in details)
+    # the stand QP still carries the weight
+    plan = ctl._plan.forces[0]
+    assert plan[:, 2].sum() == pytest.approx(model.mass * 9.81, rel=0.05)
+    strict = LocoManipController(model, dataclasses.replace(default_config(), on_mpc_failure="raise"))
+    monkeypatch.setattr(strict.mpc, "solve", broken)
+    with pytest.raises(MPCError, match="injected"):
+        strict.step(KinematicPlant(model).state())
