@@ -31,7 +31,7 @@ def method_legs(method: str) -> tuple[str, ...]:
 
 def bundled_checkpoint(task: str, method: str) -> Path | None:
     """Returns the shipped checkpoint of a learned method on a task, or None where none ships."""
-    for name in (f"{task}__{method}.zip", f"any__{method}.zip"):
+    for name in (f"{task}__{method}.pt", f"any__{method}.pt"):
         path = CHECKPOINT_DIR / name
         if path.exists():
             return path
@@ -40,15 +40,22 @@ def bundled_checkpoint(task: str, method: str) -> Path | None:
 
 def make_policy(method: str, task: str, checkpoint: str | Path | None, seed: int, motion_scale_m: float):
     """Returns an object with `act(Observation) -> Action` for a method."""
-    legs = method_legs(method)
     if method == "planning":
-        return pcpolicy.PlanningPolicy(legs=legs, motion_scale_m=motion_scale_m, flip="flip" in task)
-    path = Path(checkpoint) if checkpoint else bundled_checkpoint(task, method)
+        return pcpolicy.PlanningPolicy(legs=method_legs(method), motion_scale=motion_scale_m)
+    # The baselines that learn part of the action reuse a trained critic/actor map: random-location takes
+    # the learned motion at a uniform point, flow the learned location with the goal flow as the motion.
+    trained_as = "ours-left-leg" if method in ("random-location", "flow") else method
+    path = Path(checkpoint) if checkpoint else bundled_checkpoint(task, trained_as)
     if path is None:
         raise FileNotFoundError(
             f"no checkpoint for method {method!r} on task {task!r}: pass --checkpoint or train one with "
-            f"`legmanip train --task {task} --method {method}`")
-    return pcpolicy.Policy.from_checkpoint(path)
+            f"`legmanip train --task {task} --method {trained_as}`")
+    policy = pcpolicy.Policy.from_checkpoint(path)
+    if method == "random-location":
+        return pcpolicy.RandomLocationPolicy(policy, seed=seed)
+    if method == "flow":
+        return pcpolicy.FlowPolicy(policy, motion_scale=motion_scale_m)
+    return policy
 
 
 @dataclass(frozen=True, kw_only=True)

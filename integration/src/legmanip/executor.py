@@ -237,6 +237,8 @@ class FullExecutor:
         controller = scene.executor_state["controller"]
         t0 = sim.time
         push = np.asarray(motion, dtype=np.float64) * config.motion_scale_m
+        while controller.poll_event() is not None:  # events of earlier commands (the stand) are history
+            pass
         controller.manipulate(leg, contact_base, push)
         path = []
         event = None
@@ -250,7 +252,8 @@ class FullExecutor:
             if frames is not None and k % 40 == 0:
                 frames.append(sim.render(320, 240))
             event = controller.poll_event()
-            if event is not None and event.kind in ("done", "unreachable", "fell", "timeout"):
+            if event is not None and (event.kind == "fell" or (
+                    event.command == "manipulate" and event.kind in ("done", "unreachable", "timeout"))):
                 break
         kind = event.kind if event is not None else "timeout"
         if kind != "fell":

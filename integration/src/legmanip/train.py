@@ -1,0 +1,191 @@
+"""`legmanip train`: HybridTD3 on a task, resumable, with TensorBoard logs, periodic evaluation and checkpoints.
+
+Everything that training has saved survives a killed process: the model, its optimisers, the replay buffer
+and the counters are written atomically every `--checkpoint-every` env steps to OUT/checkpoint, and
+`--resume` continues from there with the same step count.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pcpolicy
+import torch
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.monitor import Monitor
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+from legmanip.env import EnvConfig, LegManipEnv
+from legmanip.evaluate import method_legs, run_episodes, summarise
+
+TRAINABLE_METHODS = ("ours", "ours-left-leg")
+
+
+def make_env_factory(config: EnvConfig, seed: int, rank: int):
+    """Returns a thunk that builds one monitored environment (for vectorised training)."""
+
+    def build():
+        torch.set_num_threads(1)
+        env = Monitor(LegManipEnv(config), info_keywords=("is_success",))
+        env.reset(seed=seed * 1000 + rank)
+        return env
+
+    return build
+
+
+def make_vec_env(config: EnvConfig, n_envs: int, seed: int):
+    """Returns `n_envs` environments, in subprocesses when more than one (one per core)."""
+    factories = [make_env_factory(config, seed, rank) for rank in range(n_envs)]
+    if n_envs == 1:
+        return DummyVecEnv(factories)
+    return SubprocVecEnv(factories, start_method="forkserver")
+
+
+def save_atomically(model: pcpolicy.HybridTD3, directory: Path) -> None:
+    """Writes the full training state to `directory` so that a kill mid-write leaves the old one intact."""
+    staging = directory.with_name(directory.name + ".tmp")
+    if staging.exists():
+        shutil.rmtree(staging)
+    model.save_training_state(staging)
+    if directory.exists():
+        old = directory.with_name(directory.name + ".old")
+        if old.exists():
+            shutil.rmtree(old)
+        directory.rename(old)
+        staging.rename(directory)
+        shutil.rmtree(old)
+    else:
+        staging.rename(directory)
+
+
+class TrainingCallback(BaseCallback):
+    """Checkpoints and evaluates every so many env steps; logs success to TensorBoard."""
+
+    def __init__(self, out: Path, checkpoint_every: int, eval_every: int, eval_env_config: EnvConfig,
+                 eval_episodes: int, seed: int):
+        super().__init__()
+        self.out = out
+        self.checkpoint_every = checkpoint_every
+        self.eval_every = eval_every
+        self.eval_env_config = eval_env_config
+        self.eval_episodes = eval_episodes
+        self.seed = seed
+        self._last_checkpoint = 0
+        self._last_eval = 0
+
+    def _on_training_start(self) -> None:
+        self._last_checkpoint = self._last_eval = self.num_timesteps
+
+    def _on_step(self) -> bool:
+        for info in self.locals.get("infos", []):
+            if "episode" in info:
+                self.logger.record_mean("rollout/success_rate", float(info.get("is_success", False)))
+        if self.checkpoint_every and self.num_timesteps - self._last_checkpoint >= self.checkpoint_every:
+            self._last_checkpoint = self.num_timesteps
+            save_atomically(self.model, self.out / "checkpoint")
+        if self.eval_every and self.num_timesteps - self._last_eval >= self.eval_every:
+            self._last_eval = self.num_timesteps
+            self.evaluate()
+        return True
+
+    def evaluate(self) -> dict:
+        """Runs the current policy greedily on held-out episodes and appends the result to evals.jsonl."""
+        env = LegManipEnv(self.eval_env_config)
+        outcomes = run_episodes(env, self.model.to_policy(), self.eval_episodes, seed=10_000 + self.seed)
+        env.close()
+        result = summarise(outcomes, steps=int(self.num_timesteps))
+        self.logger.record("eval/success_rate", result["success_rate"])
+        self.logger.record("eval/mean_final_flow_m", result["mean_final_flow_m"])
+        with open(self.out / "evals.jsonl", "a") as log:
+            log.write(json.dumps(result) + "\n")
+        return result
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Trains (or resumes training of) a policy and writes OUT/policy.pt."""
+    parser = argparse.ArgumentParser(prog="legmanip train", description=__doc__)
+    parser.add_argument("--task", required=True)
+    parser.add_argument("--method", default="ours", choices=TRAINABLE_METHODS)
+    parser.add_argument("--fidelity", default="proxy", choices=("proxy", "full"))
+    parser.add_argument("--sim", default="mujoco", choices=("mujoco", "pybullet"))
+    parser.add_argument("--steps", type=int, required=True, help="total env steps (primitives)")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--out", type=Path, required=True)
+    parser.add_argument("--resume", action="store_true")
+    parser.add_argument("--n-envs", type=int, default=2)
+    parser.add_argument("--network", default="cpu", choices=("cpu", "paper"))
+    parser.add_argument("--learning-starts", type=int, default=None, help="default: min(10000, steps / 5)")
+    parser.add_argument("--checkpoint-every", type=int, default=200)
+    parser.add_argument("--eval-every", type=int, default=0)
+    parser.add_argument("--eval-episodes", type=int, default=10)
+    parser.add_argument("--no-progress", action="store_true")
+    args = parser.parse_args(argv)
+    torch.set_num_threads(max(1, (os.cpu_count() or 2) // max(1, args.n_envs)))
+
+    # Environments
+    legs = method_legs(args.method)
+    env_config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=legs)
+    env = make_vec_env(env_config, args.n_envs, args.seed)
+    args.out.mkdir(parents=True, exist_ok=True)
+
+    # Model: fresh or resumed
+    checkpoint = args.out / "checkpoint"
+    if args.resume and (checkpoint / "model.zip").exists():
+        model = pcpolicy.HybridTD3.load_training_state(checkpoint, env)
+        model.set_logger(_logger(args.out))
+        print(f"resumed from {checkpoint} at {model.num_timesteps} env steps", file=sys.stderr)
+    else:
+        if args.resume:
+            print(f"no checkpoint in {checkpoint}: starting fresh", file=sys.stderr)
+        learning_starts = args.learning_starts if args.learning_starts is not None else min(10_000, args.steps // 5)
+        # The replay buffer holds every transition of the run (800 points x 3 per observation, twice): size it
+        # to the run rather than to SB3's 1M default, which would not fit in memory.
+        agent_config = pcpolicy.default_config(legs=legs, scale=args.network, learning_starts=learning_starts,
+                                               buffer_size=max(args.steps, 1))
+        model = pcpolicy.HybridTD3("PointCloudPolicy", env, agent_config, seed=args.seed)
+        model.set_logger(_logger(args.out))
+        (args.out / "train_config.json").write_text(json.dumps({
+            "command": "legmanip train " + " ".join(argv if argv is not None else sys.argv[1:]),
+            "task": args.task, "method": args.method, "fidelity": args.fidelity, "sim": args.sim,
+            "seed": args.seed, "steps": args.steps, "n_envs": args.n_envs, "network": args.network,
+            "learning_starts": learning_starts, "legmanip": _versions(),
+        }, indent=2))
+
+    # Learn
+    remaining = args.steps - int(model.num_timesteps)
+    callback = TrainingCallback(args.out, args.checkpoint_every, args.eval_every, env_config, args.eval_episodes,
+                                args.seed)
+    started = time.perf_counter()
+    if remaining > 0:
+        model.learn(remaining, callback=callback, reset_num_timesteps=False, progress_bar=not args.no_progress)
+    save_atomically(model, checkpoint)
+    policy_path = model.to_policy().save(args.out / "policy.pt")
+    env.close()
+    print(json.dumps({"policy": str(policy_path), "env_steps": int(model.num_timesteps),
+                      "wall_s": round(time.perf_counter() - started, 1)}))
+    return 0
+
+
+def _logger(out: Path):
+    from stable_baselines3.common.logger import configure
+
+    return configure(str(out / "tb"), ["tensorboard", "csv"])
+
+
+def _versions() -> dict:
+    import legctl
+    import legsim
+    import ptreg
+
+    import legmanip
+
+    return {"legmanip": legmanip.__version__, "legsim": legsim.__version__, "legctl": legctl.__version__,
+            "ptreg": ptreg.__version__, "pcpolicy": pcpolicy.__version__, "numpy": np.__version__,
+            "torch": torch.__version__}
