@@ -1,0 +1,60 @@
+"""Closed-loop controller checks (short versions) in both simulators; the full matrix is marked slow."""
+
+import json
+
+import numpy as np
+import pytest
+
+from legmanip import controller_check as cc
+
+REQUIRED = {"scenario", "sim", "fell", "metrics", "mpc_solve_ms_median", "realtime_factor", "pass"}
+
+# Default suite: a spread over scenarios and both simulators that fits ~1-2 minutes on two busy cores.
+FAST_CASES = [("track_FL", "mujoco"), ("walk", "mujoco"), ("push_recovery", "pybullet"), ("lift_FR", "pybullet")]
+SLOW_CASES = [(s, b) for b in ("mujoco", "pybullet") for s in cc.SCENARIOS
+              if (s, b) not in FAST_CASES and (s, b) != ("stand", "mujoco")]
+
+
+def _check(result: dict) -> None:
+    assert REQUIRED <= set(result), set(result)
+    assert result["fell"] is False, result
+    assert np.isfinite(result["mpc_solve_ms_median"]) and result["realtime_factor"] > 0
+    family = result["scenario"].split("_")[0] if result["scenario"] != "push_recovery" else "push_recovery"
+    for metric, bound in cc.TARGETS[family].items():
+        assert result[metric] < bound, (metric, result[metric], bound, result)
+    assert result["pass"] is True, result
+
+
+def test_cli_stand_mujoco_json(capsys):
+    code = cc.main(["--sim", "mujoco", "--short", "--json", "--scenario", "stand"])
+    report = json.loads(capsys.readouterr().out)
+    assert code == 0 and report["pass"] is True and report["short"] is True
+    assert [r["scenario"] for r in report["results"]] == ["stand"]
+    _check(report["results"][0])
+
+
+@pytest.mark.parametrize(("scenario", "sim"), FAST_CASES)
+def test_short_scenario(scenario, sim):
+    _check(cc.run_scenario(scenario, sim, short=True).to_dict())
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("scenario", "sim"), SLOW_CASES)
+def test_short_scenario_rest(scenario, sim):
+    _check(cc.run_scenario(scenario, sim, short=True).to_dict())
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sim", ["mujoco", "pybullet"])
+def test_full_controller_check(sim):
+    report = cc.run_checks([sim], short=False)
+    for result in report["results"]:
+        _check(result)
+    assert report["pass"]
+
+
+def test_bad_arguments():
+    with pytest.raises(ValueError, match="unknown scenario"):
+        cc.run_scenario("dance", "mujoco")
+    with pytest.raises(SystemExit):
+        cc.main(["--sim", "gazebo"])
