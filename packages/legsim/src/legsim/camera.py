@@ -78,8 +78,8 @@ class DepthNoise:
     is given, so a seeded episode gives the same noisy frames.
     """
 
-    depth_std_m: float = 0.002  # at 1 m
-    depth_std_per_m: float = 0.0  # extra standard deviation per metre of range (quadratic sensors)
+    depth_std_m: float = 0.002  # constant part of the standard deviation, m
+    depth_std_per_m: float = 0.0  # plus this many metres of standard deviation per metre of depth
     dropout: float = 0.0  # probability that a pixel has no return
     seed: int | None = None
 

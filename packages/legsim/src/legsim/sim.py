@@ -235,7 +235,8 @@ class SimulatorBase(ABC):
         tau = np.array(torques, dtype=np.float64)  # a copy: the caller may reuse its buffer
         if tau.shape != (12,):
             raise ValueError(f"torques must have shape (12,) in JOINT_NAMES order, got {tau.shape}")
-        if not math.isfinite(tau.sum()):  # NaN/inf anywhere makes the sum non-finite
+        # Fast path: the dot product is finite iff every entry is (barring overflow past 1e150).
+        if not math.isfinite(tau.dot(tau)) and not np.isfinite(tau).all():
             raise ValueError(f"torques contain NaN or inf: {tau}")
         push = None
         if self._push_steps_left > 0:
