@@ -335,9 +335,9 @@ class HybridTD3(TD3):
         self._n_actor_updates = 0
         self._n_target_updates = 0
         self._last_obs_indices: IndexArrays | None = None
-        if env is not None:
-            self._check_spaces()
-        if _init_setup_model:
+        if _init_setup_model:  # (SB3's load() passes False and checks the saved spaces itself)
+            if env is not None:
+                self._check_spaces()
             self._setup_model()
 
     # -- helpers --------------------------------------------------------------------------------------------

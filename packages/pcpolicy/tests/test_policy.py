@@ -1,0 +1,172 @@
+import dataclasses
+
+import numpy as np
+import pytest
+import torch
+
+import pcpolicy
+from pcpolicy import (
+    Action,
+    FlowPolicy,
+    HybridTD3,
+    Observation,
+    PlanningPolicy,
+    Policy,
+    RandomLocationPolicy,
+    default_config,
+)
+from pcpolicy.testing import PushBoxEnv, make_push_vec_env, tiny_env_config
+
+
+def _observations(config=None, n=4, seed=0):
+    env = PushBoxEnv(config or tiny_env_config(), seed=seed)
+    return [Observation.from_dict(env.reset(seed=seed + i)[0]) for i in range(n)]
+
+
+def _tiny_policy(legs=("FL",), seed=0):
+    env_config = tiny_env_config()
+    config = default_config(legs=legs, n_object=env_config.n_object, n_background=env_config.n_background)
+    return Policy.create(config, seed=seed)
+
+
+def test_maps_shapes_for_one_and_two_legs():
+    obs = _observations()[0]
+    for legs in (("FL",), ("FL", "FR")):
+        policy = _tiny_policy(legs)
+        assert policy.critic_map(obs).shape == (32, len(legs))
+        motion = policy.actor_map(obs)
+        assert motion.shape == (32, len(legs), 3) and np.all(np.abs(motion) <= 1)
+        action = policy.act(obs)
+        assert action.leg in legs and 0 <= action.point_index < 32
+        q = policy.critic_map(obs)
+        assert q[action.point_index, legs.index(action.leg)] == pytest.approx(q.max())
+
+
+def test_policy_accepts_any_cloud_size_and_rejects_bad_input():
+    policy = _tiny_policy()
+    obs = _observations(dataclasses.replace(tiny_env_config(), n_object=50, n_background=10))[0]
+    assert policy.critic_map(obs).shape == (50, 1)
+    with pytest.raises(ValueError, match="NaN"):
+        policy.act({**obs.to_dict(), "goal_flow": np.full((50, 3), np.nan)})
+    with pytest.raises(TypeError):
+        policy.act(np.zeros((50, 3)))
+
+
+def test_checkpoint_round_trip_gives_identical_actions(tmp_path):
+    policy = _tiny_policy(("FL", "FR"), seed=3)
+    path = policy.save(tmp_path / "policy.pt")
+    loaded = Policy.from_checkpoint(path)
+    assert loaded.legs == ("FL", "FR")
+    assert loaded.config == policy.config
+    assert loaded.checkpoint_version == pcpolicy.__version__
+    for obs in _observations(n=5):
+        a, b = policy.act(obs), loaded.act(obs)
+        assert (a.leg, a.point_index) == (b.leg, b.point_index)
+        np.testing.assert_array_equal(a.motion, b.motion)
+        np.testing.assert_array_equal(policy.critic_map(obs), loaded.critic_map(obs))
+    raw = torch.load(path, weights_only=True)
+    assert raw["format"] == "pcpolicy.Policy" and raw["pcpolicy_version"] == pcpolicy.__version__
+    assert raw["config"]["network"]["name"] == "cpu"
+
+
+def test_checkpoint_errors(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        Policy.from_checkpoint(tmp_path / "missing.pt")
+    torch.save({"something": 1}, tmp_path / "other.pt")
+    with pytest.raises(ValueError, match="not a pcpolicy"):
+        Policy.from_checkpoint(tmp_path / "other.pt")
+
+
+def test_training_resumes_with_model_optimiser_buffer_and_counters(tmp_path):
+    env_config = tiny_env_config()
+    config = default_config(n_object=32, n_background=32, learning_starts=10, buffer_size=200, batch_size=8)
+    model = HybridTD3("PointCloudPolicy", make_push_vec_env(2, env_config, seed=0), config, seed=0)
+    model.learn(20)
+    model.save_training_state(tmp_path / "run")
+    resumed = HybridTD3.load_training_state(tmp_path / "run", make_push_vec_env(2, env_config, seed=1))
+    assert resumed.num_timesteps == model.num_timesteps == 20
+    assert resumed._n_updates == model._n_updates > 0
+    assert resumed._n_actor_updates == model._n_actor_updates
+    assert resumed.replay_buffer.pos == model.replay_buffer.pos
+    for name in model.replay_buffer.index_shapes:
+        np.testing.assert_array_equal(resumed.replay_buffer.indices[name], model.replay_buffer.indices[name])
+    for a, b in zip(model.critic.parameters(), resumed.critic.parameters()):
+        assert torch.equal(a, b)
+    saved_state = model.critic.optimizer.state_dict()["state"]
+    resumed_state = resumed.critic.optimizer.state_dict()["state"]
+    assert saved_state.keys() == resumed_state.keys()
+    assert all(torch.equal(saved_state[k]["exp_avg"], resumed_state[k]["exp_avg"]) for k in saved_state)
+    obs = _observations(n=1)[0]
+    assert Policy.from_checkpoint(tmp_path / "run" / "policy.pt").act(obs).point_index == model.to_policy().act(obs).point_index
+    resumed.learn(10, reset_num_timesteps=False)
+    assert resumed.num_timesteps == 30 and resumed._n_updates > model._n_updates
+
+
+def test_random_location_baseline_uses_actor_motion():
+    policy = _tiny_policy()
+    baseline = RandomLocationPolicy(policy, seed=0)
+    obs = _observations(n=1)[0]
+    actions = [baseline.act(obs) for _ in range(40)]
+    assert len({a.point_index for a in actions}) > 10
+    motion = policy.actor_map(obs)
+    for a in actions[:5]:
+        np.testing.assert_allclose(a.motion, motion[a.point_index, 0], atol=1e-6)
+
+
+def test_flow_baseline_moves_along_flow():
+    policy = _tiny_policy()
+    baseline = FlowPolicy(policy, motion_scale=0.12)
+    obs = _observations(n=1)[0]
+    action = baseline.act(obs)
+    expected = np.clip(obs.goal_flow[action.point_index] / 0.12, -1, 1)
+    np.testing.assert_allclose(action.motion, expected, atol=1e-6)
+    with pytest.raises(ValueError):
+        FlowPolicy(policy, motion_scale=0.0)
+
+
+def test_planning_baseline_pushes_centre_of_trailing_side():
+    config = dataclasses.replace(tiny_env_config(), n_object=400, yaw_range_deg=(0.0, 0.0))
+    env = PushBoxEnv(config, seed=0)
+    obs = Observation.from_dict(env.reset(seed=0)[0])
+    centre, _ = env.box_pose
+    action = PlanningPolicy(("FL", "FR"), motion_scale=0.12).act(obs)
+    point = obs.object_points[action.point_index]
+    length, width, height = env.box_size
+    assert point[0] == pytest.approx(centre[0] - length / 2, abs=0.01)  # the side facing away from the goal
+    assert abs(point[1] - centre[1]) < 0.015 and abs(point[2] - (config.ground_z + height / 2)) < 0.015
+    assert action.motion[0] > 0.5 and abs(action.motion[1]) < 0.05 and action.motion[2] < 0
+    assert action.leg == ("FL" if point[1] >= 0 else "FR")
+    # The scripted push solves the simple task: pushing there moves the box toward the goal.
+    before = env.mean_flow()
+    env.step(pcpolicy.encode_action(action, config.legs, config.n_object))
+    assert env.mean_flow() < before / 2
+
+
+def test_planning_baseline_flips_at_top_edge():
+    # A 10 cm cube whose goal is a +90 deg pitch about its front-bottom edge (top goes forward, +x).
+    rng = np.random.default_rng(0)
+    points = rng.uniform(-0.05, 0.05, size=(600, 3))
+    face = rng.integers(0, 3, size=600)
+    points[face == 0, 2] = 0.05  # top
+    points[face == 1, 0] = -0.05  # face toward the robot
+    points[face == 2, 1] = 0.05  # left side
+    pivot = np.array([0.05, 0.0, -0.05])
+    rotation = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])  # +90 deg about y
+    goal = (points - pivot) @ rotation.T + pivot
+    obs = Observation(object_points=points, background_points=np.zeros((0, 3)), goal_flow=goal - points)
+    policy = PlanningPolicy(("FL",))
+    assert policy.is_flip(obs)
+    action = policy.act(obs)
+    point = points[action.point_index]
+    assert point[2] == pytest.approx(0.05) and point[0] < -0.04 and abs(point[1]) < 0.02
+    assert action.motion[0] > 0.9
+
+
+def test_action_decodes_in_env():
+    env = PushBoxEnv(tiny_env_config(), seed=0)
+    obs, _ = env.reset(seed=0)
+    action = Action(leg="FL", point_index=3, motion=[0.5, 0.0, -0.2])
+    _, reward, terminated, truncated, info = env.step(pcpolicy.encode_action(action, ("FL",), 32))
+    assert reward == pytest.approx(-info["mean_flow"]) and isinstance(terminated, bool)
+    with pytest.raises(IndexError):
+        env.step(np.array([40, 0, 0, 0, 0], dtype=np.float32))
