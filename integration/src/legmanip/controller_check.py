@@ -12,15 +12,15 @@ import json
 import sys
 import time
 
-import numpy as np
-
 import legctl
 import legsim
+import numpy as np
 
 __all__ = ["SCENARIOS", "TARGETS", "ScenarioResult", "to_controller_state", "run_scenario", "run_checks",
            "main"]
 
 SCENARIOS = ("stand", "lift_FL", "lift_FR", "track_FL", "track_FR", "walk", "push_recovery")
+EXTRA_SCENARIOS = ("proxy_track_FL", "proxy_track_FR")  # not in the default matrix; --scenario runs them
 # metric -> upper bound (issue 3)
 TARGETS = {
     "stand": {"base_height_err_m": 0.01},
@@ -63,11 +63,12 @@ def to_controller_state(state) -> legctl.RobotState:
 class _Runner:
     """Steps simulator + controller together, recording what the metrics need."""
 
-    def __init__(self, backend: str, seed: int = 0):
+    def __init__(self, backend: str, seed: int = 0, estimator: str = "ground_truth"):
         self.backend = backend
         self.sim = legsim.make(backend, "flat", dt=0.001, seed=seed)
         self.model = legctl.RobotModel.from_urdf(legsim.urdf_path())
-        self.controller = legctl.LocoManipController(self.model, legctl.default_config())
+        config = dataclasses.replace(legctl.default_config(), estimator=estimator)
+        self.controller = legctl.LocoManipController(self.model, config)
         self.wall = 0.0
         self.sim_time = 0.0
         self.fell = False
@@ -113,8 +114,8 @@ class _Runner:
         self.sim.close()
 
 
-def _stand(backend: str, short: bool) -> ScenarioResult:
-    r = _Runner(backend)
+def _stand(backend: str, short: bool, estimator: str = "ground_truth") -> ScenarioResult:
+    r = _Runner(backend, estimator=estimator)
     duration = 3.0 if short else 10.0
     height = r.controller.config.stand_height
     errors = []
@@ -137,8 +138,8 @@ def _lift_targets(model: legctl.RobotModel, leg: str) -> list[np.ndarray]:
     return [stand_foot + o for o in offsets]
 
 
-def _lift(backend: str, leg: str, short: bool) -> ScenarioResult:
-    r = _Runner(backend)
+def _lift(backend: str, leg: str, short: bool, estimator: str = "ground_truth") -> ScenarioResult:
+    r = _Runner(backend, estimator=estimator)
     hold = 1.5 if short else 3.0
     steady_after = 1.0 if short else 1.5  # s into each hold before the error counts as steady
     r.run(1.0)
@@ -172,8 +173,8 @@ def _lift(backend: str, leg: str, short: bool) -> ScenarioResult:
     return out
 
 
-def _track(backend: str, leg: str, short: bool) -> ScenarioResult:
-    r = _Runner(backend)
+def _track(backend: str, leg: str, short: bool, estimator: str = "ground_truth") -> ScenarioResult:
+    r = _Runner(backend, estimator=estimator)
     r.run(1.0)
     stand_foot = r.model.foot_positions_base(np.tile([0.0, 0.9, -1.8], 4))[r.model.leg_index(leg)]
     contact = stand_foot + np.array([0.10, 0.0, 0.05])
@@ -198,8 +199,8 @@ def _track(backend: str, leg: str, short: bool) -> ScenarioResult:
     return out
 
 
-def _walk(backend: str, short: bool) -> ScenarioResult:
-    r = _Runner(backend)
+def _walk(backend: str, short: bool, estimator: str = "ground_truth") -> ScenarioResult:
+    r = _Runner(backend, estimator=estimator)
     r.run(0.5)
     if short:
         target = (0.15, 0.05, float(np.radians(10.0)))
@@ -219,8 +220,8 @@ def _walk(backend: str, short: bool) -> ScenarioResult:
     return out
 
 
-def _push_recovery(backend: str, short: bool) -> ScenarioResult:
-    r = _Runner(backend)
+def _push_recovery(backend: str, short: bool, estimator: str = "ground_truth") -> ScenarioResult:
+    r = _Runner(backend, estimator=estimator)
     r.run(1.0)
     y0 = r.state.base_pos[1]
     r.sim.apply_base_force(np.array([0.0, 30.0, 0.0]), 0.1)
@@ -233,28 +234,74 @@ def _push_recovery(backend: str, short: bool) -> ScenarioResult:
     return out
 
 
-def run_scenario(scenario: str, backend: str, short: bool = False) -> ScenarioResult:
-    """Run one scenario ('stand', 'lift_FL', ...) in one backend ('mujoco' or 'pybullet')."""
+def _proxy_track(backend: str, leg: str, short: bool, estimator: str = "ground_truth") -> ScenarioResult:
+    """Proxy fidelity: stand, COM-shift, then hold the trunk there and drive only the leg
+    (legctl.LegImpedanceExecutor) through pre-contact + a 10 cm push; track_rms_m as in track_*."""
+    r = _Runner(backend, estimator=estimator)
+    r.run(1.0)
+    pose = r.model.com_shift_pose(leg, r.state.base_pos, r.state.base_quat, r.state.q,
+                                  margin=r.controller.config.com_shift_margin)
+    T = np.eye(4)
+    T[:3, :3] = legctl.state.quat_to_matrix(pose.base_quat)
+    T[:3, 3] = pose.base_pos
+    r.sim.set_robot_state(pose.base_pos, pose.base_quat, pose.q)
+    r.sim.hold_base(T)
+    executor = legctl.LegImpedanceExecutor(r.model, r.controller.config)
+    state = to_controller_state(r.sim.state())
+    stand_foot = r.model.foot_positions_base(np.tile([0.0, 0.9, -1.8], 4))[r.model.leg_index(leg)]
+    contact = stand_foot + np.array([0.10, 0.0, 0.05])
+    if not executor.manipulate(state, leg, contact, np.array([0.10, 0.0, 0.0])):
+        raise RuntimeError(f"proxy contact unexpectedly unreachable: {executor.poll_event()}")
+    errors = []
+    li = r.model.leg_index(leg)
+    steps = int(round(executor._traj.duration / r.sim.dt)) + 200
+    start = time.perf_counter()
+    for _ in range(steps):
+        state = to_controller_state(r.sim.state())
+        torques = executor.step(state)
+        r.sim.step(torques)
+        label = executor._traj.segment_at(state.time).label
+        if label in ("approach", "touch", "push"):
+            desired, _ = executor._traj.sample(state.time)
+            foot = r.model.foot_positions_world(state.base_pos, state.base_quat, state.q)[li]
+            errors.append(float(np.linalg.norm(foot - desired)))
+    r.wall += time.perf_counter() - start
+    r.sim_time += steps * r.sim.dt
+    r.sim.release_base()
+    metrics = {"track_rms_m": float(np.sqrt(np.mean(np.square(errors)))) if errors else float("inf"),
+               "completed": float(executor.done)}
+    out = r.result(f"proxy_track_{leg}", metrics, TARGETS["track"])
+    r.close()
+    return out
+
+
+def run_scenario(scenario: str, backend: str, short: bool = False, estimator: str = "ground_truth") -> ScenarioResult:
+    """Run one scenario ('stand', 'lift_FL', ...) in one backend ('mujoco' or 'pybullet'); estimator is
+    'ground_truth' (simulator state) or 'kalman' (legctl's IMU + leg-kinematics filter)."""
     if scenario == "stand":
-        return _stand(backend, short)
+        return _stand(backend, short, estimator)
     if scenario in ("lift_FL", "lift_FR"):
-        return _lift(backend, scenario[-2:], short)
+        return _lift(backend, scenario[-2:], short, estimator)
     if scenario in ("track_FL", "track_FR"):
-        return _track(backend, scenario[-2:], short)
+        return _track(backend, scenario[-2:], short, estimator)
     if scenario == "walk":
-        return _walk(backend, short)
+        return _walk(backend, short, estimator)
     if scenario == "push_recovery":
-        return _push_recovery(backend, short)
-    raise ValueError(f"unknown scenario {scenario!r}; choose from {SCENARIOS}")
+        return _push_recovery(backend, short, estimator)
+    if scenario in ("proxy_track_FL", "proxy_track_FR"):
+        return _proxy_track(backend, scenario[-2:], short, estimator)
+    raise ValueError(f"unknown scenario {scenario!r}; choose from {SCENARIOS + EXTRA_SCENARIOS}")
 
 
-def run_checks(sims: list[str], scenarios: list[str] | None = None, short: bool = False) -> dict:
+def run_checks(sims: list[str], scenarios: list[str] | None = None, short: bool = False,
+               estimator: str = "ground_truth") -> dict:
     """All requested scenarios in all requested simulators -> {"results": [...], "pass": bool}."""
     results = []
     for backend in sims:
         for scenario in scenarios or SCENARIOS:
-            results.append(run_scenario(scenario, backend, short).to_dict())
-    return {"results": results, "pass": bool(results) and all(r["pass"] for r in results), "short": short}
+            results.append(run_scenario(scenario, backend, short, estimator).to_dict())
+    return {"results": results, "pass": bool(results) and all(r["pass"] for r in results), "short": short,
+            "estimator": estimator}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -264,11 +311,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--sim", choices=("mujoco", "pybullet", "both"), default="both")
     parser.add_argument("--json", action="store_true", help="print the report as JSON")
     parser.add_argument("--short", action="store_true", help="brief versions of the scenarios")
-    parser.add_argument("--scenario", action="append", choices=SCENARIOS,
+    parser.add_argument("--scenario", action="append", choices=SCENARIOS + EXTRA_SCENARIOS,
                         help="run only this scenario (repeatable)")
+    parser.add_argument("--estimator", choices=("ground_truth", "kalman"), default="ground_truth",
+                        help="state the controller sees: simulator ground truth or legctl's Kalman filter")
     args = parser.parse_args(argv)
     sims = ["mujoco", "pybullet"] if args.sim == "both" else [args.sim]
-    report = run_checks(sims, args.scenario, args.short)
+    report = run_checks(sims, args.scenario, args.short, args.estimator)
     if args.json:
         print(json.dumps(report, indent=2))
     else:
