@@ -259,3 +259,31 @@ def test_render_returns_rgb(sim):
     image = sim.render(160, 120)
     assert image.shape == (120, 160, 3) and image.dtype == np.uint8
     assert image.std() > 5  # not a blank frame
+
+
+def test_robot_contact_force_balances_the_pushed_box(sim):
+    """The robot's force on a box it pushes, plus gravity and ground contact, moves the box."""
+    from legsim import crosscheck as cc
+
+    pusher = legsim.make(sim.backend, cc.proxy_push_scene())
+    try:
+        pusher.hold_base()
+        q_des = GO1.standing_q.copy()
+        peak = np.zeros(3)
+        assert np.all(pusher.robot_contact_force("box") == 0.0)
+        for i in range(1300):
+            q_des[0:3] = GO1.leg_ik("FL", cc.push_foot_path(i * pusher.dt))
+            pusher.step(pd(pusher.state(), q_des))
+            force = pusher.robot_contact_force("box")
+            if force[0] > peak[0]:
+                peak = force
+        assert peak[0] > 5.0  # the foot pushes the box forward (+x) ...
+        assert peak[2] <= 0.5  # ... and, riding above its centre, never lifts it
+        with pytest.raises(KeyError, match="unknown object"):
+            pusher.robot_contact_force("nope")
+    finally:
+        pusher.close()
+
+
+def test_simulators_satisfy_the_protocol(sim):
+    assert isinstance(sim, legsim.Simulator)

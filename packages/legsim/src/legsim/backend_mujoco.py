@@ -109,6 +109,14 @@ def scene_mjcf(scene: SceneConfig, robot: RobotDescription = GO1, *, dt: float =
             "  <contact>",
             *pairs,
             "  </contact>",
+            # Net contact forces computed in C each step (world frame, on the second element):
+            # the ground on each foot, and the robot on each object.
+            "  <sensor>",
+            *(f'    <contact name="{foot}_ground_force" geom1="ground" geom2="{foot}_collision0" data="force" '
+              'reduce="netforce"/>' for foot in robot.foot_names),
+            *(f'    <contact name="{obj.name}_robot_force" subtree1="{robot.base_link}" body2="{obj.name}" '
+              'data="force" reduce="netforce"/>' for obj in scene.objects),
+            "  </sensor>",
             mjcf_actuators(robot),
             "</mujoco>",
             "",
@@ -219,6 +227,10 @@ class MujocoSimulator(SimulatorBase):
         self._geom_leg = np.full(m.ngeom, -1, dtype=np.int64)  # geom id -> leg index of a foot geom
         for i, foot in enumerate(robot.foot_names):
             self._geom_leg[m.geom(f"{foot}_collision0").id] = i
+        self._foot_sensor = m.sensor_adr[m.sensor(f"{robot.foot_names[0]}_ground_force").id]
+        assert all(m.sensor_adr[m.sensor(f"{f}_ground_force").id] == self._foot_sensor + 3 * i
+                   for i, f in enumerate(robot.foot_names))
+        self._object_sensor = [m.sensor_adr[m.sensor(f"{o.name}_robot_force").id] for o in scene.objects]
         self._obj_qpos = [m.jnt_qposadr[m.joint(f"{o.name}_free").id] for o in scene.objects]
         self._obj_qvel = [m.jnt_dofadr[m.joint(f"{o.name}_free").id] for o in scene.objects]
         # Segmentation: geom id -> label id (0 ground, 1 robot, 2.. objects).
@@ -271,29 +283,11 @@ class MujocoSimulator(SimulatorBase):
         return self.data.qpos[self._joint_qpos].copy(), self.data.qvel[self._joint_qvel].copy()
 
     def _read_foot_forces(self) -> np.ndarray:
-        d = self.data
-        forces = np.zeros((4, 3))
-        if d.ncon == 0:
-            return forces
-        contact = d.contact
-        geom = contact.geom
-        leg1, leg2 = self._geom_leg[geom[:, 0]], self._geom_leg[geom[:, 1]]
-        ground = self._ground_geom
-        on2 = (geom[:, 0] == ground) & (leg2 >= 0)
-        on1 = (geom[:, 1] == ground) & (leg1 >= 0)
-        mask = on1 | on2
-        if not mask.any():
-            return forces
-        # Elliptic cones: efc_force holds the contact-frame force (normal, tangent 1, tangent 2)
-        # exerted on geom2; the frame's rows are those axes in world coordinates.
-        adr = contact.efc_address[mask]
-        local = d.efc_force[adr[:, None] + np.arange(3)]
-        frames = contact.frame[mask].reshape(-1, 3, 3)
-        world = np.einsum("nji,nj->ni", frames, local)
-        sign = np.where(on2[mask], 1.0, -1.0)
-        legs = np.where(on2[mask], leg2[mask], leg1[mask])
-        np.add.at(forces, legs, sign[:, None] * world)
-        return forces
+        return self.data.sensordata[self._foot_sensor:self._foot_sensor + 12].reshape(4, 3).copy()
+
+    def _read_robot_object_force(self, index: int) -> np.ndarray:
+        adr = self._object_sensor[index]
+        return self.data.sensordata[adr:adr + 3].copy()
 
     def _read_foot_touching(self) -> np.ndarray:
         touching = np.zeros(4, dtype=bool)

@@ -192,6 +192,16 @@ class PybulletSimulator(SimulatorBase):
                             + con[12] * np.asarray(con[13]))
         return forces
 
+    def _read_robot_object_force(self, index: int) -> np.ndarray:
+        force = np.zeros(3)
+        # Query with the robot as body A and negate: with the object as A, Bullet flips the normal but
+        # not the friction directions (checked against the box's momentum balance).
+        contacts = self._pb.getContactPoints(bodyA=self._robot.uid, bodyB=self._objects[index].uid,
+                                             physicsClientId=self._client)
+        for con in contacts:
+            force -= con[9] * np.asarray(con[7]) + con[10] * np.asarray(con[11]) + con[12] * np.asarray(con[13])
+        return force
+
     def _read_foot_touching(self) -> np.ndarray:
         touching = np.zeros(4, dtype=bool)
         for link, leg in self._foot_links.items():
