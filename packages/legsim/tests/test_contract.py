@@ -2,10 +2,9 @@
 
 import dataclasses
 
+import legsim
 import numpy as np
 import pytest
-
-import legsim
 from legsim import GO1, DepthNoise
 
 BACKENDS = ["mujoco", "pybullet"]

@@ -223,6 +223,8 @@ class MujocoSimulator(SimulatorBase):
         self._trunk_body = m.body(robot.base_link).id
         self._joint_qpos = np.array([m.jnt_qposadr[m.joint(j).id] for j in robot.joint_names])
         self._joint_qvel = np.array([m.jnt_dofadr[m.joint(j).id] for j in robot.joint_names])
+        if np.array_equal(self._joint_qpos, np.arange(7, 19)) and np.array_equal(self._joint_qvel, np.arange(6, 18)):
+            self._read_joints = self._read_joints_contiguous  # slices: no fancy-index gather per read
         self._ground_geom = m.geom("ground").id
         self._geom_leg = np.full(m.ngeom, -1, dtype=np.int64)  # geom id -> leg index of a foot geom
         for i, foot in enumerate(robot.foot_names):
@@ -281,6 +283,10 @@ class MujocoSimulator(SimulatorBase):
 
     def _read_joints(self):
         return self.data.qpos[self._joint_qpos].copy(), self.data.qvel[self._joint_qvel].copy()
+
+    def _read_joints_contiguous(self):
+        # The generated model lists the joints in JOINT_NAMES order right after the free joint.
+        return self.data.qpos[7:19].copy(), self.data.qvel[6:18].copy()
 
     def _read_foot_forces(self) -> np.ndarray:
         return self.data.sensordata[self._foot_sensor:self._foot_sensor + 12].reshape(4, 3).copy()

@@ -279,7 +279,7 @@ class SimulatorBase(ABC):
         self._sync()
         return self.state()
 
-    def _sync(self) -> None:
+    def _sync(self) -> None:  # noqa: B027 (optional hook: PyBullet needs no recompute)
         """Recompute derived quantities (kinematics, contacts) after a write; backends override."""
 
     def _place_robot(self, pos, quat, q, dq, lin_vel, ang_vel_base) -> None:
@@ -399,7 +399,7 @@ class SimulatorBase(ABC):
             time=self.time,
         )
 
-    def close(self) -> None:
+    def close(self) -> None:  # noqa: B027 (optional hook; backends with resources override it)
         """Release the simulator's resources."""
 
     def __enter__(self):
