@@ -10,7 +10,8 @@ from legmanip import controller_check as cc
 REQUIRED = {"scenario", "sim", "fell", "metrics", "mpc_solve_ms_median", "realtime_factor", "pass"}
 
 # Default suite: a spread over scenarios and both simulators that fits ~1-2 minutes on two busy cores.
-FAST_CASES = [("track_FL", "mujoco"), ("walk", "mujoco"), ("push_recovery", "pybullet"), ("lift_FR", "pybullet")]
+FAST_CASES = [("track_FL", "mujoco"), ("walk", "mujoco"), ("push_recovery", "pybullet"), ("lift_FR", "pybullet"),
+              ("proxy_track_FR", "mujoco")]
 SLOW_CASES = [(s, b) for b in ("mujoco", "pybullet") for s in cc.SCENARIOS
               if (s, b) not in FAST_CASES and (s, b) != ("stand", "mujoco")]
 
@@ -19,7 +20,8 @@ def _check(result: dict) -> None:
     assert REQUIRED <= set(result), set(result)
     assert result["fell"] is False, result
     assert np.isfinite(result["mpc_solve_ms_median"]) and result["realtime_factor"] > 0
-    family = result["scenario"].split("_")[0] if result["scenario"] != "push_recovery" else "push_recovery"
+    name = result["scenario"].removeprefix("proxy_")
+    family = name.split("_")[0] if name != "push_recovery" else "push_recovery"
     for metric, bound in cc.TARGETS[family].items():
         assert result[metric] < bound, (metric, result[metric], bound, result)
     assert result["pass"] is True, result
@@ -51,6 +53,12 @@ def test_full_controller_check(sim):
     for result in report["results"]:
         _check(result)
     assert report["pass"]
+
+
+def test_kalman_estimator_closes_the_loop():
+    """The controller on legctl's IMU + leg-kinematics Kalman filter instead of simulator ground truth."""
+    result = cc.run_scenario("walk", "mujoco", short=True, estimator="kalman").to_dict()
+    _check(result)
 
 
 def test_bad_arguments():
