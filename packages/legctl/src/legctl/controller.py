@@ -127,6 +127,7 @@ class LocoManipController:
         self._event_log: list[ControllerEvent] = []
         self.solve_times_ms: list[float] = []
         self._stance_kd = np.asarray(cfg.stance_kd, dtype=np.float64)
+        self._cos_fall_tilt = float(np.cos(cfg.fall_tilt))
         self.reset()
 
     # --- public API -----------------------------------------------------------------------------------
@@ -345,9 +346,8 @@ class LocoManipController:
         return point, motion
 
     def _fallen(self, est: RobotState) -> bool:
-        rot = est.rotation
-        tilt = np.arccos(np.clip(rot[2, 2], -1.0, 1.0))
-        return bool(tilt > self.config.fall_tilt or est.base_pos[2] < self.config.fall_height)
+        # tilt = angle between trunk z and world z: cos(tilt) = R[2, 2]
+        return bool(est.rotation[2, 2] < self._cos_fall_tilt or est.base_pos[2] < self.config.fall_height)
 
     # --- internals: references ------------------------------------------------------------------------
     def _init_references(self, est: RobotState, com_w: np.ndarray, kin) -> None:

@@ -104,6 +104,7 @@ class RobotModel:
         self._idx_q = np.array([self.model.joints[j].idx_q for j in joint_ids])
         self._idx_v = np.array([self.model.joints[j].idx_v for j in joint_ids])
         self._foot_ids = [self.model.getFrameId(n) for n in self.foot_frames]
+        self._zero12 = np.zeros(12)
         self._leg_cols = [self._idx_v[3 * leg:3 * leg + 3] for leg in range(4)]
         self._q_pin = pin.neutral(self.model)  # base at the identity: world quantities are base quantities
         self.mass = float(pin.computeTotalMass(self.model))
@@ -149,7 +150,7 @@ class RobotModel:
         """Feet, Jacobians, CoM and gravity torques at joint angles q (12,); dq (12,) for foot velocities;
         gravity_base (3,) gravity in the base frame (default (0, 0, -9.81), a level trunk)."""
         q = self._check_q(q)
-        dq = np.zeros(12) if dq is None else self._check_q(dq, "dq")
+        dq = self._zero12 if dq is None else self._check_q(dq, "dq")
         g = GRAVITY_WORLD if gravity_base is None else np.asarray(gravity_base, dtype=np.float64)
         qp = self._q_pin
         qp[self._idx_q] = q
