@@ -73,6 +73,7 @@ class _Runner:
         self.sim_time = 0.0
         self.fell = False
         self.state = to_controller_state(self.sim.state())
+        self.max_limit_violation = 0.0  # rad beyond a joint range, worst over the run
 
     def run(self, seconds: float, record=None, until=None) -> None:
         """Advance `seconds` (stops early if until(runner) is true or the robot falls)."""
@@ -84,6 +85,9 @@ class _Runner:
             self.sim.step(torques)
             self.wall += time.perf_counter() - start
             self.sim_time += self.sim.dt
+            violation = max(float(np.max(self.model.joint_lower - self.state.q)),
+                            float(np.max(self.state.q - self.model.joint_upper)), 0.0)
+            self.max_limit_violation = max(self.max_limit_violation, violation)
             if record is not None:
                 record(self)
             if self.controller.fsm_state == "fallen":
@@ -98,7 +102,9 @@ class _Runner:
         return feet[self.model.leg_index(leg)]
 
     def result(self, scenario: str, metrics: dict, limits: dict) -> ScenarioResult:
-        """Package metrics with pass/fail against limits."""
+        """Package metrics with pass/fail against limits (and joint ranges kept within 0.01 rad)."""
+        metrics = {**metrics, "joint_limit_violation_rad": self.max_limit_violation}
+        limits = {**limits, "joint_limit_violation_rad": 0.01}
         passed = (not self.fell) and all(np.isfinite(metrics[k]) and metrics[k] < v for k, v in limits.items())
         solve = self.controller.solve_times_ms
         events = [dataclasses.asdict(e) for e in self.controller.events]
