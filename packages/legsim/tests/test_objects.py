@@ -87,3 +87,19 @@ def test_scene_rejects_duplicate_and_reserved_names():
         legsim.SceneConfig(objects=(legsim.BoxObject(name="ground"),))
     with pytest.raises(TypeError, match="SceneConfig"):
         legsim.make("mujoco", 42)
+
+
+@pytest.mark.parametrize("backend", ["mujoco", "pybullet"])
+def test_all_37_objects_rest_upright_where_placed(multi, backend):
+    objects = multi[0] + multi[1]
+    placed = tuple(with_pose(o, (0.6 + 0.15 * (i % 6), -0.45 + 0.15 * (i // 6), o.half_height() + 0.001))
+                   for i, o in enumerate(objects))
+    sim = legsim.make(backend, legsim.SceneConfig(name="all", objects=placed))
+    sim.hold_base()
+    for _ in range(800):
+        sim.step(np.zeros(12))
+    for obj in placed:
+        T = sim.object_pose(obj.name)
+        assert np.linalg.norm(T[:2, 3] - np.asarray(obj.position[:2])) < 3e-3, obj.name
+        assert T[2, 2] > np.cos(np.radians(3.0)), obj.name  # did not tip over
+    sim.close()

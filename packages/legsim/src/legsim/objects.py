@@ -3,8 +3,9 @@
 The multi set takes 34 meshes from PyBullet's ``pybullet_data/random_urdfs`` (installed with
 pybullet) plus three primitives (a standing cylinder "bottle", a sphere-capped "pill", a "dome"). Each
 object is the convex hull of its mesh, scaled so that its largest extent lies in 5-10 cm, turned so
-that it rests on its largest hull face, with uniform density; both backends get the same hull and
-the same inertia. The split is fixed: :data:`MULTI_TRAIN` and :data:`MULTI_TEST` list the names.
+that it rests on its most stable hull face (largest tipping margin), with uniform density; both
+backends get the same hull and the same inertia. The split is fixed: :func:`multi_train_names` and
+:func:`multi_test_names` list the names.
 """
 
 from __future__ import annotations
@@ -21,7 +22,8 @@ DENSITY = 400.0
 [0.05, 0.4] kg."""
 
 # Ids in pybullet_data/random_urdfs chosen once by `_choose_mesh_ids` (compact shapes: smallest hull
-# extent >= 0.45 x largest when resting on the largest face). Fixed here so the set never drifts.
+# extent >= 0.45 x largest), at the time with a largest-face rest rule. Fixed here so the set never
+# drifts when the selection helper changes.
 MULTI_MESH_IDS: tuple[int, ...] = (
     4, 8, 10, 12, 13, 17, 18, 19, 21, 22, 28, 29, 30, 31, 35, 40, 41, 42, 43, 44, 46, 49, 50, 53, 55, 56, 62,
     63, 65, 67, 71, 73, 76, 77,
@@ -41,19 +43,42 @@ def _random_urdf_dir() -> Path:
     return Path(pybullet_data.getDataPath()) / "random_urdfs"
 
 
-def _rest_on_largest_face(points: np.ndarray) -> np.ndarray:
-    """``points`` rotated so that the largest face of their hull faces down, centred on the hull."""
-    verts, faces = convex_hull_mesh(points)
+def _rest_on_most_stable_face(points: np.ndarray) -> np.ndarray:
+    """``points`` rotated so that their hull rests on its most stable face, centred on the hull's centre
+    of mass (uniform density).
+
+    A face is stable when the centre of mass projects inside it; the most stable one has the largest
+    distance from that projection to the face's edges (the tipping margin). For a box that is its
+    largest face.
+    """
+    from scipy.spatial import ConvexHull
+
+    verts, faces = convex_hull_mesh(points)  # centred: the centre of mass is the origin
     a, b, c = verts[faces[:, 0]], verts[faces[:, 1]], verts[faces[:, 2]]
     normals = np.cross(b - a, c - a)
-    areas = np.linalg.norm(normals, axis=1)
-    unit = normals / np.maximum(areas[:, None], 1e-15)
-    # Merge coplanar triangles: sum the area of all triangles sharing a normal direction.
-    best, best_area = unit[0], -1.0
-    for n in unit:
-        area = areas[(unit @ n) > 0.9999].sum()
-        if area > best_area:
-            best, best_area = n, area
+    unit = normals / np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-15)
+    best, best_margin = unit[0], -np.inf
+    seen = np.zeros(len(faces), dtype=bool)
+    for i, n in enumerate(unit):
+        if seen[i]:
+            continue
+        coplanar = (unit @ n) > 0.9999
+        seen |= coplanar
+        face_pts = np.unique(faces[coplanar].ravel())
+        # 2-D coordinates in the face plane; the centre of mass (origin) projects to (0, 0).
+        e1 = np.cross(n, [1.0, 0.0, 0.0] if abs(n[0]) < 0.9 else [0.0, 1.0, 0.0])
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(n, e1)
+        flat = np.stack([verts[face_pts] @ e1, verts[face_pts] @ e2], axis=1)
+        if len(flat) < 3:
+            continue
+        try:
+            polygon = ConvexHull(flat)
+        except Exception:  # degenerate sliver face: never a resting face
+            continue
+        margin = float(np.min(-polygon.equations[:, 2]))  # distance of (0, 0) to each edge line
+        if margin > best_margin:
+            best, best_margin = n, margin
     down = np.array([0.0, 0.0, -1.0])
     axis = np.cross(best, down)
     s, cth = np.linalg.norm(axis), float(best @ down)
@@ -104,7 +129,7 @@ def _primitive_points(kind: str, size: float) -> np.ndarray:
 def _mesh_object(name: str, points: np.ndarray, size: float, source: str, upright: bool) -> MeshObject:
     pts = _normalise(points, size)
     if not upright:
-        pts = _rest_on_largest_face(pts)
+        pts = _rest_on_most_stable_face(pts)
         pts = _normalise(pts, size)
     verts, faces = convex_hull_mesh(pts)
     return mesh_object_from_points(verts, name=name, mass=_mass(verts, faces), friction=0.5, source=source)
@@ -134,7 +159,7 @@ def _choose_mesh_ids(count: int, *, min_ratio: float = 0.45) -> tuple[int, ...]:
     chosen = []
     for idx in range(1000):
         path = _random_urdf_dir() / f"{idx:03d}" / f"{idx:03d}.obj"
-        pts = _rest_on_largest_face(read_obj_vertices(path))
+        pts = _rest_on_most_stable_face(read_obj_vertices(path))
         extent = pts.max(axis=0) - pts.min(axis=0)
         if extent.min() >= min_ratio * extent.max() and extent[2] >= min_ratio * extent[:2].max():
             chosen.append(idx)
