@@ -286,3 +286,23 @@ def test_robot_contact_force_balances_the_pushed_box(sim):
 
 def test_simulators_satisfy_the_protocol(sim):
     assert isinstance(sim, legsim.Simulator)
+
+
+def test_velocity_frames_in_free_flight(sim):
+    """base_lin_vel is world-frame, base_ang_vel base-frame: check against the motion they cause."""
+    yaw = np.pi / 2
+    quat = np.array([np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)])  # base x axis = world y axis
+    sim.set_robot_state([0.0, 0.0, 3.0], quat, GO1.standing_q, base_lin_vel=[1.0, 0.0, 0.0],
+                        base_ang_vel=[0.5, 0.0, 0.0])
+    steps = 40
+    for _ in range(steps):
+        sim.step(pd(sim.state()))
+    s = sim.state()
+    t = steps * sim.dt
+    # The trunk origin is not the COM, so rotation adds a little motion; gravity acts on z.
+    np.testing.assert_allclose(s.base_pos[:2], [t * 1.0, 0.0], atol=0.005)
+    R0 = legsim.robot.quat_to_matrix(quat)
+    rel = R0.T @ legsim.robot.quat_to_matrix(s.base_quat)  # rotation since start, in the base frame
+    angle = np.arctan2(rel[2, 1], rel[1, 1])  # about base x
+    assert angle == pytest.approx(0.5 * t, rel=0.1)
+    assert abs(rel[0, 2]) < 0.1 * 0.5 * t and abs(rel[1, 0]) < 0.1 * 0.5 * t
