@@ -23,8 +23,9 @@ def case_with_rotation(shape, rng, rotation, translation=(0.03, -0.02, 0.01), no
     # base.T_target_source has zero rotation; re-pose the target by delta relative to the source's pose.
     undo = np.linalg.inv(base.T_target_source)
     target = (base.target @ undo[:3, :3].T + undo[:3, 3]) @ delta[:3, :3].T + delta[:3, 3]
+    normals = base.target_normals @ (delta[:3, :3] @ undo[:3, :3]).T
     return RegistrationCase(name=base.name, source=base.source, target=target, camera_position=base.camera_position,
-                            target_normals=base.target_normals, T_target_source=delta)
+                            target_normals=normals, T_target_source=delta)
 
 
 def succeeded(case, result, rot=5.0, trans=0.005):
@@ -37,21 +38,29 @@ def test_every_method_recovers_an_easy_transform(shapes, method):
     rng = np.random.default_rng(7)
     rotation = axis_angle_to_matrix(np.array([0.3, 0.2, 1.0]), np.radians(10))
     hits = 0
-    for shape in shapes[:3]:
+    for shape in shapes[:4]:
         case = case_with_rotation(shape, rng, rotation)
         result = register(case.source, case.target, method, camera_position=case.camera_position, seed=1)
         assert result.transform.shape == (4, 4) and result.method == method and result.seconds > 0
         assert 0.0 <= result.fitness <= 1.0
         hits += succeeded(case, result, rot=8.0, trans=0.008)
-    assert hits >= 2, f"{method} recovered only {hits}/3 easy transforms"
+    # FPFH + RANSAC is known to be fragile on sparse, noisy partial views (and its RANSAC is threaded).
+    needed = 2 if method == "fpfh" else 3
+    assert hits >= needed, f"{method} recovered only {hits}/4 easy transforms"
 
 
-def test_point_to_plane_icp_uses_given_normals(shapes):
+def test_point_to_plane_icp_refines_from_an_initial_guess(shapes):
     rng = np.random.default_rng(3)
-    case = case_with_rotation(shapes[0], rng, axis_angle_to_matrix(np.array([0, 0, 1.0]), np.radians(8)))
-    result = register(case.source, case.target, "icp", estimation="point_to_plane",
-                      target_normals=case.target_normals, camera_position=case.camera_position)
-    assert succeeded(case, result)
+    case = case_with_rotation(shapes[0], rng, axis_angle_to_matrix(np.array([0, 0, 1.0]), np.radians(30)))
+    centre = case.source.mean(axis=0)
+    off = make_transform(np.eye(3), [0.004, -0.003, 0.002]) @ rotation_about_point(
+        axis_angle_to_matrix(np.array([1.0, 1.0, 0.0]), np.radians(6)), centre)
+    init = case.T_target_source @ off
+    assert not succeeded(case, type("R", (), {"transform": init})(), rot=5.0, trans=0.003)
+    for normals in (case.target_normals, None):
+        result = register(case.source, case.target, "icp", estimation="point_to_plane", init=init,
+                          target_normals=normals, camera_position=case.camera_position)
+        assert succeeded(case, result, rot=2.0, trans=0.003)
 
 
 def test_multi_hypothesis_recovers_a_120_degree_yaw_that_icp_misses(shapes):

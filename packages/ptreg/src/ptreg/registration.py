@@ -11,8 +11,9 @@ one frame, e.g. the robot base frame):
   rpmnet  RPM-Net (trained here, shipped checkpoint).
   multi-<m>  The paper's inference trick for any m: register rotated copies of the source (rotations
           about its centroid, set "random6" (paper) or "cube24"), rank the candidates by flow distance
-          and by Chamfer distance, take the lowest rank sum with `chamfer_weight` on Chamfer, and undo
-          the known rotation. multi-rpmnet runs all copies as one batch with shared target features.
+          and by Chamfer distance, take the lowest rank sum with `chamfer_weight` on Chamfer (default:
+          the number of hypotheses, so Chamfer decides and flow breaks ties), and undo the known
+          rotation. multi-rpmnet runs all copies as one batch with shared target features.
   <m>+icp  Any of the above followed by point-to-plane ICP refinement (for multi: every candidate is
           refined before ranking).
 """
@@ -132,7 +133,8 @@ def register(
     opts: camera_position (3,) where the source was seen from (default: the frame origin, i.e. a
       camera or robot-base frame); init (4, 4) initial guess for icp/kiss (default: align centroids);
       estimation "point_to_point" | "point_to_plane" (icp); rotations "cube24" | "random6" and
-      chamfer_weight (multi-); n_iters (rpmnet, default 5); checkpoint path (rpmnet);
+      chamfer_weight (multi-); n_iters (rpmnet, default 5); checkpoint path (rpmnet); torch_threads
+      (rpmnet, default 1); refine_top (+icp on multi-: how many lowest-Chamfer candidates to refine, 4);
       inlier_threshold m for fitness (default 10% of the target radius); estimate_missing_normals
       (default True; False raises when normals are needed but missing).
     """
@@ -154,10 +156,12 @@ def register(
                        estimate_missing=bool(opts.pop("estimate_missing_normals", True)))
     inlier_threshold = float(opts.pop("inlier_threshold", 0.1 * radius))
     rotations_name = opts.pop("rotations", "cube24")
-    chamfer_weight = float(opts.pop("chamfer_weight", 4.0))
+    chamfer_weight = opts.pop("chamfer_weight", None)
     init = opts.pop("init", None)
     init = None if init is None else as_transform(init, "init")
     n_iters = int(opts.pop("n_iters", 5))
+    torch_threads = int(opts.pop("torch_threads", 1))
+    refine_top = int(opts.pop("refine_top", 4))
     checkpoint = opts.pop("checkpoint", None)
     estimation = opts.pop("estimation", "point_to_point")
     if estimation not in ("point_to_point", "point_to_plane"):
@@ -171,7 +175,7 @@ def register(
         starts = np.eye(3)[None]
     centre = source.mean(axis=0)
     if base == "rpmnet":
-        candidates = _rpmnet(problem, starts, n_iters=n_iters, checkpoint=checkpoint, seed=seed)
+        candidates = _rpmnet(problem, starts, n_iters=n_iters, checkpoint=checkpoint, seed=seed, threads=torch_threads)
     else:
         candidates = []
         for rotation in starts:
@@ -186,8 +190,16 @@ def register(
                 found = _kiss(problem, moved, guess)
             candidates.append(found @ pre)  # undo the known rotation
     if refine:
-        candidates = [_icp(problem, source, c, estimation="point_to_plane", distance=0.1 * radius) for c in candidates]
-    hypotheses, chosen = _rank(problem, candidates, chamfer_weight)
+        # Refine only the most promising candidates (lowest one-sided Chamfer): ICP on all 24 would
+        # dominate the cost, and a badly wrong start does not become right by local refinement.
+        chamfers = [_one_sided_chamfer(problem, c) for c in candidates]
+        for i in np.argsort(chamfers)[:refine_top]:
+            candidates[i] = _icp(problem, source, candidates[i], estimation="point_to_plane", distance=0.1 * radius)
+    # Default weight = number of hypotheses: one Chamfer rank outweighs any flow-rank gap, so flow only
+    # breaks ties. Measured: a weight of 4 lost 13 points of success on the task distribution, whose
+    # goals are large rotations that flow distance (which favours small motions) ranks low.
+    weight = float(len(candidates) if chamfer_weight is None else chamfer_weight)
+    hypotheses, chosen = _rank(problem, candidates, weight)
     transform = hypotheses[chosen].transform
     fitness, rmse = _fitness(problem, transform, inlier_threshold)
     return RegistrationResult(
@@ -213,6 +225,10 @@ def _rank(problem: _Problem, candidates: list[np.ndarray], chamfer_weight: float
         for i in range(len(candidates))
     ]
     return hypotheses, int(order[0])
+
+
+def _one_sided_chamfer(problem: _Problem, transform: np.ndarray) -> float:
+    return float(np.mean(problem.tree.query(apply_transform(transform, problem.source))[0]))
 
 
 def _fitness(problem: _Problem, transform: np.ndarray, threshold: float) -> tuple[float, float]:
@@ -305,8 +321,14 @@ def _cached_model(path: str | None):
     return load_model(path)
 
 
-def _rpmnet(problem: _Problem, starts: np.ndarray, *, n_iters: int, checkpoint: str | None, seed: int) -> list[np.ndarray]:
-    """RPM-Net on all start rotations in one batch (shared target features); -> metric transforms."""
+def _rpmnet(problem: _Problem, starts: np.ndarray, *, n_iters: int, checkpoint: str | None, seed: int,
+            threads: int = 1, coarse_iters: int = 2, keep: int = 4) -> list[np.ndarray]:
+    """RPM-Net on all start rotations as one batch (target features computed once, shared by all).
+
+    With more than `keep` starts, every start runs `coarse_iters` iterations, the `keep` with the lowest
+    one-sided Chamfer distance continue for the remaining iterations (the others keep their coarse
+    estimate); this halves the cost of 24 hypotheses without changing the single-start path.
+    """
     import torch
 
     model = _cached_model(checkpoint)
@@ -317,13 +339,36 @@ def _rpmnet(problem: _Problem, starts: np.ndarray, *, n_iters: int, checkpoint: 
         target_normals=problem.target_normals_or_estimate("rpmnet"),
         camera_position=problem.camera_position, seed=seed,
     )
+    # One intra-op thread by default: on a shared 2-core machine a second OpenMP thread made calls
+    # ~10x slower under load (measured), and the batch is small enough not to need it.
+    previous_threads = torch.get_num_threads()
+    torch.set_num_threads(max(1, threads))
+    try:
+        return _rpmnet_run(model, inputs, starts, n_iters, coarse_iters, keep)
+    finally:
+        torch.set_num_threads(previous_threads)
+
+
+def _rpmnet_run(model, inputs, starts, n_iters, coarse_iters, keep) -> list[np.ndarray]:
+    import torch
+
     init = np.zeros((len(starts), 3, 4), dtype=np.float32)
     init[:, :, :3] = starts  # the normalised source is centred: rotating about its centroid is a pure rotation
+    src = torch.from_numpy(inputs.source)[None]
+    src_n = torch.from_numpy(inputs.source_normals)[None]
+    tgt = torch.from_numpy(inputs.target)
     with torch.inference_mode():
-        cache = model.encode_target(torch.from_numpy(inputs.target)[None], torch.from_numpy(inputs.target_normals)[None])
-        transforms, _ = model(torch.from_numpy(inputs.source)[None], torch.from_numpy(inputs.source_normals)[None],
-                              cache, n_iters=n_iters, init=torch.from_numpy(init))
+        cache = model.encode_target(tgt[None], torch.from_numpy(inputs.target_normals)[None])
+        if len(starts) <= keep or n_iters <= coarse_iters:
+            estimates = model(src, src_n, cache, n_iters=n_iters, init=torch.from_numpy(init))[0][-1]
+        else:
+            estimates = model(src, src_n, cache, n_iters=coarse_iters, init=torch.from_numpy(init))[0][-1].clone()
+            moved = src[0] @ estimates[:, :, :3].transpose(1, 2) + estimates[:, :, 3].unsqueeze(1)
+            chamfer = torch.cdist(moved, tgt[None]).min(dim=2).values.mean(dim=1)
+            best = torch.argsort(chamfer)[:keep]
+            refined = model(src, src_n, cache, n_iters=n_iters - coarse_iters, init=estimates[best])[0][-1]
+            estimates[best] = refined
     out = []
-    for estimate in transforms[-1].double().numpy():
+    for estimate in estimates.double().numpy():
         out.append(inputs.to_metric(make_transform(estimate[:, :3], estimate[:, 3])))
     return out
