@@ -89,3 +89,19 @@ def test_leg_ik_inverts_forward_kinematics():
             np.testing.assert_allclose(GO1.leg_ik(leg, GO1.foot_position_leg(leg, q)), q, atol=1e-7)
     with pytest.raises(ValueError, match="out of reach"):
         GO1.leg_ik("FL", [0.8, 0.1, -0.2])
+
+
+def test_urdf_loads_in_placo_with_foot_frames():
+    placo = pytest.importorskip("placo")  # legctl's kinematics library (not a legsim dependency)
+    robot = placo.RobotWrapper(str(legsim.urdf_path()))
+    assert list(robot.joint_names()) == list(JOINT_NAMES)
+    for leg in LEG_NAMES:
+        robot.set_joint(f"{leg}_hip_joint", 0.0)
+        robot.set_joint(f"{leg}_thigh_joint", 0.9)
+        robot.set_joint(f"{leg}_calf_joint", -1.8)
+    robot.update_kinematics()
+    trunk = robot.get_T_world_frame("trunk")
+    for leg in LEG_NAMES:
+        foot = robot.get_T_world_frame(f"{leg}_foot")
+        rel = np.linalg.inv(trunk) @ foot
+        np.testing.assert_allclose(rel[:3, 3], GO1.foot_position_leg(leg, GO1.standing_leg_q), atol=1e-9)
