@@ -13,6 +13,7 @@ import time
 
 import numpy as np
 import piqp
+from threadpoolctl import ThreadpoolController
 
 from .state import skew, yaw_matrix
 
@@ -54,6 +55,9 @@ class MPCConfig:
     eps_abs: float = 1e-6
     eps_rel: float = 1e-6
     max_iter: int = 60
+    # These QPs are far too small to gain from threads, and on a shared machine OpenBLAS / piqp worker threads
+    # made the 120-variable build 8x slower (measured): keep one thread during solves (None: leave as is).
+    threads: int | None = 1
 
     def __post_init__(self):
         if self.horizon < 1:
@@ -84,8 +88,10 @@ class MPCSolution:
         return self.forces[0]
 
 
-def _piqp_solver(eps_abs: float, eps_rel: float, max_iter: int) -> piqp.DenseSolver:
+def _piqp_solver(eps_abs: float, eps_rel: float, max_iter: int, threads: int | None = 1) -> piqp.DenseSolver:
     solver = piqp.DenseSolver()
+    if threads is not None:
+        solver.settings.num_threads = threads
     solver.settings.eps_abs = eps_abs
     solver.settings.eps_rel = eps_rel
     solver.settings.max_iter = max_iter
@@ -133,6 +139,7 @@ class ConvexMPC:
         # One solver per QP size: piqp's update() keeps sizes, setup() re-allocates.
         self._solvers: dict[int, piqp.DenseSolver] = {}
         self._inv_inertia_body = np.linalg.inv(inertia_body)
+        self._blas = ThreadpoolController() if self.config.threads is not None else None
         self._lin_input = np.tile(np.eye(3) / self.mass, (1, 4))
         steps = np.arange(self.config.horizon)
         self._lag = np.clip(steps[:, None] - steps[None, :], 0, None)  # (k, j) -> k - j
@@ -190,6 +197,13 @@ class ConvexMPC:
         return runs
 
     def solve(self, x0: np.ndarray, x_ref: np.ndarray, foot_rel: np.ndarray, schedule: np.ndarray) -> MPCSolution:
+        """Solve the horizon QP (see _solve); BLAS limited to config.threads threads meanwhile."""
+        if self._blas is None:
+            return self._solve(x0, x_ref, foot_rel, schedule)
+        with self._blas.limit(limits=self.config.threads, user_api="blas"):
+            return self._solve(x0, x_ref, foot_rel, schedule)
+
+    def _solve(self, x0: np.ndarray, x_ref: np.ndarray, foot_rel: np.ndarray, schedule: np.ndarray) -> MPCSolution:
         """Solve the horizon QP.
 
         x0: (13,) current state [rpy, com_pos_world, omega_world, com_vel_world, g];
@@ -269,7 +283,7 @@ class ConvexMPC:
             g_mat = np.asfortranarray(np.kron(np.eye(n_feet), np.array([[1.0, 1.0, -1.0]])))
             x_lo = np.tile([mu * cfg.fz_min, mu * cfg.fz_min, 0.0], n_feet)
             x_hi = np.tile([mu * cfg.fz_max, mu * cfg.fz_max, np.inf], n_feet)
-            solver = _piqp_solver(cfg.eps_abs, cfg.eps_rel, cfg.max_iter)
+            solver = _piqp_solver(cfg.eps_abs, cfg.eps_rel, cfg.max_iter, cfg.threads)
             solver.setup(hessian, gradient, None, None, g_mat, np.zeros(n_feet), np.full(n_feet, np.inf),
                          x_lo, x_hi)
             self._solvers[n_var] = solver
