@@ -10,6 +10,7 @@ backends get the same hull and the same inertia. The split is fixed: :func:`mult
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -195,15 +196,16 @@ def multi_test_names(ids: tuple[int, ...] | None = None) -> tuple[str, ...]:
     return ("dome", *(f"blob{i:03d}" for i in ids[25:34]))
 
 
-_CACHE: dict[str, ObjectSet] = {}
+@functools.lru_cache(maxsize=1)
+def multi_object_set() -> ObjectSet:
+    """The standard multi set (built once per process: ~1 s of hull computations; it is immutable)."""
+    return _build_multi()
 
 
 def object_set(name: str = "multi", split: str = "train") -> tuple[MeshObject, ...]:
     """Objects of a named set ("multi") or of a directory of .obj meshes (a path), for ``split``."""
     if name == "multi":
-        if "multi" not in _CACHE:  # building hulls takes ~1 s; the set is immutable, so keep it
-            _CACHE["multi"] = _build_multi()
-        return _CACHE["multi"].split(split)
+        return multi_object_set().split(split)
     if Path(name).is_dir():
         objects = load_object_dir(name)
         if split not in ("train", "test", "all"):
@@ -236,4 +238,4 @@ def with_pose(obj: MeshObject, position, quat=(1.0, 0.0, 0.0, 0.0)) -> MeshObjec
     return replace(obj, position=tuple(float(p) for p in position), quat=tuple(float(q) for q in quat))
 
 
-__all__ = ["ObjectSet", "load_object_dir", "object_set", "polyhedron_inertia", "with_pose"]
+__all__ = ["ObjectSet", "load_object_dir", "multi_object_set", "object_set", "polyhedron_inertia", "with_pose"]
