@@ -1,0 +1,46 @@
+"""Short end-to-end runs: one primitive of every task, in both fidelities and both simulators."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pcpolicy
+import pytest
+
+from legmanip.env import ENV_IDS, EnvConfig, LegManipEnv, register_envs
+from legmanip.tasks import TASK_NAMES
+
+
+@pytest.mark.parametrize("sim", ["mujoco", "pybullet"])
+@pytest.mark.parametrize("fidelity", ["proxy", "full"])
+@pytest.mark.parametrize("task", TASK_NAMES)
+def test_one_planning_primitive_per_task(task, fidelity, sim):
+    config = EnvConfig(task=task, sim=sim, fidelity=fidelity, task_overrides=(("max_steps", 1),))
+    env = LegManipEnv(config)
+    obs, info = env.reset(seed=11)
+    assert env.observation_space.contains(obs)
+    start_flow = info["mean_flow_m"]
+    assert 0.05 < start_flow < 0.3
+    policy = pcpolicy.PlanningPolicy(legs=config.legs, motion_scale=config.executor.motion_scale_m)
+    action = policy.act(pcpolicy.Observation.from_dict(obs))
+    obs, reward, terminated, truncated, info = env.step(pcpolicy.spaces.encode_action(action, config.legs))
+    assert np.isfinite(reward) and reward <= 0
+    assert terminated or truncated  # one step allowed
+    assert not info["fell"], info
+    assert info["steps"] == 1
+    json.dumps(info)  # infos are plain data
+    state = env.sim.state()
+    assert state.base_pos[2] > 0.15  # the robot is still up
+    env.close()
+
+
+def test_registered_env_ids_make_environments():
+    import gymnasium as gym
+
+    register_envs()
+    assert set(ENV_IDS) == set(TASK_NAMES)
+    env = gym.make("legmanip/BoxPushFixed-v0", fidelity="proxy")
+    obs, _ = env.reset(seed=0)
+    assert obs["object_points"].shape == (400, 3)
+    env.close()
