@@ -90,6 +90,9 @@ class PybulletSimulator(SimulatorBase):
             pb.changeDynamics(uid, link, lateralFriction=robot.foot_friction, restitution=0.0, rollingFriction=0.0,
                               spinningFriction=0.0, linearDamping=0.0, angularDamping=0.0, jointDamping=0.0,
                               activationState=pb.ACTIVATION_STATE_DISABLE_SLEEPING, physicsClientId=c)
+        # The URDF carries no materials (legctl keeps a byte-identical copy); colour it like MuJoCo's.
+        for link in range(-1, pb.getNumJoints(uid, physicsClientId=c)):
+            pb.changeVisualShape(uid, link, rgbaColor=[0.25, 0.25, 0.3, 1.0], physicsClientId=c)
         # Bullet's default velocity motors would hold the joints; switch them off for torque control.
         pb.setJointMotorControlArray(uid, self._joints, pb.VELOCITY_CONTROL, forces=[0.0] * 12, physicsClientId=c)
         self._objects: list[_Body] = []

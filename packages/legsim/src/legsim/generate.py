@@ -60,8 +60,6 @@ def generate_urdf(robot: RobotDescription = GO1) -> str:
                 out.append(f"    <{tag}>")
                 out.append(f'      <origin xyz="{_fmt(shape.pos)}" rpy="{_fmt(shape.rpy)}"/>')
                 out.append(f"      <geometry>{_urdf_geometry(shape)}</geometry>")
-                if tag == "visual":
-                    out.append('      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>')
                 out.append(f"    </{tag}>")
         out.append("  </link>")
         if link.parent is None:

@@ -10,7 +10,6 @@
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><box size="0.44 0.19 0.11"/></geometry>
-      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -26,7 +25,6 @@
     <visual>
       <origin xyz="0 0.045 0" rpy="1.57079633 0 0"/>
       <geometry><cylinder radius="0.046" length="0.04"/></geometry>
-      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0.045 0" rpy="1.57079633 0 0"/>
@@ -50,7 +48,6 @@
     <visual>
       <origin xyz="-0.012 0 -0.105" rpy="0 0 0"/>
       <geometry><box size="0.035 0.03 0.19"/></geometry>
-      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="-0.012 0 -0.105" rpy="0 0 0"/>
@@ -74,7 +71,6 @@
     <visual>
       <origin xyz="0.008 0 -0.1" rpy="0 0 0"/>
       <geometry><box size="0.02 0.02 0.16"/></geometry>
-      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0.008 0 -0.1" rpy="0 0 0"/>
@@ -98,7 +94,6 @@
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.023"/></geometry>
-      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -119,7 +114,6 @@
     <visual>
       <origin xyz="0 -0.045 0" rpy="1.57079633 0 0"/>
       <geometry><cylinder radius="0.046" length="0.04"/></geometry>
-      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 -0.045 0" rpy="1.57079633 0 0"/>
@@ -143,7 +137,6 @@
     <visual>
       <origin xyz="-0.012 0 -0.105" rpy="0 0 0"/>
       <geometry><box size="0.035 0.03 0.19"/></geometry>
-      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="-0.012 0 -0.105" rpy="0 0 0"/>
@@ -167,7 +160,6 @@
     <visual>
       <origin xyz="0.008 0 -0.1" rpy="0 0 0"/>
       <geometry><box size="0.02 0.02 0.16"/></geometry>
-      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0.008 0 -0.1" rpy="0 0 0"/>
@@ -191,7 +183,6 @@
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.023"/></geometry>
-      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -212,7 +203,6 @@
     <visual>
       <origin xyz="0 0.045 0" rpy="1.57079633 0 0"/>
       <geometry><cylinder radius="0.046" length="0.04"/></geometry>
-      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0.045 0" rpy="1.57079633 0 0"/>
@@ -236,7 +226,6 @@
     <visual>
       <origin xyz="-0.012 0 -0.105" rpy="0 0 0"/>
       <geometry><box size="0.035 0.03 0.19"/></geometry>
-      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="-0.012 0 -0.105" rpy="0 0 0"/>
@@ -260,7 +249,6 @@
     <visual>
       <origin xyz="0.008 0 -0.1" rpy="0 0 0"/>
       <geometry><box size="0.02 0.02 0.16"/></geometry>
-      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0.008 0 -0.1" rpy="0 0 0"/>
@@ -284,7 +272,6 @@
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.023"/></geometry>
-      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -305,7 +292,6 @@
     <visual>
       <origin xyz="0 -0.045 0" rpy="1.57079633 0 0"/>
       <geometry><cylinder radius="0.046" length="0.04"/></geometry>
-      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 -0.045 0" rpy="1.57079633 0 0"/>
@@ -329,7 +315,6 @@
     <visual>
       <origin xyz="-0.012 0 -0.105" rpy="0 0 0"/>
       <geometry><box size="0.035 0.03 0.19"/></geometry>
-      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="-0.012 0 -0.105" rpy="0 0 0"/>
@@ -353,7 +338,6 @@
     <visual>
       <origin xyz="0.008 0 -0.1" rpy="0 0 0"/>
       <geometry><box size="0.02 0.02 0.16"/></geometry>
-      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0.008 0 -0.1" rpy="0 0 0"/>
@@ -377,7 +361,6 @@
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><sphere radius="0.023"/></geometry>
-      <material name="go1_dark"><color rgba="0.25 0.25 0.3 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
