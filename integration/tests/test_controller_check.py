@@ -55,6 +55,14 @@ def test_full_controller_check(sim):
     assert report["pass"]
 
 
+@pytest.mark.parametrize("sim", ["mujoco", pytest.param("pybullet", marks=pytest.mark.slow)])
+def test_push_box_moves_it(sim):
+    result = cc.run_scenario("push_box_FL", sim).to_dict()
+    assert result["fell"] is False and result["completed"] == 1.0
+    assert 0.05 < result["box_dx_m"] < 0.2 and abs(result["box_dy_m"]) < 0.03
+    assert result["pass"] is True
+
+
 def test_kalman_estimator_closes_the_loop():
     """The controller on legctl's IMU + leg-kinematics Kalman filter instead of simulator ground truth."""
     result = cc.run_scenario("walk", "mujoco", short=True, estimator="kalman").to_dict()

@@ -20,7 +20,7 @@ __all__ = ["SCENARIOS", "TARGETS", "ScenarioResult", "to_controller_state", "run
            "main"]
 
 SCENARIOS = ("stand", "lift_FL", "lift_FR", "track_FL", "track_FR", "walk", "push_recovery")
-EXTRA_SCENARIOS = ("proxy_track_FL", "proxy_track_FR")  # not in the default matrix; --scenario runs them
+EXTRA_SCENARIOS = ("proxy_track_FL", "proxy_track_FR", "push_box_FL", "push_box_FR")  # not in the default matrix; --scenario runs them
 # metric -> upper bound (issue 3)
 TARGETS = {
     "stand": {"base_height_err_m": 0.01},
@@ -63,9 +63,9 @@ def to_controller_state(state) -> legctl.RobotState:
 class _Runner:
     """Steps simulator + controller together, recording what the metrics need."""
 
-    def __init__(self, backend: str, seed: int = 0, estimator: str = "ground_truth"):
+    def __init__(self, backend: str, seed: int = 0, estimator: str = "ground_truth", scene="flat"):
         self.backend = backend
-        self.sim = legsim.make(backend, "flat", dt=0.001, seed=seed)
+        self.sim = legsim.make(backend, scene, dt=0.001, seed=seed)
         self.model = legctl.RobotModel.from_urdf(legsim.urdf_path())
         config = dataclasses.replace(legctl.default_config(), estimator=estimator)
         self.controller = legctl.LocoManipController(self.model, config)
@@ -281,6 +281,30 @@ def _proxy_track(backend: str, leg: str, short: bool, estimator: str = "ground_t
     return out
 
 
+def _push_box(backend: str, leg: str, short: bool, estimator: str = "ground_truth") -> ScenarioResult:
+    """A real manipulation: push an 8 x 8 x 6 cm, 0.2 kg box 10 cm forward with a front foot (contact on its
+    rear face at mid-height); box_dx_m is how far it moved along x."""
+    side = 1.0 if leg == "FL" else -1.0
+    box = legsim.BoxObject(name="box", position=(0.38, 0.10 * side, 0.03))
+    r = _Runner(backend, estimator=estimator, scene=legsim.SceneConfig().with_objects(box))
+    r.run(1.0)
+    start = r.sim.object_pose("box")[:3, 3].copy()
+    rot = r.state.rotation
+    contact_w = start - np.array([0.04, 0.0, 0.0])
+    contact_b = rot.T @ (contact_w - r.state.base_pos)
+    if not r.controller.manipulate(leg, contact_b, rot.T @ np.array([0.10, 0.0, 0.0])):
+        raise RuntimeError(f"box contact unexpectedly unreachable: {r.controller.events[-1]}")
+    r.run(15.0, until=lambda run: not run.controller.busy)
+    end = r.sim.object_pose("box")[:3, 3]
+    done = any(e.kind == "done" and e.command == "manipulate" for e in r.controller.events)
+    metrics = {"box_dx_m": float(end[0] - start[0]), "box_dy_m": float(end[1] - start[1]), "completed": float(done)}
+    out = r.result(f"push_box_{leg}", metrics, {})
+    if not (done and metrics["box_dx_m"] > 0.03):
+        out = dataclasses.replace(out, passed=False)
+    r.close()
+    return out
+
+
 def run_scenario(scenario: str, backend: str, short: bool = False, estimator: str = "ground_truth") -> ScenarioResult:
     """Run one scenario ('stand', 'lift_FL', ...) in one backend ('mujoco' or 'pybullet'); estimator is
     'ground_truth' (simulator state) or 'kalman' (legctl's IMU + leg-kinematics filter)."""
@@ -294,6 +318,8 @@ def run_scenario(scenario: str, backend: str, short: bool = False, estimator: st
         return _walk(backend, short, estimator)
     if scenario == "push_recovery":
         return _push_recovery(backend, short, estimator)
+    if scenario in ("push_box_FL", "push_box_FR"):
+        return _push_box(backend, scenario[-2:], short, estimator)
     if scenario in ("proxy_track_FL", "proxy_track_FR"):
         return _proxy_track(backend, scenario[-2:], short, estimator)
     raise ValueError(f"unknown scenario {scenario!r}; choose from {SCENARIOS + EXTRA_SCENARIOS}")
