@@ -84,11 +84,12 @@ def test_manipulation_runs_the_paper_fsm(model, fast_controller):
     hip = model.hip_positions[0]
     contact = np.array([hip[0] + 0.1, 0.13, -0.2])
     assert ctl.manipulate("FL", contact, np.array([0.06, 0.0, 0.0]))
-    visited = _run(plant, ctl, 8.0, until=lambda c: not c.busy)
+    ctl.walk_to(0.3, 0.0, 0.0)  # queued: the paper's Post-Act COM Shift -> Walking
+    visited = _run(plant, ctl, 8.0, until=lambda c: c.fsm_state == "walking")
     states = [v[0] for v in visited]
-    # QP Stand -> COM Shift -> Manipulation -> Post-Act COM Shift -> QP Stand, in that order
+    # QP Stand -> COM Shift -> Manipulation -> Post-Act COM Shift -> (QP Stand) -> Walking, in that order
     order = [s for i, s in enumerate(states) if i == 0 or states[i - 1] != s]
-    assert order == ["com_shift", "manipulation", "post_com_shift", "qp_stand"]
+    assert order == ["com_shift", "manipulation", "post_com_shift", "qp_stand", "walking"]
     phases = [p for s, p in visited if s == "manipulation"]
     for expected in ("lift", "approach", "touch", "push", "hold", "retract"):
         assert expected in phases, (expected, phases)

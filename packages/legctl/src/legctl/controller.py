@@ -662,7 +662,7 @@ class LocoManipController:
         need = self._plan is None or self._steps % cfg.mpc.solve_every == 0
         if not need:
             index = min(int((t - self._plan.start_time + 1e-9) / cfg.mpc.dt), cfg.mpc.horizon - 1)
-            if not np.array_equal(self._plan.schedule[index], self._stance):
+            if (self._plan.schedule[index] != self._stance).any():
                 need = True
         if need:
             self._solve(est, kin, feet_w, com_w)
