@@ -20,7 +20,8 @@ __all__ = ["SCENARIOS", "TARGETS", "ScenarioResult", "to_controller_state", "run
            "main"]
 
 SCENARIOS = ("stand", "lift_FL", "lift_FR", "track_FL", "track_FR", "walk", "push_recovery")
-EXTRA_SCENARIOS = ("proxy_track_FL", "proxy_track_FR", "push_box_FL", "push_box_FR")  # not in the default matrix; --scenario runs them
+# Not in the default matrix; `--scenario NAME` runs them.
+EXTRA_SCENARIOS = ("proxy_track_FL", "proxy_track_FR", "push_box_FL", "push_box_FR")
 # metric -> upper bound (issue 3)
 TARGETS = {
     "stand": {"base_height_err_m": 0.01},

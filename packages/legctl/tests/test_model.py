@@ -1,8 +1,7 @@
 import numpy as np
 import pytest
-
 from legctl import RobotState, UnreachableError
-from legctl.state import quat_to_matrix, rpy_to_matrix, matrix_to_quat
+from legctl.state import matrix_to_quat, quat_to_matrix, rpy_to_matrix
 
 
 def test_model_loads_limits_and_mass(model):

@@ -1,6 +1,5 @@
 import numpy as np
 import pytest
-
 from legctl import ConvexMPC, MPCConfig, MPCError, StandQPConfig, solve_stand_qp
 from legctl.mpc import GRAVITY
 

@@ -2,6 +2,18 @@
 
 __version__ = "0.1.0"
 
+from . import state  # noqa: E402,F401
+from .controller import (  # noqa: E402
+    FSM_STATES,
+    ControllerConfig,
+    ControllerEvent,
+    LegImpedanceExecutor,
+    LocoManipController,
+    default_config,
+)
+from .estimation import GroundTruthEstimator, KalmanConfig, KalmanEstimator  # noqa: E402
+from .gait import GaitConfig, GaitSchedule, bezier_swing, raibert_foothold  # noqa: E402
+from .impedance import ImpedanceGains, impedance_torques  # noqa: E402
 from .model import (  # noqa: E402
     LEG_NAMES,
     COMShiftPose,
@@ -21,19 +33,7 @@ from .mpc import (  # noqa: E402
     StandQPSolution,
     solve_stand_qp,
 )
-from .controller import (  # noqa: E402
-    FSM_STATES,
-    ControllerConfig,
-    ControllerEvent,
-    LegImpedanceExecutor,
-    LocoManipController,
-    default_config,
-)
-from .estimation import GroundTruthEstimator, KalmanConfig, KalmanEstimator  # noqa: E402
-from .gait import GaitConfig, GaitSchedule, bezier_swing, raibert_foothold  # noqa: E402
-from .impedance import ImpedanceGains, impedance_torques  # noqa: E402
 from .state import RobotState  # noqa: E402
-from . import state  # noqa: E402,F401
 
 __all__ = [
     "__version__",

@@ -9,7 +9,6 @@ swinging leg gets Cartesian impedance control plus gravity compensation.
 from __future__ import annotations
 
 import dataclasses
-import time
 from collections import deque
 
 import numpy as np

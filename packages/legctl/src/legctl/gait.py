@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+
 import numpy as np
 
 __all__ = ["GaitConfig", "GaitSchedule", "raibert_foothold", "bezier_swing", "min_jerk"]
