@@ -62,9 +62,10 @@ def test_interpolation_weights_sum_to_one():
     torch.testing.assert_close(weight.sum(-1), torch.ones(2, 30))
 
 
-def test_set_abstraction_matches_naive_concatenation():
+@pytest.mark.parametrize("mlp", [(8,), (8, 6)])
+def test_set_abstraction_matches_naive_concatenation(mlp):
     torch.manual_seed(0)
-    layer = SetAbstraction(in_features=4, mlp=(8, 6), global_pool=False)
+    layer = SetAbstraction(in_features=4, mlp=mlp, global_pool=False)
     points, features = torch.rand(2, 40, 3), torch.rand(2, 40, 4)
     centres = farthest_point_sample(points, 10)
     neighbours = ball_query(points, batched_gather(points, centres), 0.4, 5)
@@ -73,8 +74,14 @@ def test_set_abstraction_matches_naive_concatenation():
     grouped = torch.cat(
         [batched_gather(points, neighbours) - centre_points.unsqueeze(2), batched_gather(features, neighbours)], dim=-1
     )
-    naive = nn.Sequential(layer.first, layer.rest)(grouped).amax(dim=2)
+    naive_layers = [layer.first, nn.ReLU()] + ([*layer.rest[1:], nn.ReLU()] if layer.rest is not None else [])
+    naive = nn.Sequential(*naive_layers)(grouped).amax(dim=2)
     torch.testing.assert_close(fast, naive, atol=1e-5, rtol=1e-5)
+    global_layer = SetAbstraction(in_features=4, mlp=mlp, global_pool=True)
+    _, pooled = global_layer(points, features)
+    inputs = torch.cat([points - points.mean(1, keepdim=True), features], dim=-1)
+    global_naive = [global_layer.first, nn.ReLU()] + ([*global_layer.rest[1:], nn.ReLU()] if global_layer.rest is not None else [])
+    torch.testing.assert_close(pooled, nn.Sequential(*global_naive)(inputs).amax(dim=1, keepdim=True), atol=1e-5, rtol=1e-5)
 
 
 def test_feature_propagation_matches_gathered_interpolation():

@@ -127,7 +127,7 @@ def main(argv: list[str] | None = None) -> int:
     selftest = sub.add_parser("selftest", help="train HybridTD3 from scratch on PushBoxEnv and evaluate")
     selftest.add_argument("--json", action="store_true")
     selftest.add_argument("--steps", type=int, default=3000)
-    selftest.add_argument("--points", type=int, default=128, help="object points = background points")
+    selftest.add_argument("--points", type=int, default=64, help="object points = background points")
     selftest.add_argument("--n-envs", type=int, default=4)
     selftest.add_argument("--seed", type=int, default=0)
     selftest.add_argument("--eval-episodes", type=int, default=100)

@@ -13,6 +13,7 @@ One forward pass of each network scores every object point for every leg.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import torch
@@ -26,7 +27,21 @@ from .spaces import BACKGROUND_POINTS, GOAL_FLOW, OBJECT_POINTS
 IN_FEATURES = 4
 
 
-def prepare_inputs(observation: dict[str, torch.Tensor], flow_scale: float) -> tuple[torch.Tensor, torch.Tensor]:
+class PreparedInputs(NamedTuple):
+    """Network inputs of a batch: normalised points (B, N, 3) and per-point features (B, N, 4)."""
+
+    points: torch.Tensor
+    features: torch.Tensor
+
+
+def as_inputs(observation: dict[str, torch.Tensor] | PreparedInputs, flow_scale: float) -> PreparedInputs:
+    """Prepared inputs as they are, or prepared from an observation dict (share them across networks)."""
+    if isinstance(observation, PreparedInputs):
+        return observation
+    return prepare_inputs(observation, flow_scale)
+
+
+def prepare_inputs(observation: dict[str, torch.Tensor], flow_scale: float) -> PreparedInputs:
     """Batched observation dict -> normalised points (B, N, 3) and features (B, N, 4); object points first."""
     obj = observation[OBJECT_POINTS]
     background = observation[BACKGROUND_POINTS]
@@ -36,7 +51,7 @@ def prepare_inputs(observation: dict[str, torch.Tensor], flow_scale: float) -> t
     points = normalise_points(torch.cat([obj, background], dim=1))
     mask = torch.cat([obj.new_ones(batch, n_object, 1), obj.new_zeros(batch, n_background, 1)], dim=1)
     flow_features = torch.cat([flow * flow_scale, flow.new_zeros(batch, n_background, 3)], dim=1)
-    return points, torch.cat([mask, flow_features], dim=-1)
+    return PreparedInputs(points, torch.cat([mask, flow_features], dim=-1))
 
 
 def observation_indices(observation: dict[str, torch.Tensor], network: NetworkConfig) -> dict[str, torch.Tensor]:
@@ -64,12 +79,17 @@ class ActorMap(nn.Module):
         self.n_legs = n_legs
         self.backbone = PointNet2Segmentation(network.backbone, IN_FEATURES)
         self.head = mlp(self.backbone.out_features, network.head_mlp, 3 * n_legs)
+        # Start with small motions: the critic first learns around zero motion, where its gradient is informative
+        # (away from a face the push does nothing and Q is flat in the motion).
+        with torch.no_grad():
+            self.head[-1].weight.mul_(0.1)
+            self.head[-1].bias.zero_()
 
     def forward(
         self, observation: dict[str, torch.Tensor], indices: dict[str, torch.Tensor]
     ) -> torch.Tensor:
         """Motion map (B, N_o, L, 3)."""
-        points, features = prepare_inputs(observation, self.network.flow_scale)
+        points, features = as_inputs(observation, self.network.flow_scale)
         per_point = self.backbone(points, features, indices)
         out = torch.tanh(self.head(per_point))
         return out.reshape(*out.shape[:2], self.n_legs, 3)
@@ -118,7 +138,7 @@ class CriticMap(nn.Module):
         targets: torch.Tensor | None = None,
     ) -> torch.Tensor:
         """Per-point critic features (B, T, F) of the target object points (default all N_o)."""
-        points, features = prepare_inputs(observation, self.network.flow_scale)
+        points, features = as_inputs(observation, self.network.flow_scale)
         return self.backbone(points, features, indices, targets)
 
     def q_maps(self, point_features: torch.Tensor, motion: torch.Tensor, n_heads: int | None = None) -> list[torch.Tensor]:

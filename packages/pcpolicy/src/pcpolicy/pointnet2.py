@@ -151,7 +151,16 @@ class SetAbstraction(nn.Module):
         super().__init__()
         self.global_pool = global_pool
         self.first = nn.Linear(in_features + 3, mlp[0])
-        self.rest = nn.Sequential(nn.ReLU(), *shared_mlp(mlp[1:], mlp[0]))
+        # Layers after the first; the last ReLU is applied after max-pooling (ReLU is monotonic, so
+        # max(relu(x)) == relu(max(x))) to save a pass over the largest (B, M, K, C) tensor.
+        hidden = shared_mlp(mlp[1:], mlp[0])
+        self.rest = nn.Sequential(nn.ReLU(), *list(hidden)[:-1]) if len(mlp) > 1 else None
+
+    def _pool(self, grouped: torch.Tensor, centre_term: torch.Tensor, dim: int) -> torch.Tensor:
+        if self.rest is None:
+            # One linear layer: the centre's share is constant over the neighbourhood, subtract it after max.
+            return torch.relu(grouped.amax(dim=dim) - centre_term)
+        return torch.relu(self.rest(grouped - centre_term.unsqueeze(dim)).amax(dim=dim))
 
     def forward(
         self,
@@ -165,12 +174,11 @@ class SetAbstraction(nn.Module):
         xyz_weight = self.first.weight[:, :3]
         if self.global_pool:
             centre_points = points.mean(dim=1, keepdim=True)
-            grouped = per_point - centre_points @ xyz_weight.T
-            return centre_points, self.rest(grouped).amax(dim=1, keepdim=True)
+            return centre_points, self._pool(per_point, (centre_points @ xyz_weight.T)[:, 0], dim=1).unsqueeze(1)
         assert centres is not None and neighbours is not None
         centre_points = batched_gather(points, centres)
-        grouped = batched_gather(per_point, neighbours) - (centre_points @ xyz_weight.T).unsqueeze(2)
-        return centre_points, self.rest(grouped).amax(dim=2)
+        grouped = batched_gather(per_point, neighbours)
+        return centre_points, self._pool(grouped, centre_points @ xyz_weight.T, dim=2)
 
 
 class FeaturePropagation(nn.Module):

@@ -16,7 +16,7 @@ import torch
 
 from . import __version__
 from .config import HybridTD3Config, config_from_dict, config_to_dict
-from .maps import ActorMap, CriticMap, choose_locations, observation_indices, observation_to_tensors
+from .maps import ActorMap, CriticMap, choose_locations, observation_indices, observation_to_tensors, prepare_inputs
 from .spaces import Action, Observation
 
 CHECKPOINT_FORMAT = "pcpolicy.Policy"
@@ -85,6 +85,7 @@ class Policy(PointCloudPolicy):
         obs = as_observation(observation)
         tensors = observation_to_tensors(_batch(obs), self.device)
         indices = observation_indices(tensors, self.config.network)
+        tensors = prepare_inputs(tensors, self.config.network.flow_scale)
         motion = self.actor(tensors, indices)
         q1 = self.critic.q_maps(self.critic.point_features(tensors, indices), motion, n_heads=1)[0]
         return q1[0].cpu().numpy(), motion[0].cpu().numpy()

@@ -21,7 +21,7 @@ from .testing import PushBoxConfig, evaluate, make_push_vec_env, selftest_env_co
 class SelftestConfig:
     """What the self-test trains and how it evaluates (sizes chosen to fit 15 min on a shared 2-core CPU)."""
 
-    env: PushBoxConfig = dataclasses.field(default_factory=lambda: selftest_env_config(128, 128))
+    env: PushBoxConfig = dataclasses.field(default_factory=lambda: selftest_env_config(64, 64))
     total_steps: int = 3000
     n_envs: int = 4
     learning_starts: int = 500

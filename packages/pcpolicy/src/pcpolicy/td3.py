@@ -38,6 +38,7 @@ from .maps import (
     location_probabilities,
     observation_indices,
     observation_to_tensors,
+    prepare_inputs,
 )
 from .pointnet2 import sampling_index_shapes
 from .spaces import (
@@ -388,7 +389,7 @@ class HybridTD3(TD3):
         self, observations: dict[str, np.ndarray], indices: IndexArrays, *, deterministic: bool, explore: bool
     ) -> LocationChoice:
         """Location policy batched over observations; ``explore`` adds ε-uniform locations and motion noise."""
-        tensors = observation_to_tensors(observations, self.device)
+        tensors = prepare_inputs(observation_to_tensors(observations, self.device), self.config.network.flow_scale)
         q1, motion = self.policy.maps(tensors, self._indices_to_torch(indices))
         return choose_locations(
             q1,
@@ -515,12 +516,13 @@ class HybridTD3(TD3):
         """One twin-critic gradient step; returns the loss."""
         cfg = self.config
         with torch.no_grad():
-            next_motion = self.actor_target(data.next_observations, data.next_indices)
+            next_inputs = prepare_inputs(data.next_observations, cfg.network.flow_scale)
+            next_motion = self.actor_target(next_inputs, data.next_indices)
             noise = (torch.randn_like(next_motion) * self.target_policy_noise).clamp(
                 -self.target_noise_clip, self.target_noise_clip
             )
             next_motion = (next_motion + noise).clamp(-1.0, 1.0)
-            next_q1, next_q2 = self.critic_target(data.next_observations, data.next_indices, next_motion)[:2]
+            next_q1, next_q2 = self.critic_target(next_inputs, data.next_indices, next_motion)[:2]
             target = critic_target_values(
                 data.rewards, data.dones, next_q1, next_q2, beta=self.beta, gamma=self.gamma, q_clamp=cfg.q_clamp
             )
@@ -538,9 +540,10 @@ class HybridTD3(TD3):
 
     def actor_update(self, data: HybridReplayBufferSamples) -> float:
         """One actor step on -Σ softmax(Q1/β)·Q1 over object points and legs; returns the loss."""
-        motion = self.actor(data.observations, data.indices)
+        inputs = prepare_inputs(data.observations, self.config.network.flow_scale)
+        motion = self.actor(inputs, data.indices)
         with torch.no_grad():  # critic features do not depend on the motion
-            features = self.critic.point_features(data.observations, data.indices)
+            features = self.critic.point_features(inputs, data.indices)
         q1 = self.critic.q_maps(features, motion, n_heads=1)[0]
         weights = location_probabilities(q1.detach(), self.beta)
         loss = -(weights * q1.reshape(q1.shape[0], -1)).sum(dim=1).mean()

@@ -65,8 +65,8 @@ class PushBoxConfig:
     ground_patch: tuple[float, float, float, float] = (0.20, 0.90, -0.35, 0.35)  # x_min, x_max, y_min, y_max
     motion_scale: float = 0.12
     tangential_friction: float = 0.5
-    top_drag: float = 0.6
-    rotation_gain: float = 0.25
+    top_drag: float = 0.15
+    rotation_gain: float = 0.5
     max_yaw_step: float = 0.8
     leg_lateral_offsets: dict[str, float] = field(default_factory=lambda: {"FL": 0.13, "FR": -0.13})
     leg_reach_width: float = 0.3
@@ -83,12 +83,12 @@ class PushBoxConfig:
 
 
 def selftest_env_config(n_object: int = 400, n_background: int = 400, legs: tuple[str, ...] = ("FL",)) -> PushBoxConfig:
-    """Self-test task: random goals 6-14 cm ahead, +-3 cm sideways, yaw +-10 deg, 5 steps."""
+    """Self-test task: random goals 6-14 cm ahead, +-3 cm sideways, yaw +-10 deg, 4 steps."""
     return PushBoxConfig(
         n_object=n_object,
         n_background=n_background,
         legs=legs,
-        max_steps=5,
+        max_steps=4,
         goal_x_range=(0.06, 0.14),
         goal_y_range=(-0.03, 0.03),
         yaw_range_deg=(-10.0, 10.0),
