@@ -223,24 +223,23 @@ class SimulatorBase(ABC):
         )
 
     # ------------------------------------------------------------------ stepping
-    def check_torques(self, torques) -> np.ndarray:
-        """``torques`` as a new (12,) float64 array clipped to the torque limits; raises on bad input."""
-        tau = np.asarray(torques, dtype=np.float64)
-        if tau.shape != (12,):
-            raise ValueError(f"torques must have shape (12,) in JOINT_NAMES order, got {tau.shape}")
-        # The sum is NaN/inf exactly when some entry is (cheaper than np.isfinite(...).all()).
-        if not math.isfinite(tau.sum()):
-            raise ValueError(f"torques contain NaN or inf: {tau}")
-        return np.minimum(np.maximum(tau, self._neg_torque_limits), self._torque_limits)
-
-    def step(self, torques) -> None:
-        """Advance one ``dt`` with joint ``torques`` (12,), N m, clipped to ``GO1.torque_limits``."""
+    @staticmethod
+    def _validated(torques) -> np.ndarray:
         tau = np.array(torques, dtype=np.float64)  # a copy: the caller may reuse its buffer
         if tau.shape != (12,):
             raise ValueError(f"torques must have shape (12,) in JOINT_NAMES order, got {tau.shape}")
         # Fast path: the dot product is finite iff every entry is (barring overflow past 1e150).
         if not math.isfinite(tau.dot(tau)) and not np.isfinite(tau).all():
             raise ValueError(f"torques contain NaN or inf: {tau}")
+        return tau
+
+    def check_torques(self, torques) -> np.ndarray:
+        """``torques`` as a new (12,) float64 array clipped to the torque limits; raises on bad input."""
+        return np.clip(self._validated(torques), self._neg_torque_limits, self._torque_limits)
+
+    def step(self, torques) -> None:
+        """Advance one ``dt`` with joint ``torques`` (12,), N m, clipped to ``GO1.torque_limits``."""
+        tau = self._validated(torques)
         push = None
         if self._push_steps_left > 0:
             push = self._push_force
