@@ -92,7 +92,7 @@ class Inertial:
         return Inertial(
             mass=float(mass),
             com=tuple(float(c) for c in com),
-            inertia=(full[0, 0], full[1, 1], full[2, 2], full[0, 1], full[0, 2], full[1, 2]),
+            inertia=tuple(float(v) for v in (full[0, 0], full[1, 1], full[2, 2], full[0, 1], full[0, 2], full[1, 2])),
         )
 
     def mirrored(self, axis: int) -> Inertial:
@@ -104,7 +104,7 @@ class Inertial:
         return Inertial(
             mass=self.mass,
             com=tuple(float(c) for c in com),
-            inertia=(full[0, 0], full[1, 1], full[2, 2], full[0, 1], full[0, 2], full[1, 2]),
+            inertia=tuple(float(v) for v in (full[0, 0], full[1, 1], full[2, 2], full[0, 1], full[0, 2], full[1, 2])),
         )
 
 
