@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import glob
 import os
 import time
@@ -20,18 +21,23 @@ SUCCESS_TRANS_M = 0.01
 
 def benchmark_shapes(objects_dir: str | None = None) -> list[Shape]:
     """Held-out shapes: random_urdfs 900-999 (never trained on), or every .obj (metres) in objects_dir."""
+    return list(_benchmark_shapes(objects_dir))
+
+
+@functools.lru_cache(maxsize=4)
+def _benchmark_shapes(objects_dir: str | None) -> tuple[Shape, ...]:
     if objects_dir:
         paths = sorted(glob.glob(os.path.join(objects_dir, "**", "*.obj"), recursive=True))
         if not paths:
             raise FileNotFoundError(f"no .obj meshes under {objects_dir!r}")
-        return [load_obj_shape(p, seed=k) for k, p in enumerate(paths)]
+        return tuple(load_obj_shape(p, seed=k) for k, p in enumerate(paths))
     shapes = []
     for index in HELDOUT_URDF_INDICES:
         try:
             shapes.append(random_urdf_shape(index, seed=index))
         except ValueError:
             continue
-    return shapes
+    return tuple(shapes)
 
 
 def benchmark_cases(n: int, seed: int, objects_dir: str | None = None, depth_noise: float = 0.0015) -> list[RegistrationCase]:

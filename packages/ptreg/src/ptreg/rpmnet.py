@@ -131,31 +131,35 @@ def sinkhorn_with_slack(log_alpha: torch.Tensor, iters: int) -> torch.Tensor:
     same iterations run as diagonal scaling (two matrix-vector products per iteration, float64), which is
     exact up to rounding and several times faster.
     """
-    if torch.is_grad_enabled() or not _scaling_ok(log_alpha):
-        padded = nn.functional.pad(log_alpha, (0, 1, 0, 1), value=0.0)
-        for _ in range(iters):
-            rows = torch.logsumexp(padded[:, :-1, :], dim=2, keepdim=True)
-            padded = torch.cat([padded[:, :-1, :] - rows, padded[:, -1:, :]], dim=1)
-            cols = torch.logsumexp(padded[:, :, :-1], dim=1, keepdim=True)
-            padded = torch.cat([padded[:, :, :-1] - cols, padded[:, :, -1:]], dim=2)
-        return torch.exp(padded[:, :-1, :-1])
-    shift = log_alpha.amax(dim=(1, 2), keepdim=True).clamp_min(0.0).double()
-    # Rows carry the scale: u_i K_ij = u_i' A_ij with K = A exp(-shift), so the slack column (A = 1)
-    # enters the row step as exp(-shift) and the slack row (scale 1, A = 1) the column step as 1.
-    kernel = torch.exp(log_alpha.double() - shift)
+    if not torch.is_grad_enabled():
+        scaled = _sinkhorn_scaling(log_alpha, iters)
+        if bool(torch.isfinite(scaled).all()):
+            return scaled
+    padded = nn.functional.pad(log_alpha, (0, 1, 0, 1), value=0.0)
+    for _ in range(iters):
+        rows = torch.logsumexp(padded[:, :-1, :], dim=2, keepdim=True)
+        padded = torch.cat([padded[:, :-1, :] - rows, padded[:, -1:, :]], dim=1)
+        cols = torch.logsumexp(padded[:, :, :-1], dim=1, keepdim=True)
+        padded = torch.cat([padded[:, :, :-1] - cols, padded[:, :, -1:]], dim=2)
+    return torch.exp(padded[:, :-1, :-1])
+
+
+def _sinkhorn_scaling(log_alpha: torch.Tensor, iters: int) -> torch.Tensor:
+    """The same iterations as diagonal scaling P = diag(u) exp(log_alpha) diag(v), stabilised per row.
+
+    With K = exp(log_alpha - r) for the row maxima r (>= 0, the slack's log-affinity), folding exp(r)
+    into u makes the slack column enter each row step as exp(-r) and the slack row (scale 1,
+    affinity 1) each column step as 1.
+    """
+    log_alpha = log_alpha.double()
+    shift = log_alpha.amax(dim=2, keepdim=True).clamp_min(0.0)
+    kernel = torch.exp(log_alpha - shift)
     slack = torch.exp(-shift)
-    b, n, m = log_alpha.shape
-    v = torch.ones(b, m, 1, dtype=torch.float64)
-    u = torch.ones(b, n, 1, dtype=torch.float64)
+    v = torch.ones(log_alpha.shape[0], log_alpha.shape[2], 1, dtype=torch.float64)
     for _ in range(iters):
         u = 1.0 / (kernel @ v + slack)
         v = 1.0 / (kernel.transpose(1, 2) @ u + 1.0)
     return (u * kernel * v.transpose(1, 2)).float()
-
-
-def _scaling_ok(log_alpha: torch.Tensor) -> bool:
-    # exp(-shift) must stay representable in float64 for the scaling form.
-    return bool(log_alpha.amax() < 600.0)
 
 
 def weighted_rigid_transform(a: torch.Tensor, b: torch.Tensor, weights: torch.Tensor) -> torch.Tensor:
