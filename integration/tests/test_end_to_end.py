@@ -5,9 +5,9 @@ from __future__ import annotations
 import json
 
 import numpy as np
-import pcpolicy
 import pytest
 
+import pcpolicy
 from legmanip.env import ENV_IDS, EnvConfig, LegManipEnv, register_envs
 from legmanip.tasks import TASK_NAMES
 

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
-import pcpolicy
 import pytest
 
+import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
 
 

@@ -1,4 +1,4 @@
-"""`legmanip bench --json`: env steps (primitives) per second in proxy and full fidelity, training updates per second."""
+"""`legmanip bench --json`: env steps (primitives) per second in proxy and full fidelity, updates per second."""
 
 from __future__ import annotations
 
@@ -8,10 +8,9 @@ import os
 import platform
 import time
 
-import numpy as np
-import pcpolicy
 import torch
 
+import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
 
 
@@ -72,7 +71,8 @@ def main(argv: list[str] | None = None) -> int:
         "full": bench_env("full", args.sim, args.steps, args.seed),
         "training": bench_updates(args.updates, args.seed),
         "sim": args.sim,
-        "machine": {"cpus": os.cpu_count(), "torch_threads": torch.get_num_threads(), "python": platform.python_version()},
+        "machine": {"cpus": os.cpu_count(), "torch_threads": torch.get_num_threads(),
+                    "python": platform.python_version()},
     }
     result["full_over_proxy_cost"] = round(result["full"]["s_per_env_step"] / result["proxy"]["s_per_env_step"], 2)
     print(json.dumps(result, indent=None if args.json else 2))

@@ -11,11 +11,10 @@ import dataclasses
 from dataclasses import dataclass, field
 
 import gymnasium as gym
-import legsim
 import numpy as np
-import pcpolicy
-from pcpolicy import spaces as pc_spaces
 
+import legsim
+import pcpolicy
 from legmanip.executor import ExecutorConfig, PrimitiveResult, make_executor
 from legmanip.flow import mean_flow
 from legmanip.perception import (
@@ -27,6 +26,7 @@ from legmanip.perception import (
 )
 from legmanip.scene import EpisodeScene, build_episode_scene
 from legmanip.tasks import TaskConfig, sample_episode, task_config
+from pcpolicy import spaces as pc_spaces
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -69,7 +69,7 @@ class LegManipEnv(gym.Env):
         self.scene: EpisodeScene | None = None
         self._observation: pcpolicy.Observation | None = None
         self._steps = 0
-        self._frames: list[np.ndarray] = []
+        self.frames: list[np.ndarray] = []  # RGB frames of the last primitive (render_mode='rgb_array')
 
     # ----------------------------------------------------------------- accessors
     @property
@@ -113,7 +113,7 @@ class LegManipEnv(gym.Env):
         self.scene = build_episode_scene(episode, self.task, self.config.sim, self.executor,
                                          seed=int(self._rng.integers(2**31)))
         self._steps = 0
-        self._frames = []
+        self.frames = []
         self._observation = self._observe()
         return self._observation.to_dict(), self._info(None)
 
@@ -125,8 +125,9 @@ class LegManipEnv(gym.Env):
         motion = np.asarray(decoded.motion, dtype=np.float64)
 
         # Execute the primitive, then let the object come to rest
+        self.frames = []
         result = self.executor.execute(self.scene, decoded.leg, contact.astype(np.float64), motion,
-                                       frames=self._frames if self.render_mode else None)
+                                       frames=self.frames if self.render_mode else None)
         self._steps += 1
 
         flow = self.mean_flow()

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import pcpolicy
 
+import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
 from legmanip.report import wilson_interval
 from legmanip.tasks import episodes

@@ -14,10 +14,10 @@ import functools
 import time
 from dataclasses import dataclass
 
-import legctl
-import legsim
 import numpy as np
 
+import legctl
+import legsim
 from legmanip.geometry import invert, make_transform, matrix_to_quat, quat_to_matrix
 
 

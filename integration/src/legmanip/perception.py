@@ -9,8 +9,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import ptreg
 
+import ptreg
 from legmanip.flow import goal_flow
 from legmanip.geometry import invert, transform_points
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 import functools
 from dataclasses import dataclass, field
 
-import legsim
 import numpy as np
 
+import legsim
 from legmanip.flow import box_surface_points
 from legmanip.geometry import make_transform, matrix_to_quat, quat_to_matrix, rotation_about_axis
 from legmanip.tasks import Episode, TaskConfig, flip_rest_height

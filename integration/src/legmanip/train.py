@@ -16,12 +16,12 @@ import time
 from pathlib import Path
 
 import numpy as np
-import pcpolicy
 import torch
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
+import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
 from legmanip.evaluate import method_legs, run_episodes, summarise
 
@@ -181,10 +181,9 @@ def _logger(out: Path):
 
 def _versions() -> dict:
     import legctl
+    import legmanip
     import legsim
     import ptreg
-
-    import legmanip
 
     return {"legmanip": legmanip.__version__, "legsim": legsim.__version__, "legctl": legctl.__version__,
             "ptreg": ptreg.__version__, "pcpolicy": pcpolicy.__version__, "numpy": np.__version__,
