@@ -4,6 +4,7 @@ import json
 
 import numpy as np
 import pytest
+
 from legmanip import controller_check as cc
 
 REQUIRED = {"scenario", "sim", "fell", "metrics", "mpc_solve_ms_median", "realtime_factor", "pass"}

@@ -12,9 +12,10 @@ import json
 import sys
 import time
 
+import numpy as np
+
 import legctl
 import legsim
-import numpy as np
 
 __all__ = ["SCENARIOS", "TARGETS", "ScenarioResult", "to_controller_state", "run_scenario", "run_checks",
            "main"]

@@ -4,6 +4,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+
 from legctl import LocoManipController, MPCError, RobotState, default_config
 from legctl.state import matrix_to_quat, rpy_to_matrix, yaw_matrix
 

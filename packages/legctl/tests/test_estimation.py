@@ -2,6 +2,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+
 from legctl import GroundTruthEstimator, KalmanConfig, KalmanEstimator, RobotState
 from legctl.estimation import make_estimator
 from legctl.state import matrix_to_quat, rpy_to_matrix

@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+
 from legctl import GaitConfig, GaitSchedule, ImpedanceGains, bezier_swing, impedance_torques, raibert_foothold
 from legctl.impedance import clip_torques, joint_limit_torques
 

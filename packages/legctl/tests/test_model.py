@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+
 from legctl import RobotState, UnreachableError
 from legctl.state import matrix_to_quat, quat_to_matrix, rpy_to_matrix
 

@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+
 from legctl import ConvexMPC, MPCConfig, MPCError, StandQPConfig, solve_stand_qp
 from legctl.mpc import GRAVITY
 
@@ -129,3 +130,17 @@ def test_mpc_config_validation():
         ConvexMPC(-1.0, INERTIA)
     with pytest.raises(ValueError, match="positive definite"):
         ConvexMPC(MASS, -INERTIA)
+
+
+@pytest.mark.parametrize("blocking", [1, 2, 3])
+def test_constant_and_per_step_feet_agree(blocking):
+    """The closed-form condensed path (constant feet) equals the general per-step path."""
+    mpc = ConvexMPC(MASS, INERTIA, MPCConfig(input_blocking=blocking))
+    n = mpc.config.horizon
+    x0 = _x0()
+    x0[2], x0[9], x0[6] = 0.4, 0.1, 0.2
+    schedule = np.array([[1, 0, 0, 1]] * 3 + [[1, 1, 1, 1]] * 2 + [[0, 1, 1, 0]] * (n - 5), bool)
+    a = mpc.solve(x0, np.tile(_x0(0.28), (n, 1)), FEET, schedule)
+    b = mpc.solve(x0, np.tile(_x0(0.28), (n, 1)), np.tile(FEET, (n, 1, 1)), schedule)
+    np.testing.assert_allclose(a.forces, b.forces, atol=1e-6)
+    np.testing.assert_allclose(a.predicted_states, b.predicted_states, atol=1e-9)

@@ -139,6 +139,7 @@ class ConvexMPC:
         # One solver per QP size: piqp's update() keeps sizes, setup() re-allocates.
         self._solvers: dict[int, piqp.DenseSolver] = {}
         self._inv_inertia_body = np.linalg.inv(inertia_body)
+        self._structure_cache: dict[bytes, tuple] = {}
         self._blas = ThreadpoolController() if self.config.threads is not None else None
         self._lin_input = np.tile(np.eye(3) / self.mass, (1, 4))
         steps = np.arange(self.config.horizon)
@@ -154,14 +155,42 @@ class ConvexMPC:
         ad, _ = self._state_matrix(yaw)
         return ad, self._input_matrix(yaw, foot_rel[None])[0]
 
-    def _state_matrix(self, yaw: float) -> tuple[np.ndarray, np.ndarray]:
-        dt = self.config.dt
-        rz = yaw_matrix(yaw)
+    def _continuous_state_matrix(self, yaw: float) -> np.ndarray:
         ac = np.zeros((N_STATES, N_STATES))
-        ac[0:3, 6:9] = rz.T  # Theta_dot = Rz(yaw)^T omega (small roll/pitch)
+        ac[0:3, 6:9] = yaw_matrix(yaw).T  # Theta_dot = Rz(yaw)^T omega (small roll/pitch)
         ac[3:6, 9:12] = np.eye(3)
         ac[11, 12] = -1.0  # v_z_dot = sum f_z / m - g
-        return np.eye(N_STATES) + ac * dt + ac @ ac * (dt * dt / 2.0), rz
+        return ac
+
+    def _state_matrix(self, yaw: float) -> tuple[np.ndarray, np.ndarray]:
+        dt = self.config.dt
+        ac = self._continuous_state_matrix(yaw)
+        return np.eye(N_STATES) + ac * dt + ac @ ac * (dt * dt / 2.0), ac
+
+    def _run_structure(self, schedule: np.ndarray):
+        """Per-schedule constants, cached: runs, their contact flags, and the power-sum coefficients."""
+        key = schedule.tobytes()
+        cached = self._structure_cache.get(key)
+        if cached is not None:
+            return cached
+        n_h = schedule.shape[0]
+        runs = self._blocks(schedule)
+        run_contact = schedule[[b0 for b0, _ in runs]]
+        k = np.arange(n_h)[:, None]
+        first = np.array([b0 for b0, _ in runs])[None, :]
+        last = np.array([b1 - 1 for _, b1 in runs])[None, :]
+        hi = np.clip(k - first + 1, 0, None)  # powers Ad^0 .. Ad^(hi-1) of block (k, run): i from lo to hi-1
+        lo = np.minimum(np.clip(k - last, 0, None), hi)
+        coeff_i = (hi - lo).astype(np.float64)  # sum of 1
+        coeff_ac = (hi * (hi - 1) - lo * (lo - 1)) / 2.0  # sum of i
+        summing = np.zeros((n_h, len(runs)))
+        for i, (b0, b1) in enumerate(runs):
+            summing[b0:b1, i] = 1.0
+        if len(self._structure_cache) > 256:
+            self._structure_cache.clear()
+        cached = (runs, run_contact, coeff_i, coeff_ac, summing)
+        self._structure_cache[key] = cached
+        return cached
 
     def _input_matrix(self, yaw: float, foot_rel: np.ndarray) -> np.ndarray:
         """(n, 13, 12) discrete input matrices for n sets of foot positions foot_rel (n, 4, 3)."""
@@ -217,16 +246,16 @@ class ConvexMPC:
         x_ref = np.asarray(x_ref, dtype=np.float64)
         foot_rel = np.asarray(foot_rel, dtype=np.float64)
         schedule = np.asarray(schedule, dtype=bool)
-        if x0.shape != (N_STATES,) or not np.all(np.isfinite(x0)):
+        if x0.shape != (N_STATES,) or not np.isfinite(x0 @ x0):
             raise ValueError(f"x0 must be a finite ({N_STATES},) vector, got {x0}")
-        if x_ref.shape != (n_h, N_STATES) or not np.all(np.isfinite(x_ref)):
+        if x_ref.shape != (n_h, N_STATES) or not np.isfinite(np.sum(x_ref * x_ref)):
             raise ValueError(f"x_ref must be a finite ({n_h}, {N_STATES}) array, got shape {x_ref.shape}")
         per_step_feet = foot_rel.ndim == 3
         if not per_step_feet and foot_rel.shape != (4, 3):
             raise ValueError(f"foot_rel must be (4,3) or ({n_h},4,3), got shape {foot_rel.shape}")
         if per_step_feet and foot_rel.shape != (n_h, 4, 3):
             raise ValueError(f"foot_rel must be (4,3) or ({n_h},4,3), got shape {foot_rel.shape}")
-        if not np.all(np.isfinite(foot_rel)):
+        if not np.isfinite(np.sum(foot_rel * foot_rel)):
             raise ValueError("foot_rel contains non-finite values")
         if schedule.shape != (n_h, 4):
             raise ValueError(f"schedule must be ({n_h}, 4) bool, got shape {schedule.shape}")
@@ -235,34 +264,26 @@ class ConvexMPC:
 
         start = time.perf_counter()
         yaw = float(x0[2])
-        # Condensed prediction X = Aqp x0 + Bqp U (row block k predicts x_{k+1}); block (k, j) = Ad^(k-j) Bd_j.
-        ad, _ = self._state_matrix(yaw)
-        powers = np.empty((n_h + 1, N_STATES, N_STATES))
-        powers[0] = np.eye(N_STATES)
-        for k in range(n_h):
-            powers[k + 1] = ad @ powers[k]
-        aqp = powers[1:].reshape(-1, N_STATES)
-        runs = self._blocks(schedule)
+        dt = cfg.dt
+        ac = self._continuous_state_matrix(yaw)
+        ac2 = ac @ ac
+        # Ac^3 = 0, so Ad^k = I + k dt Ac + (k dt)^2 / 2 Ac^2 exactly (Ad = I + N with N^3 = 0).
+        steps = np.arange(1, n_h + 1, dtype=np.float64)
+        aqp = (np.eye(N_STATES) + (steps * dt)[:, None, None] * ac
+               + (0.5 * (steps * dt) ** 2)[:, None, None] * ac2).reshape(-1, N_STATES)
+        runs, run_contact, coeff_i, coeff_ac, summing = self._run_structure(schedule)
         n_runs = len(runs)
-        run_contact = schedule[[b0 for b0, _ in runs]]  # (n_runs, 4)
         if per_step_feet:
             bd = self._input_matrix(yaw, foot_rel)  # (n_h, 13, 12)
-            blocks4 = (powers[:n_h][:, None] @ bd[None])[self._lag, np.arange(n_h)[None, :]] * self._causal
-            summing = np.zeros((n_h, n_runs))
-            for i, (b0, b1) in enumerate(runs):
-                summing[b0:b1, i] = 1.0
+            powers = np.concatenate([np.eye(N_STATES)[None], aqp.reshape(n_h, N_STATES, N_STATES)[:-1]])
+            blocks4 = (powers[:, None] @ bd[None])[self._lag, np.arange(n_h)[None, :]] * self._causal
             per_run = np.tensordot(blocks4, summing, axes=([1], [0])).transpose(0, 1, 3, 2)
         else:
             bd = self._input_matrix(yaw, foot_rel[None])[0]
-            # Block (k, run) = sum_{j in run, j <= k} Ad^(k-j) Bd, from cumulative sums of the powers of Ad.
-            cumulative = np.concatenate([np.zeros((1, N_STATES, N_STATES)), np.cumsum(powers[:n_h], axis=0)])
-            k = np.arange(n_h)[:, None]
-            first = np.array([b0 for b0, _ in runs])[None, :]
-            last = np.array([b1 - 1 for _, b1 in runs])[None, :]
-            hi = np.clip(k - first + 1, 0, None)  # number of powers up to k - b0, inclusive
-            lo = np.clip(k - last, 0, None)
-            per_run = (cumulative[hi] - cumulative[np.minimum(lo, hi)]) @ bd  # (n_h, n_runs, 13, 12)
-            per_run = per_run.transpose(0, 2, 1, 3)
+            # Block (k, run) = sum_{j in run, j <= k} Ad^(k-j) Bd = a I Bd + b Ac Bd (Ac^2 Bd = 0), with the
+            # scalar sums a, b of the powers' coefficients precomputed per schedule.
+            per_run = coeff_i[:, :, None, None] * bd + (coeff_ac * dt)[:, :, None, None] * (ac @ bd)
+            per_run = per_run.transpose(0, 2, 1, 3)  # (n_h, 13, n_runs, 12)
         b_sel = per_run.reshape(n_h * N_STATES, n_runs, 4, 3)[:, run_contact]  # (rows, n_feet, 3)
         n_feet = b_sel.shape[1]
         # Friction pyramid as slack variables s >= 0 (f = T s): only one general inequality row per foot.
