@@ -229,3 +229,33 @@ def test_mpc_failure_falls_back_then_raises_when_asked(model, monkeypatch):
     monkeypatch.setattr(strict.mpc, "solve", broken)
     with pytest.raises(MPCError, match="injected"):
         strict.step(KinematicPlant(model).state())
+
+
+def test_leg_impedance_executor_proxy(model):
+    """Proxy fidelity: the executor plans the same primitive, drives only that leg, reports done."""
+    from legctl import LegImpedanceExecutor
+
+    cfg = dataclasses.replace(default_config(), **FAST)
+    executor = LegImpedanceExecutor(model, cfg)
+    plant = KinematicPlant(model)
+    state = plant.state()
+    assert not executor.manipulate(state, "FL", np.array([0.9, 0.1, -0.2]), np.array([0.1, 0, 0]))
+    assert executor.poll_event().kind == "unreachable"
+    with pytest.raises(ValueError, match="manipulation leg"):
+        executor.manipulate(state, "RR", np.array([0.3, -0.1, -0.2]), np.array([0.1, 0, 0]))
+    contact = np.array([0.3, 0.13, -0.2])
+    assert executor.manipulate(state, "FL", contact, np.array([0.05, 0.0, 0.0]))
+    labels = [s.label for s in executor._traj.segments]
+    assert labels[:3] == ["lift", "approach", "touch"] and "push" in labels and labels[-1] == "return"
+    q_other = plant.q[3:].copy()
+    while not executor.done:
+        state = plant.state()
+        tau = executor.step(state)
+        assert np.all(np.isfinite(tau)) and np.all(np.abs(tau) <= model.torque_limits + 1e-9)
+        target = executor.foot_target_base()
+        res = model.inverse_kinematics("FL", target, q_init=plant.q, max_iter=5)
+        plant.q[0:3] = res.q_leg
+        plant.time += cfg.dt
+    executor.step(plant.state())
+    assert executor.poll_event().kind == "done"
+    np.testing.assert_allclose(plant.q[3:], q_other)  # the other legs were never moved
