@@ -1,8 +1,6 @@
 import numpy as np
 import pytest
 import torch
-from torch import nn
-
 from pcpolicy.config import cpu_network_config, paper_network_config
 from pcpolicy.maps import ActorMap, CriticMap, observation_indices, observation_to_tensors
 from pcpolicy.pointnet2 import (
@@ -17,6 +15,7 @@ from pcpolicy.pointnet2 import (
     sampling_index_shapes,
 )
 from pcpolicy.testing import PushBoxEnv
+from torch import nn
 
 
 def _batch(n=3, seed=0):

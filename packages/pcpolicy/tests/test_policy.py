@@ -1,10 +1,9 @@
 import dataclasses
 
 import numpy as np
+import pcpolicy
 import pytest
 import torch
-
-import pcpolicy
 from pcpolicy import (
     Action,
     FlowPolicy,
@@ -90,7 +89,7 @@ def test_training_resumes_with_model_optimiser_buffer_and_counters(tmp_path):
     assert resumed.replay_buffer.pos == model.replay_buffer.pos
     for name in model.replay_buffer.index_shapes:
         np.testing.assert_array_equal(resumed.replay_buffer.indices[name], model.replay_buffer.indices[name])
-    for a, b in zip(model.critic.parameters(), resumed.critic.parameters()):
+    for a, b in zip(model.critic.parameters(), resumed.critic.parameters(), strict=False):
         assert torch.equal(a, b)
     saved_state = model.critic.optimizer.state_dict()["state"]
     resumed_state = resumed.critic.optimizer.state_dict()["state"]

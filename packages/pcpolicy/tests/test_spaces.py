@@ -1,6 +1,5 @@
 import numpy as np
 import pytest
-
 from pcpolicy import Action, Observation, action_space, decode_action, encode_action, observation_space
 from pcpolicy.spaces import validate_observation_batch
 from pcpolicy.testing import PushBoxEnv

@@ -3,7 +3,6 @@ import dataclasses
 import numpy as np
 import pytest
 import torch
-
 from pcpolicy import HybridTD3, default_config
 from pcpolicy.td3 import critic_target_values
 from pcpolicy.testing import PushBoxEnv, make_push_vec_env, tiny_env_config
@@ -116,16 +115,16 @@ def test_replay_buffer_holds_indices_point_leg_and_terminal_observations():
 
 
 def test_update_rates_per_env_step():
-    model, _ = _tiny_model(n_envs=2, learning_starts=20)
-    model.learn(60)
-    trained_env_steps = 60 - 20  # trains after each rollout that ends past learning_starts
+    model, _ = _tiny_model(n_envs=2, learning_starts=20, batch_size=8)
+    model.learn(30)
+    trained_env_steps = 30 - 20  # trains after each rollout that ends past learning_starts
     assert model._n_updates == 2 * trained_env_steps
     assert model._n_actor_updates == trained_env_steps // 2
     assert model._n_target_updates == trained_env_steps // 2
-    custom, _ = _tiny_model(n_envs=2, learning_starts=20, critic_updates_per_env_step=1.0,
+    custom, _ = _tiny_model(n_envs=2, learning_starts=20, batch_size=8, critic_updates_per_env_step=1.0,
                             actor_updates_per_env_step=1.0, target_updates_per_env_step=0.25)
-    custom.learn(60)
-    assert (custom._n_updates, custom._n_actor_updates, custom._n_target_updates) == (40, 40, 10)
+    custom.learn(30)
+    assert (custom._n_updates, custom._n_actor_updates, custom._n_target_updates) == (10, 10, 2)
 
 
 def test_critic_update_changes_only_critic_and_actor_update_only_actor():
@@ -135,12 +134,12 @@ def test_critic_update_changes_only_critic_and_actor_update_only_actor():
     actor_before = [p.detach().clone() for p in model.actor.parameters()]
     critic_before = [p.detach().clone() for p in model.critic.parameters()]
     model.critic_update(data)
-    assert all(torch.equal(a, b) for a, b in zip(actor_before, model.actor.parameters()))
-    assert any(not torch.equal(a, b) for a, b in zip(critic_before, model.critic.parameters()))
+    assert all(torch.equal(a, b) for a, b in zip(actor_before, model.actor.parameters(), strict=False))
+    assert any(not torch.equal(a, b) for a, b in zip(critic_before, model.critic.parameters(), strict=False))
     critic_mid = [p.detach().clone() for p in model.critic.parameters()]
     model.actor_update(data)
-    assert all(torch.equal(a, b) for a, b in zip(critic_mid, model.critic.parameters()))
-    assert any(not torch.equal(a, b) for a, b in zip(actor_before, model.actor.parameters()))
+    assert all(torch.equal(a, b) for a, b in zip(critic_mid, model.critic.parameters(), strict=False))
+    assert any(not torch.equal(a, b) for a, b in zip(actor_before, model.actor.parameters(), strict=False))
 
 
 def test_env_raises_on_nan_observation():

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
-import numpy as np
 import torch
 from stable_baselines3.common.callbacks import BaseCallback
 
@@ -26,6 +26,8 @@ class SelftestConfig:
     n_envs: int = 4
     learning_starts: int = 500
     learning_rate: float = 3e-4
+    tau: float = 0.005
+    beta: float | None = None  # None: the paper's temperature for the number of legs
     buffer_size: int = 20_000
     eval_episodes: int = 100
     seed: int = 0
@@ -40,6 +42,8 @@ class SelftestConfig:
             learning_starts=self.learning_starts,
             learning_rate=self.learning_rate,
             buffer_size=self.buffer_size,
+            tau=self.tau,
+            beta=self.beta,
         )
 
 

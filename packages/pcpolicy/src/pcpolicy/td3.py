@@ -42,9 +42,9 @@ from .maps import (
 )
 from .pointnet2 import sampling_index_shapes
 from .spaces import (
+    BACKGROUND_POINTS,
     LEG_INDEX_SLOT,
     MOTION_SLOTS,
-    BACKGROUND_POINTS,
     OBJECT_POINTS,
     POINT_INDEX_SLOT,
     action_space,

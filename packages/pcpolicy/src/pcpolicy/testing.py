@@ -175,7 +175,7 @@ class PushBoxEnv(gym.Env):
         areas = np.array([self._size[u] * self._size[v] for _, u, v in faces])
         counts = self._rng.multinomial(cfg.n_object, areas / areas.sum())
         points, normals = [], []
-        for (normal, u, v), count in zip(faces, counts):
+        for (normal, u, v), count in zip(faces, counts, strict=False):
             uv = self._rng.uniform(-0.5, 0.5, size=(count, 2))
             local = np.tile(normal * self._size / 2, (count, 1))
             local[:, u] = uv[:, 0] * self._size[u]
