@@ -12,7 +12,9 @@ def test_success_rises_on_tiny_push_task():
     """From scratch, a few hundred env steps: the greedy policy learns to push the box toward its goal."""
     torch.set_num_threads(1)
     env = dataclasses.replace(tiny_env_config(), max_steps=1)
-    config = SelftestConfig(env=env, total_steps=700, learning_starts=300, n_envs=4, learning_rate=1e-3, log_every=0)
+    config = SelftestConfig(
+        env=env, total_steps=700, learning_starts=300, n_envs=4, learning_rate=1e-3, log_every=0
+    )
     untrained = evaluate(Policy.create(config.agent_config(), seed=0), env, episodes=40, seed=100_000)
     model = train(config)
     trained = evaluate(model.to_policy(), env, episodes=40, seed=100_000)

@@ -1,6 +1,8 @@
 import numpy as np
 import pytest
 import torch
+from torch import nn
+
 from pcpolicy.config import cpu_network_config, paper_network_config
 from pcpolicy.maps import ActorMap, CriticMap, observation_indices, observation_to_tensors
 from pcpolicy.pointnet2 import (
@@ -15,7 +17,6 @@ from pcpolicy.pointnet2 import (
     sampling_index_shapes,
 )
 from pcpolicy.testing import PushBoxEnv
-from torch import nn
 
 
 def _batch(n=3, seed=0):
@@ -71,7 +72,11 @@ def test_set_abstraction_matches_naive_concatenation(mlp):
     _, fast = layer(points, features, centres, neighbours)
     centre_points = batched_gather(points, centres)
     grouped = torch.cat(
-        [batched_gather(points, neighbours) - centre_points.unsqueeze(2), batched_gather(features, neighbours)], dim=-1
+        [
+            batched_gather(points, neighbours) - centre_points.unsqueeze(2),
+            batched_gather(features, neighbours),
+        ],
+        dim=-1,
     )
     naive_layers = [layer.first, nn.ReLU()] + ([*layer.rest[1:], nn.ReLU()] if layer.rest is not None else [])
     naive = nn.Sequential(*naive_layers)(grouped).amax(dim=2)
@@ -79,8 +84,12 @@ def test_set_abstraction_matches_naive_concatenation(mlp):
     global_layer = SetAbstraction(in_features=4, mlp=mlp, global_pool=True)
     _, pooled = global_layer(points, features)
     inputs = torch.cat([points - points.mean(1, keepdim=True), features], dim=-1)
-    global_naive = [global_layer.first, nn.ReLU()] + ([*global_layer.rest[1:], nn.ReLU()] if global_layer.rest is not None else [])
-    torch.testing.assert_close(pooled, nn.Sequential(*global_naive)(inputs).amax(dim=1, keepdim=True), atol=1e-5, rtol=1e-5)
+    global_naive = [global_layer.first, nn.ReLU()] + (
+        [*global_layer.rest[1:], nn.ReLU()] if global_layer.rest is not None else []
+    )
+    torch.testing.assert_close(
+        pooled, nn.Sequential(*global_naive)(inputs).amax(dim=1, keepdim=True), atol=1e-5, rtol=1e-5
+    )
 
 
 def test_feature_propagation_matches_gathered_interpolation():
@@ -112,7 +121,10 @@ def test_stored_indices_give_identical_outputs():
     critic = CriticMap(network, n_legs=2)
     fresh = observation_indices(obs, network)
     # Round-trip through the replay buffer's storage dtypes (int16 indices, float32 weights).
-    stored = {k: torch.as_tensor(v.numpy().astype(np.int16 if v.dtype == torch.long else np.float32)) for k, v in fresh.items()}
+    stored = {
+        k: torch.as_tensor(v.numpy().astype(np.int16 if v.dtype == torch.long else np.float32))
+        for k, v in fresh.items()
+    }
     stored = {k: v.long() if v.dtype == torch.int16 else v for k, v in stored.items()}
     with torch.no_grad():
         motion_fresh = actor(obs, fresh)
@@ -135,7 +147,9 @@ def test_backbone_target_subset_equals_full_map():
         full = critic.point_features(obs, indices)
         targets = torch.tensor([[7, 123], [0, 399]])
         subset = critic.point_features(obs, indices, targets=targets)
-    torch.testing.assert_close(subset, torch.stack([full[0, [7, 123]], full[1, [0, 399]]]), atol=1e-5, rtol=1e-5)
+    torch.testing.assert_close(
+        subset, torch.stack([full[0, [7, 123]], full[1, [0, 399]]]), atol=1e-5, rtol=1e-5
+    )
 
 
 def test_indices_reject_bad_shapes():

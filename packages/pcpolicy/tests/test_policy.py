@@ -1,9 +1,10 @@
 import dataclasses
 
 import numpy as np
-import pcpolicy
 import pytest
 import torch
+
+import pcpolicy
 from pcpolicy import (
     Action,
     FlowPolicy,
@@ -96,7 +97,10 @@ def test_training_resumes_with_model_optimiser_buffer_and_counters(tmp_path):
     assert saved_state.keys() == resumed_state.keys()
     assert all(torch.equal(saved_state[k]["exp_avg"], resumed_state[k]["exp_avg"]) for k in saved_state)
     obs = _observations(n=1)[0]
-    assert Policy.from_checkpoint(tmp_path / "run" / "policy.pt").act(obs).point_index == model.to_policy().act(obs).point_index
+    assert (
+        Policy.from_checkpoint(tmp_path / "run" / "policy.pt").act(obs).point_index
+        == model.to_policy().act(obs).point_index
+    )
     resumed.learn(10, reset_num_timesteps=False)
     assert resumed.num_timesteps == 30 and resumed._n_updates > model._n_updates
 

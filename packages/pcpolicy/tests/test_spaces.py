@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+
 from pcpolicy import Action, Observation, action_space, decode_action, encode_action, observation_space
 from pcpolicy.spaces import validate_observation_batch
 from pcpolicy.testing import PushBoxEnv
@@ -37,7 +38,9 @@ def test_observation_is_float32_read_only_copy():
     ],
 )
 def test_observation_rejects_bad_input(kwargs, message):
-    base = dict(object_points=np.zeros((5, 3)), background_points=np.zeros((3, 3)), goal_flow=np.zeros((5, 3)))
+    base = dict(
+        object_points=np.zeros((5, 3)), background_points=np.zeros((3, 3)), goal_flow=np.zeros((5, 3))
+    )
     base.update(kwargs)
     with pytest.raises(ValueError, match=message):
         Observation(**base)

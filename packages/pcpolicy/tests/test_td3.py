@@ -3,6 +3,7 @@ import dataclasses
 import numpy as np
 import pytest
 import torch
+
 from pcpolicy import HybridTD3, default_config
 from pcpolicy.td3 import critic_target_values
 from pcpolicy.testing import PushBoxEnv, make_push_vec_env, tiny_env_config
@@ -27,8 +28,15 @@ def test_target_is_clamped_to_paper_range():
     target = critic_target_values(rewards, dones, q, q, beta=0.1, gamma=0.99, q_clamp=(-20.0, 0.0))
     torch.testing.assert_close(target, torch.tensor([-20.0, 0.0, -1.0]))
     very_low = torch.full((1, 4, 2), -1000.0)
-    target = critic_target_values(torch.tensor([-1.0]), torch.tensor([0.0]), very_low, very_low, beta=0.1,
-                                  gamma=0.99, q_clamp=(-20.0, 0.0))
+    target = critic_target_values(
+        torch.tensor([-1.0]),
+        torch.tensor([0.0]),
+        very_low,
+        very_low,
+        beta=0.1,
+        gamma=0.99,
+        q_clamp=(-20.0, 0.0),
+    )
     torch.testing.assert_close(target, torch.tensor([-20.0]))
 
 
@@ -39,11 +47,14 @@ def test_target_is_softmax_expectation_of_twin_minimum():
     for beta in (0.05, 1.0, 100.0):
         weights = torch.softmax(minimum / beta, dim=0)
         expected = -0.5 + 0.99 * (weights * minimum).sum()
-        target = critic_target_values(torch.tensor([-0.5]), torch.tensor([0.0]), q1, q2, beta=beta, gamma=0.99,
-                                      q_clamp=(-20.0, 0.0))
+        target = critic_target_values(
+            torch.tensor([-0.5]), torch.tensor([0.0]), q1, q2, beta=beta, gamma=0.99, q_clamp=(-20.0, 0.0)
+        )
         torch.testing.assert_close(target, expected.reshape(1))
     # Small β: close to the max of the minimum map; large β: close to its mean.
-    sharp = critic_target_values(torch.zeros(1), torch.zeros(1), q1, q2, beta=1e-3, gamma=1.0, q_clamp=(-20, 0))
+    sharp = critic_target_values(
+        torch.zeros(1), torch.zeros(1), q1, q2, beta=1e-3, gamma=1.0, q_clamp=(-20, 0)
+    )
     flat = critic_target_values(torch.zeros(1), torch.zeros(1), q1, q2, beta=1e3, gamma=1.0, q_clamp=(-20, 0))
     assert sharp.item() == pytest.approx(-1.5, abs=1e-3)
     assert flat.item() == pytest.approx(minimum.mean().item(), abs=1e-2)
@@ -121,8 +132,14 @@ def test_update_rates_per_env_step():
     assert model._n_updates == 2 * trained_env_steps
     assert model._n_actor_updates == trained_env_steps // 2
     assert model._n_target_updates == trained_env_steps // 2
-    custom, _ = _tiny_model(n_envs=2, learning_starts=20, batch_size=8, critic_updates_per_env_step=1.0,
-                            actor_updates_per_env_step=1.0, target_updates_per_env_step=0.25)
+    custom, _ = _tiny_model(
+        n_envs=2,
+        learning_starts=20,
+        batch_size=8,
+        critic_updates_per_env_step=1.0,
+        actor_updates_per_env_step=1.0,
+        target_updates_per_env_step=0.25,
+    )
     custom.learn(30)
     assert (custom._n_updates, custom._n_actor_updates, custom._n_target_updates) == (10, 10, 2)
 

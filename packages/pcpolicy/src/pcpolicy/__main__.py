@@ -26,7 +26,9 @@ def _median_ms(fn: Callable[[], Any], repeats: int, warmup: int = 2) -> float:
     return statistics.median(times)
 
 
-def bench_config(scale: str, *, legs: tuple[str, ...], n_points: int, batch_size: int, repeats: int) -> dict[str, Any]:
+def bench_config(
+    scale: str, *, legs: tuple[str, ...], n_points: int, batch_size: int, repeats: int
+) -> dict[str, Any]:
     """Time one decision (both legs) and one gradient update at ``batch_size`` for one network scale."""
     from .config import default_config
     from .spaces import Observation
@@ -35,8 +37,13 @@ def bench_config(scale: str, *, legs: tuple[str, ...], n_points: int, batch_size
 
     env_config = PushBoxConfig(n_object=n_points, n_background=n_points, legs=legs)
     config = default_config(
-        legs=legs, scale=scale, n_object=n_points, n_background=n_points, learning_starts=10**9,
-        buffer_size=4 * batch_size, batch_size=batch_size,
+        legs=legs,
+        scale=scale,
+        n_object=n_points,
+        n_background=n_points,
+        learning_starts=10**9,
+        buffer_size=4 * batch_size,
+        batch_size=batch_size,
     )
     env = make_push_vec_env(2, env_config, seed=0)
     model = HybridTD3("PointCloudPolicy", env, config, seed=0)
@@ -46,7 +53,9 @@ def bench_config(scale: str, *, legs: tuple[str, ...], n_points: int, batch_size
     act_ms = _median_ms(lambda: policy.act(obs), repeats)
     model.policy.set_training_mode(True)
     critic_ms = _median_ms(lambda: model.critic_update(model.replay_buffer.sample(batch_size)), repeats)
-    actor_ms = _median_ms(lambda: model.actor_update(model.replay_buffer.sample(batch_size)), max(3, repeats // 2))
+    actor_ms = _median_ms(
+        lambda: model.actor_update(model.replay_buffer.sample(batch_size)), max(3, repeats // 2)
+    )
     target_ms = _median_ms(model.target_update, repeats)
     actor_share = config.actor_updates_per_env_step / config.critic_updates_per_env_step
     target_share = config.target_updates_per_env_step / config.critic_updates_per_env_step
@@ -60,19 +69,28 @@ def bench_config(scale: str, *, legs: tuple[str, ...], n_points: int, batch_size
         "points": [n_points, n_points],
         "legs": list(legs),
         "config": scale,
-        "parameters": int(sum(p.numel() for p in model.actor.parameters()) + sum(p.numel() for p in model.critic.parameters())),
+        "parameters": int(
+            sum(p.numel() for p in model.actor.parameters())
+            + sum(p.numel() for p in model.critic.parameters())
+        ),
     }
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
     torch.set_num_threads(args.threads)
     legs = ("FL", "FR")
-    result = bench_config("cpu", legs=legs, n_points=args.points, batch_size=args.batch_size, repeats=args.repeats)
+    result = bench_config(
+        "cpu", legs=legs, n_points=args.points, batch_size=args.batch_size, repeats=args.repeats
+    )
     result["threads"] = args.threads
     result["targets"] = {"act_ms": 20.0, "update_ms": 150.0}
     if not args.skip_paper:
         result["paper"] = bench_config(
-            "paper", legs=legs, n_points=args.points, batch_size=args.batch_size, repeats=max(3, args.repeats // 4)
+            "paper",
+            legs=legs,
+            n_points=args.points,
+            batch_size=args.batch_size,
+            repeats=max(3, args.repeats // 4),
         )
     if args.json:
         print(json.dumps(result))
@@ -98,7 +116,11 @@ def cmd_selftest(args: argparse.Namespace) -> int:
         log_every=args.log_every,
     )
     start = time.perf_counter()
-    report = (lambda line: print(f"[{time.perf_counter() - start:6.0f} s] {line}", file=sys.stderr, flush=True)) if args.log_every else None
+    report = (
+        (lambda line: print(f"[{time.perf_counter() - start:6.0f} s] {line}", file=sys.stderr, flush=True))
+        if args.log_every
+        else None
+    )
     result = run(config, report=report)
     model = result.pop("model")
     if args.save:
@@ -133,8 +155,12 @@ def main(argv: list[str] | None = None) -> int:
     selftest.add_argument("--seed", type=int, default=0)
     selftest.add_argument("--eval-episodes", type=int, default=100)
     selftest.add_argument("--threads", type=int, default=1)
-    selftest.add_argument("--nice", type=int, default=10, help="lower this process's priority (shared machine)")
-    selftest.add_argument("--log-every", type=int, default=0, help="env steps between progress lines (stderr)")
+    selftest.add_argument(
+        "--nice", type=int, default=10, help="lower this process's priority (shared machine)"
+    )
+    selftest.add_argument(
+        "--log-every", type=int, default=0, help="env steps between progress lines (stderr)"
+    )
     selftest.add_argument("--save", type=str, default=None, help="directory for model, buffer and policy.pt")
     selftest.set_defaults(func=cmd_selftest)
     args = parser.parse_args(argv)

@@ -54,7 +54,9 @@ def prepare_inputs(observation: dict[str, torch.Tensor], flow_scale: float) -> P
     return PreparedInputs(points, torch.cat([mask, flow_features], dim=-1))
 
 
-def observation_indices(observation: dict[str, torch.Tensor], network: NetworkConfig) -> dict[str, torch.Tensor]:
+def observation_indices(
+    observation: dict[str, torch.Tensor], network: NetworkConfig
+) -> dict[str, torch.Tensor]:
     """Sampling/grouping indices of a batched observation (compute once, reuse in every pass)."""
     points, _ = prepare_inputs(observation, network.flow_scale)
     return compute_sampling_indices(points, network.backbone, observation[OBJECT_POINTS].shape[1])
@@ -85,9 +87,7 @@ class ActorMap(nn.Module):
             self.head[-1].weight.mul_(0.1)
             self.head[-1].bias.zero_()
 
-    def forward(
-        self, observation: dict[str, torch.Tensor], indices: dict[str, torch.Tensor]
-    ) -> torch.Tensor:
+    def forward(self, observation: dict[str, torch.Tensor], indices: dict[str, torch.Tensor]) -> torch.Tensor:
         """Motion map (B, N_o, L, 3)."""
         points, features = as_inputs(observation, self.network.flow_scale)
         per_point = self.backbone(points, features, indices)
@@ -141,12 +141,16 @@ class CriticMap(nn.Module):
         points, features = as_inputs(observation, self.network.flow_scale)
         return self.backbone(points, features, indices, targets)
 
-    def q_maps(self, point_features: torch.Tensor, motion: torch.Tensor, n_heads: int | None = None) -> list[torch.Tensor]:
+    def q_maps(
+        self, point_features: torch.Tensor, motion: torch.Tensor, n_heads: int | None = None
+    ) -> list[torch.Tensor]:
         """point_features (B, T, F), motion (B, T, L, 3) -> per head Q (B, T, L), leg l at motion[..., l, :]."""
         heads = self.heads if n_heads is None else self.heads[:n_heads]
         return [head.per_leg(point_features, motion) for head in heads]
 
-    def q_at(self, point_features: torch.Tensor, motion: torch.Tensor, leg: torch.Tensor) -> list[torch.Tensor]:
+    def q_at(
+        self, point_features: torch.Tensor, motion: torch.Tensor, leg: torch.Tensor
+    ) -> list[torch.Tensor]:
         """point_features (B, F) of the chosen point, motion (B, 3), leg (B,) long -> per head Q (B,)."""
         return [head(point_features, motion).gather(1, leg.unsqueeze(1)).squeeze(1) for head in self.heads]
 
@@ -207,7 +211,9 @@ def choose_locations(
     if motion_noise > 0.0:
         if rng is None:
             raise ValueError("motion noise needs an rng")
-        motion = np.clip(motion + rng.normal(0.0, motion_noise, size=motion.shape), -1.0, 1.0).astype(np.float32)
+        motion = np.clip(motion + rng.normal(0.0, motion_noise, size=motion.shape), -1.0, 1.0).astype(
+            np.float32
+        )
     return LocationChoice(
         point_index=point_index.astype(np.int64),
         leg_index=leg_index.astype(np.int64),
@@ -217,7 +223,9 @@ def choose_locations(
     )
 
 
-def observation_to_tensors(observation: dict[str, np.ndarray], device: torch.device | str = "cpu") -> dict[str, torch.Tensor]:
+def observation_to_tensors(
+    observation: dict[str, np.ndarray], device: torch.device | str = "cpu"
+) -> dict[str, torch.Tensor]:
     """Batched numpy observation dict -> float32 tensors on ``device``."""
     return {
         key: torch.as_tensor(np.asarray(observation[key]), dtype=torch.float32, device=device)

@@ -77,7 +77,9 @@ def interpolation_neighbours(
     return indices, weights
 
 
-def sampling_index_shapes(config: BackboneConfig, n_points: int, n_targets: int) -> dict[str, tuple[tuple[int, ...], str]]:
+def sampling_index_shapes(
+    config: BackboneConfig, n_points: int, n_targets: int
+) -> dict[str, tuple[tuple[int, ...], str]]:
     """Name -> (per-sample shape, "index" | "weight") of what :func:`compute_sampling_indices` returns."""
     shapes: dict[str, tuple[tuple[int, ...], str]] = {}
     level_sizes = [n_points]
@@ -99,7 +101,9 @@ def sampling_index_shapes(config: BackboneConfig, n_points: int, n_targets: int)
 
 
 @torch.no_grad()
-def compute_sampling_indices(points: torch.Tensor, config: BackboneConfig, n_targets: int) -> dict[str, torch.Tensor]:
+def compute_sampling_indices(
+    points: torch.Tensor, config: BackboneConfig, n_targets: int
+) -> dict[str, torch.Tensor]:
     """All sampling/grouping/interpolation indices for normalised points (B, N, 3).
 
     The first ``n_targets`` points (the object points) are those the backbone returns features for.
@@ -174,7 +178,9 @@ class SetAbstraction(nn.Module):
         xyz_weight = self.first.weight[:, :3]
         if self.global_pool:
             centre_points = points.mean(dim=1, keepdim=True)
-            return centre_points, self._pool(per_point, (centre_points @ xyz_weight.T)[:, 0], dim=1).unsqueeze(1)
+            return centre_points, self._pool(
+                per_point, (centre_points @ xyz_weight.T)[:, 0], dim=1
+            ).unsqueeze(1)
         assert centres is not None and neighbours is not None
         centre_points = batched_gather(points, centres)
         grouped = batched_gather(per_point, neighbours)
@@ -258,7 +264,12 @@ class PointNet2Segmentation(nn.Module):
             if layer.global_pool:
                 p, f = layer(level_points[-1], level_features[-1])
             else:
-                p, f = layer(level_points[-1], level_features[-1], indices[f"sa{i}_centres"], indices[f"sa{i}_neighbours"])
+                p, f = layer(
+                    level_points[-1],
+                    level_features[-1],
+                    indices[f"sa{i}_centres"],
+                    indices[f"sa{i}_neighbours"],
+                )
             level_points.append(p)
             level_features.append(f)
         propagated = level_features[-1]
@@ -275,6 +286,8 @@ class PointNet2Segmentation(nn.Module):
                     skip = batched_gather(skip, targets)
                     if index is not None:
                         index = torch.gather(index, 1, targets.unsqueeze(-1).expand(-1, -1, index.shape[-1]))
-                        weight = torch.gather(weight, 1, targets.unsqueeze(-1).expand(-1, -1, weight.shape[-1]))
+                        weight = torch.gather(
+                            weight, 1, targets.unsqueeze(-1).expand(-1, -1, weight.shape[-1])
+                        )
             propagated = layer(propagated, skip, index, weight)
         return propagated

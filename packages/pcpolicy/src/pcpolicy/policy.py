@@ -16,7 +16,14 @@ import torch
 
 from . import __version__
 from .config import HybridTD3Config, config_from_dict, config_to_dict
-from .maps import ActorMap, CriticMap, choose_locations, observation_indices, observation_to_tensors, prepare_inputs
+from .maps import (
+    ActorMap,
+    CriticMap,
+    choose_locations,
+    observation_indices,
+    observation_to_tensors,
+    prepare_inputs,
+)
 from .spaces import Action, Observation
 
 CHECKPOINT_FORMAT = "pcpolicy.Policy"
@@ -49,7 +56,9 @@ class PointCloudPolicy:
 class Policy(PointCloudPolicy):
     """The learned policy: argmax over the critic map (points x legs) and the actor map's motion there."""
 
-    def __init__(self, config: HybridTD3Config, actor: ActorMap, critic: CriticMap, device: str | torch.device = "cpu"):
+    def __init__(
+        self, config: HybridTD3Config, actor: ActorMap, critic: CriticMap, device: str | torch.device = "cpu"
+    ):
         self.config = config
         self.legs = tuple(config.legs)
         self.device = torch.device(device)
@@ -151,11 +160,14 @@ class Policy(PointCloudPolicy):
             raise ValueError(f"{path} is not a pcpolicy Policy checkpoint")
         if data.get("format_version") != CHECKPOINT_FORMAT_VERSION:
             raise ValueError(
-                f"{path} has checkpoint format {data.get('format_version')}, this pcpolicy reads {CHECKPOINT_FORMAT_VERSION}"
+                f"{path} has checkpoint format {data.get('format_version')}, "
+                f"this pcpolicy reads {CHECKPOINT_FORMAT_VERSION}"
             )
         saved_version = str(data.get("pcpolicy_version"))
         if saved_version.split(".")[0] != __version__.split(".")[0]:
-            warnings.warn(f"{path} was written by pcpolicy {saved_version}, this is {__version__}", stacklevel=2)
+            warnings.warn(
+                f"{path} was written by pcpolicy {saved_version}, this is {__version__}", stacklevel=2
+            )
         config = config_from_dict(data["config"])
         actor = ActorMap(config.network, len(config.legs))
         critic = CriticMap(config.network, len(config.legs), int(data["n_critics"]))
@@ -256,7 +268,9 @@ class PlanningPolicy(PointCloudPolicy):
         projection = points @ direction
         extent = projection.max() - projection.min()
         width = max(self.side_band * extent, 1e-3)
-        in_band = projection <= projection.min() + width if low_side else projection >= projection.max() - width
+        in_band = (
+            projection <= projection.min() + width if low_side else projection >= projection.max() - width
+        )
         band = points[in_band]
         centre = band.mean(axis=0)
         candidates = np.flatnonzero(in_band)
@@ -264,7 +278,9 @@ class PlanningPolicy(PointCloudPolicy):
 
     def is_flip(self, observation: Observation) -> bool:
         """Whether the goal tilts the object's vertical axis by more than ``flip_tilt_deg``."""
-        rotation = _kabsch_rotation(observation.object_points, observation.object_points + observation.goal_flow)
+        rotation = _kabsch_rotation(
+            observation.object_points, observation.object_points + observation.goal_flow
+        )
         tilt = np.degrees(np.arccos(np.clip(rotation[2, 2], -1.0, 1.0)))
         return bool(tilt > self.flip_tilt_deg)
 

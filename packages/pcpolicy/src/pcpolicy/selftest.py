@@ -93,7 +93,10 @@ def run(config: SelftestConfig | None = None, report: Callable[[str], None] | No
     policy: Policy = model.to_policy()
     learned = evaluate(policy, config.env, episodes=config.eval_episodes, seed=100_000)
     random_location = evaluate(
-        RandomLocationPolicy(policy, seed=config.seed), config.env, episodes=config.eval_episodes, seed=100_000
+        RandomLocationPolicy(policy, seed=config.seed),
+        config.env,
+        episodes=config.eval_episodes,
+        seed=100_000,
     )
     return {
         "success_rate": learned.success_rate,

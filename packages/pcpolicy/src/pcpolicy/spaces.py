@@ -164,7 +164,9 @@ def _check_legs(legs: tuple[str, ...] | list[str]) -> tuple[str, ...]:
     return legs
 
 
-def observation_space(n_object: int = DEFAULT_N_OBJECT, n_background: int = DEFAULT_N_BACKGROUND) -> gym.spaces.Dict:
+def observation_space(
+    n_object: int = DEFAULT_N_OBJECT, n_background: int = DEFAULT_N_BACKGROUND
+) -> gym.spaces.Dict:
     """Gymnasium Dict space: object_points (N_o,3), background_points (N_b,3), goal_flow (N_o,3), float32, m."""
     if n_object < 1:
         raise ValueError(f"n_object must be >= 1, got {n_object}")
@@ -180,7 +182,9 @@ def observation_space(n_object: int = DEFAULT_N_OBJECT, n_background: int = DEFA
     )
 
 
-def action_space(legs: tuple[str, ...] | list[str] = ("FL",), n_object: int = DEFAULT_N_OBJECT) -> gym.spaces.Box:
+def action_space(
+    legs: tuple[str, ...] | list[str] = ("FL",), n_object: int = DEFAULT_N_OBJECT
+) -> gym.spaces.Box:
     """Box (5,) float32 that HybridTD3's env receives: [point_index, leg_index, motion (3) in [-1, 1]].
 
     The index slots hold integral values in [0, n_object - 1] and [0, len(legs) - 1].
@@ -193,7 +197,9 @@ def action_space(legs: tuple[str, ...] | list[str] = ("FL",), n_object: int = DE
     return gym.spaces.Box(low=low, high=high, dtype=np.float32)
 
 
-def encode_action(action: Action, legs: tuple[str, ...] | list[str], n_object: int | None = None) -> np.ndarray:
+def encode_action(
+    action: Action, legs: tuple[str, ...] | list[str], n_object: int | None = None
+) -> np.ndarray:
     """Action -> (5,) float32 vector of :func:`action_space`; unknown leg or out-of-range index raise."""
     legs = _check_legs(legs)
     if action.leg not in legs:

@@ -128,7 +128,8 @@ class HybridReplayBuffer(DictReplayBuffer):
         def allocate() -> IndexArrays:
             return {
                 name: np.zeros(
-                    (self.buffer_size, self.n_envs, *shape), dtype=index_dtype if kind == "index" else np.float32
+                    (self.buffer_size, self.n_envs, *shape),
+                    dtype=index_dtype if kind == "index" else np.float32,
                 )
                 for name, (shape, kind) in self.index_shapes.items()
             }
@@ -222,8 +223,12 @@ class PointCloudTD3Policy(BasePolicy):
         self.critic = CriticMap(self.network, self.n_legs, self.n_critics)
         self.critic_target = CriticMap(self.network, self.n_legs, self.n_critics)
         self.critic_target.load_state_dict(self.critic.state_dict())
-        self.actor.optimizer = self.optimizer_class(self.actor.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs)
-        self.critic.optimizer = self.optimizer_class(self.critic.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs)
+        self.actor.optimizer = self.optimizer_class(
+            self.actor.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs
+        )
+        self.critic.optimizer = self.optimizer_class(
+            self.critic.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs
+        )
         self.actor_target.train(False)
         self.critic_target.train(False)
 
@@ -354,7 +359,8 @@ class HybridTD3(TD3):
         for key, space in expected_obs.spaces.items():
             if self.observation_space[key].shape != space.shape:
                 raise ValueError(
-                    f"env observation {key!r} has shape {self.observation_space[key].shape}, config expects {space.shape}"
+                    f"env observation {key!r} has shape {self.observation_space[key].shape}, "
+                    f"config expects {space.shape}"
                 )
         if (
             not isinstance(self.action_space, spaces.Box)
@@ -389,7 +395,9 @@ class HybridTD3(TD3):
         self, observations: dict[str, np.ndarray], indices: IndexArrays, *, deterministic: bool, explore: bool
     ) -> LocationChoice:
         """Location policy batched over observations; ``explore`` adds ε-uniform locations and motion noise."""
-        tensors = prepare_inputs(observation_to_tensors(observations, self.device), self.config.network.flow_scale)
+        tensors = prepare_inputs(
+            observation_to_tensors(observations, self.device), self.config.network.flow_scale
+        )
         q1, motion = self.policy.maps(tensors, self._indices_to_torch(indices))
         return choose_locations(
             q1,
@@ -403,15 +411,27 @@ class HybridTD3(TD3):
 
     # -- SB3 extension points -------------------------------------------------------------------------------
 
-    def _setup_learn(self, total_timesteps: int, callback: Any = None, reset_num_timesteps: bool = True,
-                     tb_log_name: str = "run", progress_bar: bool = False) -> tuple[int, Any]:
+    def _setup_learn(
+        self,
+        total_timesteps: int,
+        callback: Any = None,
+        reset_num_timesteps: bool = True,
+        tb_log_name: str = "run",
+        progress_bar: bool = False,
+    ) -> tuple[int, Any]:
         previous_obs = self._last_obs
-        result = super()._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar)
+        result = super()._setup_learn(
+            total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar
+        )
         if self._last_obs is not previous_obs:
-            self._last_obs_indices = None  # the env was reset: the cached indices belong to another observation
+            self._last_obs_indices = (
+                None  # the env was reset: the cached indices belong to another observation
+            )
         return result
 
-    def _sample_action(self, learning_starts: int, action_noise: Any = None, n_envs: int = 1) -> tuple[np.ndarray, np.ndarray]:
+    def _sample_action(
+        self, learning_starts: int, action_noise: Any = None, n_envs: int = 1
+    ) -> tuple[np.ndarray, np.ndarray]:
         assert self._last_obs is not None, "self._last_obs was not set"
         observations = self._last_obs
         if self._last_obs_indices is None:
@@ -437,15 +457,21 @@ class HybridTD3(TD3):
         infos: list[dict[str, Any]],
     ) -> None:
         if self._vec_normalize_env is not None:
-            raise ValueError("HybridTD3 does not support VecNormalize: point clouds are normalised per sample")
+            raise ValueError(
+                "HybridTD3 does not support VecNormalize: point clouds are normalised per sample"
+            )
         new_indices = self.compute_indices(new_obs)
         next_obs = {key: np.array(value, copy=True) for key, value in new_obs.items()}
         next_indices = {key: value.copy() for key, value in new_indices.items()}
         # VecEnvs reset finished envs: new_obs holds the next episode's first observation there, so the
         # transition must use the real terminal observation (and its own indices).
-        terminal = [i for i, done in enumerate(dones) if done and infos[i].get("terminal_observation") is not None]
+        terminal = [
+            i for i, done in enumerate(dones) if done and infos[i].get("terminal_observation") is not None
+        ]
         if terminal:
-            terminal_obs = {key: np.stack([infos[i]["terminal_observation"][key] for i in terminal]) for key in next_obs}
+            terminal_obs = {
+                key: np.stack([infos[i]["terminal_observation"][key] for i in terminal]) for key in next_obs
+            }
             terminal_indices = self.compute_indices(terminal_obs)
             for key in next_obs:
                 next_obs[key][terminal] = terminal_obs[key]
@@ -524,13 +550,21 @@ class HybridTD3(TD3):
             next_motion = (next_motion + noise).clamp(-1.0, 1.0)
             next_q1, next_q2 = self.critic_target(next_inputs, data.next_indices, next_motion)[:2]
             target = critic_target_values(
-                data.rewards, data.dones, next_q1, next_q2, beta=self.beta, gamma=self.gamma, q_clamp=cfg.q_clamp
+                data.rewards,
+                data.dones,
+                next_q1,
+                next_q2,
+                beta=self.beta,
+                gamma=self.gamma,
+                q_clamp=cfg.q_clamp,
             )
         point = data.actions[:, POINT_INDEX_SLOT].round().long()
         leg = data.actions[:, LEG_INDEX_SLOT].round().long()
         motion = data.actions[:, MOTION_SLOTS]
         # Only the stored point's feature is needed: propagate the last PointNet++ level to that point alone.
-        features = self.critic.point_features(data.observations, data.indices, targets=point.unsqueeze(1))[:, 0]
+        features = self.critic.point_features(data.observations, data.indices, targets=point.unsqueeze(1))[
+            :, 0
+        ]
         current = self.critic.q_at(features, motion, leg)
         loss = sum(F.mse_loss(q, target) for q in current)
         self.critic.optimizer.zero_grad()
@@ -550,7 +584,9 @@ class HybridTD3(TD3):
         self.actor.optimizer.zero_grad()
         loss.backward()
         self.actor.optimizer.step()
-        self.critic.optimizer.zero_grad(set_to_none=True)  # drop the head gradients the actor loss left behind
+        self.critic.optimizer.zero_grad(
+            set_to_none=True
+        )  # drop the head gradients the actor loss left behind
         self._n_actor_updates += 1
         return float(loss.item())
 

@@ -82,7 +82,9 @@ class PushBoxConfig:
             raise ValueError(f"motion_scale must be > 0, got {self.motion_scale}")
 
 
-def selftest_env_config(n_object: int = 400, n_background: int = 400, legs: tuple[str, ...] = ("FL",)) -> PushBoxConfig:
+def selftest_env_config(
+    n_object: int = 400, n_background: int = 400, legs: tuple[str, ...] = ("FL",)
+) -> PushBoxConfig:
     """Self-test task: random goals 6-14 cm ahead, +-3 cm sideways, yaw +-10 deg, 4 steps."""
     return PushBoxConfig(
         n_object=n_object,
@@ -235,14 +237,18 @@ class PushBoxEnv(gym.Env):
 
     # -- gymnasium API --------------------------------------------------------------------------------------
 
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[dict[str, np.ndarray], dict]:
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, np.ndarray], dict]:
         """New box, pose and goal; returns (observation, info)."""
         super().reset(seed=seed)
         if seed is not None:
             self._rng = np.random.default_rng(seed)
         cfg = self.config
         self._size = np.array([self._rng.uniform(lo, hi) for lo, hi in cfg.size_range])
-        self._centre = np.array([self._rng.uniform(*cfg.object_x_range), self._rng.uniform(*cfg.object_y_range)])
+        self._centre = np.array(
+            [self._rng.uniform(*cfg.object_x_range), self._rng.uniform(*cfg.object_y_range)]
+        )
         self._yaw = float(np.radians(self._rng.uniform(*cfg.yaw_range_deg)))
         self._goal_centre = self._centre + np.array(
             [self._rng.uniform(*cfg.goal_x_range), self._rng.uniform(*cfg.goal_y_range)]
@@ -278,7 +284,9 @@ class PushBoxEnv(gym.Env):
         lever = point[:2] - self._centre
         gyration2 = (self._size[0] ** 2 + self._size[1] ** 2) / 12.0
         torque = lever[0] * translation[1] - lever[1] * translation[0]
-        yaw_change = float(np.clip(cfg.rotation_gain * torque / gyration2, -cfg.max_yaw_step, cfg.max_yaw_step))
+        yaw_change = float(
+            np.clip(cfg.rotation_gain * torque / gyration2, -cfg.max_yaw_step, cfg.max_yaw_step)
+        )
         self._centre = self._centre + translation
         self._yaw += yaw_change
         return translation, yaw_change
@@ -291,7 +299,12 @@ class PushBoxEnv(gym.Env):
         self._steps += 1
         flow = self.mean_flow()
         success = flow < cfg.success_threshold
-        info = {"is_success": bool(success), "mean_flow": flow, "translation": translation, "yaw_change": yaw_change}
+        info = {
+            "is_success": bool(success),
+            "mean_flow": flow,
+            "translation": translation,
+            "yaw_change": yaw_change,
+        }
         truncated = not success and self._steps >= cfg.max_steps
         return self.observation(), -flow, bool(success), bool(truncated), info
 
@@ -319,7 +332,9 @@ class EvaluationResult:
     episodes: int
 
 
-def evaluate(policy: Any, config: PushBoxConfig | None = None, episodes: int = 50, seed: int = 10_000) -> EvaluationResult:
+def evaluate(
+    policy: Any, config: PushBoxConfig | None = None, episodes: int = 50, seed: int = 10_000
+) -> EvaluationResult:
     """Run ``policy.act(Observation)`` on fresh PushBoxEnv episodes (episode i seeded ``seed + i``)."""
     env = PushBoxEnv(config)
     successes, flows, steps = [], [], []
@@ -330,7 +345,9 @@ def evaluate(policy: Any, config: PushBoxConfig | None = None, episodes: int = 5
         info: dict[str, Any] = {}
         while not done:
             action = policy.act(Observation.from_dict(obs))
-            obs, _, terminated, truncated, info = env.step(encode_action(action, env.config.legs, env.config.n_object))
+            obs, _, terminated, truncated, info = env.step(
+                encode_action(action, env.config.legs, env.config.n_object)
+            )
             done = terminated or truncated
             n += 1
         successes.append(info["is_success"])
