@@ -44,7 +44,8 @@ class ScenarioResult:
     metrics: dict
     passed: bool
     mpc_solve_ms_median: float
-    realtime_factor: float
+    realtime_factor: float  # simulated seconds per wall-clock second (simulator + controller)
+    cpu_realtime_factor: float  # the same per second of this process's CPU time
     sim_seconds: float
     events: list
 
@@ -53,6 +54,7 @@ class ScenarioResult:
         out = {"scenario": self.scenario, "sim": self.sim, "fell": self.fell, **self.metrics,
                "metrics": dict(self.metrics), "pass": self.passed,
                "mpc_solve_ms_median": self.mpc_solve_ms_median, "realtime_factor": self.realtime_factor,
+               "cpu_realtime_factor": self.cpu_realtime_factor,
                "sim_seconds": self.sim_seconds, "events": self.events}
         return out
 
@@ -72,6 +74,7 @@ class _Runner:
         config = dataclasses.replace(legctl.default_config(), estimator=estimator)
         self.controller = legctl.LocoManipController(self.model, config)
         self.wall = 0.0
+        self.cpu = 0.0  # process CPU time: the real-time factor without other jobs' load on shared cores
         self.sim_time = 0.0
         self.fell = False
         self.state = to_controller_state(self.sim.state())
@@ -82,10 +85,12 @@ class _Runner:
         steps = int(round(seconds / self.sim.dt))
         for _ in range(steps):
             start = time.perf_counter()
+            start_cpu = time.process_time()
             self.state = to_controller_state(self.sim.state())
             torques = self.controller.step(self.state)
             self.sim.step(torques)
             self.wall += time.perf_counter() - start
+            self.cpu += time.process_time() - start_cpu
             self.sim_time += self.sim.dt
             violation = max(float(np.max(self.model.joint_lower - self.state.q)),
                             float(np.max(self.state.q - self.model.joint_upper)), 0.0)
@@ -114,7 +119,8 @@ class _Runner:
             scenario=scenario, sim=self.backend, fell=self.fell,
             metrics={k: float(v) for k, v in metrics.items()}, passed=bool(passed),
             mpc_solve_ms_median=float(np.median(solve)) if solve else float("nan"),
-            realtime_factor=float(self.sim_time / max(self.wall, 1e-9)), sim_seconds=float(self.sim_time),
+            realtime_factor=float(self.sim_time / max(self.wall, 1e-9)),
+            cpu_realtime_factor=float(self.sim_time / max(self.cpu, 1e-9)), sim_seconds=float(self.sim_time),
             events=events)
 
     def close(self) -> None:
@@ -264,6 +270,7 @@ def _proxy_track(backend: str, leg: str, short: bool, estimator: str = "ground_t
     li = r.model.leg_index(leg)
     steps = int(round(executor._traj.duration / r.sim.dt)) + 200
     start = time.perf_counter()
+    start_cpu = time.process_time()
     for _ in range(steps):
         state = to_controller_state(r.sim.state())
         torques = executor.step(state)
@@ -274,6 +281,7 @@ def _proxy_track(backend: str, leg: str, short: bool, estimator: str = "ground_t
             foot = r.model.foot_positions_world(state.base_pos, state.base_quat, state.q)[li]
             errors.append(float(np.linalg.norm(foot - desired)))
     r.wall += time.perf_counter() - start
+    r.cpu += time.process_time() - start_cpu
     r.sim_time += steps * r.sim.dt
     r.sim.release_base()
     metrics = {"track_rms_m": float(np.sqrt(np.mean(np.square(errors)))) if errors else float("inf"),
@@ -359,7 +367,8 @@ def main(argv: list[str] | None = None) -> int:
             keys = [k for k in r["metrics"]]
             values = ", ".join(f"{k}={r[k]:.4f}" for k in keys)
             print(f"{r['sim']:8s} {r['scenario']:14s} {'PASS' if r['pass'] else 'FAIL'} fell={r['fell']} {values} "
-                  f"mpc={r['mpc_solve_ms_median']:.2f}ms rtf={r['realtime_factor']:.2f}")
+                  f"mpc={r['mpc_solve_ms_median']:.2f}ms rtf={r['realtime_factor']:.2f} "
+                  f"cpu_rtf={r['cpu_realtime_factor']:.2f}")
         print("PASS" if report["pass"] else "FAIL")
     return 0 if report["pass"] else 1
 

@@ -111,6 +111,10 @@ class _Plan:
     start_time: float
     schedule: np.ndarray  # (horizon, 4)
 
+    def __post_init__(self):
+        # Byte keys make the per-step "does the plan still match the contact set" check cheap.
+        self.schedule_keys = [row.tobytes() for row in np.asarray(self.schedule, dtype=bool)]
+
 
 class LocoManipController:
     """The FSM controller. Commands: stand(), manipulate(), lift_leg(), walk_to(); call step() every tick."""
@@ -299,9 +303,11 @@ class LocoManipController:
         # Stance legs: MPC force feed-forward plus Cartesian damping of the foot relative to the trunk at the
         # control rate (the forces themselves only change every solve_every steps).
         foot_force_b = -(forces @ rot) + self._stance_kd * (-(body_vel_ref @ rot) - kin.foot_vel)
-        tau = kin.gravity_torques + np.einsum("lij,li->lj", kin.jacobians, foot_force_b).reshape(12)
+        tau = kin.gravity_torques + (foot_force_b[:, None, :] @ kin.jacobians).reshape(12)
         self._foot_des_world[:] = np.nan
-        for leg in np.flatnonzero(~self._stance):
+        for leg in range(4):
+            if self._stance[leg]:
+                continue
             sl = slice(3 * leg, 3 * leg + 3)
             p_des_w, v_des_w = self._foot_reference(leg, est, feet_w)
             self._foot_des_world[leg] = p_des_w
@@ -656,18 +662,19 @@ class LocoManipController:
         return np.tile(self._stance, (cfg.horizon, 1))
 
     def _stance_forces(self, est: RobotState, kin, feet_w, com_w) -> np.ndarray:
-        cfg = self.config
+        mpc_cfg = self.config.mpc
         t = est.time
-        need = self._plan is None or self._steps % cfg.mpc.solve_every == 0
+        stance = self._stance
+        need = self._plan is None or self._steps % mpc_cfg.solve_every == 0
         if not need:
-            index = min(int((t - self._plan.start_time + 1e-9) / cfg.mpc.dt), cfg.mpc.horizon - 1)
-            if (self._plan.schedule[index] != self._stance).any():
-                need = True
+            index = min(int((t - self._plan.start_time + 1e-9) / mpc_cfg.dt), mpc_cfg.horizon - 1)
+            need = self._plan.schedule_keys[index] != stance.tobytes()
         if need:
             self._solve(est, kin, feet_w, com_w)
-        index = min(int((t - self._plan.start_time + 1e-9) / cfg.mpc.dt), cfg.mpc.horizon - 1)
-        forces = self._plan.forces[index].copy()
-        forces[~self._stance] = 0.0
+            index = 0
+        forces = self._plan.forces[index]
+        if not stance.all():
+            forces = forces * stance[:, None]
         return forces
 
     def _mpc_state(self, est: RobotState, kin, com_w) -> np.ndarray:

@@ -106,6 +106,11 @@ class RobotModel:
         self._foot_ids = [self.model.getFrameId(n) for n in self.foot_frames]
         self._zero12 = np.zeros(12)
         self._leg_cols = [self._idx_v[3 * leg:3 * leg + 3] for leg in range(4)]
+        # Plain slices (views, no copies) when each leg's joints are contiguous in pinocchio's order.
+        self._leg_cols = [slice(int(c[0]), int(c[0]) + 3) if np.array_equal(c, np.arange(c[0], c[0] + 3)) else c
+                          for c in self._leg_cols]
+        contiguous = np.array_equal(self._idx_v, np.arange(self._idx_v[0], self._idx_v[0] + 12))
+        self._v_cols = slice(int(self._idx_v[0]), int(self._idx_v[0]) + 12) if contiguous else self._idx_v
         self._q_pin = pin.neutral(self.model)  # base at the identity: world quantities are base quantities
         self.mass = float(pin.computeTotalMass(self.model))
         self.joint_lower = self.model.lowerPositionLimit[self._idx_q].copy()
@@ -164,8 +169,8 @@ class RobotModel:
         foot_pos = np.array([oMf[f].translation for f in self._foot_ids])
         jac = np.array([pin.getFrameJacobian(model, data, f, frame)[:3, cols]
                         for f, cols in zip(self._foot_ids, self._leg_cols, strict=True)])
-        foot_vel = np.einsum("lij,lj->li", jac, dq.reshape(4, 3))
-        gravity = -self.mass * (g @ jac_com[:, self._idx_v])
+        foot_vel = (jac @ dq.reshape(4, 3, 1)).reshape(4, 3)
+        gravity = -self.mass * (g @ jac_com[:, self._v_cols])
         return LegKinematics(foot_pos=foot_pos, foot_vel=foot_vel, jacobians=jac, com=data.com[0].copy(),
                              gravity_torques=gravity)
 

@@ -24,6 +24,7 @@ _SHAPES = {
     "base_pos": (3,), "base_quat": (4,), "base_lin_vel": (3,), "base_ang_vel": (3,), "q": (12,), "dq": (12,),
     "foot_contact": (4,), "foot_force": (4, 3), "imu_acc": (3,), "imu_gyro": (3,), "imu_quat": (4,),
 }
+_FLOAT_SHAPES = tuple((name, shape) for name, shape in _SHAPES.items() if name != "foot_contact")
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -44,28 +45,34 @@ class RobotState:
     imu_quat: np.ndarray = dataclasses.field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
 
     def __post_init__(self):
+        setter = object.__setattr__
         values = []
-        for name, shape in _SHAPES.items():
-            value = np.asarray(getattr(self, name), dtype=bool if name == "foot_contact" else np.float64)
+        for name, shape in _FLOAT_SHAPES:
+            value = getattr(self, name)
+            if type(value) is not np.ndarray or value.dtype != np.float64:
+                value = np.asarray(value, dtype=np.float64)
+                setter(self, name, value)
             if value.shape != shape:
                 raise ValueError(f"RobotState.{name} must have shape {shape}, got {value.shape}")
-            object.__setattr__(self, name, value)
-            if name != "foot_contact":
-                values.append(value.reshape(-1))
+            values.append(value.ravel())
+        contact = np.asarray(self.foot_contact, dtype=bool)
+        if contact.shape != (4,):
+            raise ValueError(f"RobotState.foot_contact must have shape (4,), got {contact.shape}")
+        setter(self, "foot_contact", contact)
         flat = np.concatenate(values)
         if not np.isfinite(flat @ flat + self.time):
-            bad = [n for n in _SHAPES if n != "foot_contact" and not np.all(np.isfinite(getattr(self, n)))]
+            bad = [n for n, _ in _FLOAT_SHAPES if not np.all(np.isfinite(getattr(self, n)))]
             raise ValueError(f"RobotState fields contain non-finite values: {bad or ['time']}")
         norm = float(np.sqrt(self.base_quat @ self.base_quat))
         if not 0.5 < norm < 1.5:
             raise ValueError(f"RobotState.base_quat is not a unit quaternion (norm {norm:.3f})")
         if abs(norm - 1.0) > 1e-12:
-            object.__setattr__(self, "base_quat", self.base_quat / norm)
+            setter(self, "base_quat", self.base_quat / norm)
 
     @functools.cached_property
     def rotation(self) -> np.ndarray:
         """(3,3) rotation base->world."""
-        return quat_to_matrix(self.base_quat)
+        return _unit_quat_to_matrix(*self.base_quat.tolist())
 
     @functools.cached_property
     def rpy(self) -> np.ndarray:
@@ -76,6 +83,15 @@ class RobotState:
     def base_ang_vel_world(self) -> np.ndarray:
         """(3,) base angular velocity in the world frame, rad/s."""
         return self.rotation @ self.base_ang_vel
+
+
+def _unit_quat_to_matrix(w: float, x: float, y: float, z: float) -> np.ndarray:
+    # Plain float arithmetic: several times faster than numpy for one 3x3 (called every control step).
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])
 
 
 def quat_to_matrix(quat: np.ndarray) -> np.ndarray:
