@@ -40,7 +40,7 @@ def _mpc_times(model: RobotModel, config, n: int, seed: int) -> dict:
     out = {}
     for name, schedule in _schedules(config.horizon).items():
         shift = np.array([-0.04, -0.03, 0.0]) if name == "three_leg" else np.zeros(3)
-        times = []
+        times, cpu = [], []
         for _ in range(n):
             x0 = np.zeros(13)
             x0[0:3] = rng.normal(0, 0.02, 3)
@@ -53,11 +53,15 @@ def _mpc_times(model: RobotModel, config, n: int, seed: int) -> dict:
             x_ref[:, 3:6] = np.array([0.0, 0.0, 0.28 + com[2]]) + shift
             x_ref[:, 6:12] = 0.0
             foot_rel = feet - com - shift + rng.normal(0, 0.005, (4, 3))
-            start = time.perf_counter()
+            start, start_cpu = time.perf_counter(), time.process_time()
             mpc.solve(x0, x_ref, foot_rel, schedule)
             times.append((time.perf_counter() - start) * 1e3)
+            cpu.append((time.process_time() - start_cpu) * 1e3)
         times = np.array(times)
+        # Wall clock is what the targets mean; CPU time (this process) shows the cost without other jobs'
+        # load on shared cores (its clock is coarse per call, so only the mean is given).
         out[name] = {"median": float(np.median(times)), "p95": float(np.percentile(times, 95)),
+                     "cpu_mean": float(np.mean(cpu)),
                      "n_variables": int(3 * sum(int(schedule[b0].sum()) for b0, _ in mpc._blocks(schedule)))}
     return out
 
@@ -97,6 +101,10 @@ def run_benchmarks(urdf_path: str, n: int = 300, seed: int = 0) -> dict:
 
     # Amortised over solves: one MPC solve every cfg.mpc.solve_every steps, as in closed loop.
     result["controller_step_us"] = _time_us(control_step, 10 * cfg.mpc.solve_every)
+    start_cpu = time.process_time()
+    for _ in range(10 * cfg.mpc.solve_every):
+        control_step()
+    result["controller_step_cpu_us"] = (time.process_time() - start_cpu) / (10 * cfg.mpc.solve_every) * 1e6
     result["config"] = {"horizon": cfg.mpc.horizon, "mpc_dt_s": cfg.mpc.dt, "input_blocking": cfg.mpc.input_blocking,
                         "solve_every_steps": cfg.mpc.solve_every}
     result["machine"] = {"cpus": os.cpu_count(), "python": platform.python_version(),

@@ -140,6 +140,7 @@ class ConvexMPC:
         self._solvers: dict[int, piqp.DenseSolver] = {}
         self._inv_inertia_body = np.linalg.inv(inertia_body)
         self._structure_cache: dict[bytes, tuple] = {}
+        self._reg_cache: dict[int, np.ndarray] = {}
         self._blas = ThreadpoolController() if self.config.threads is not None else None
         self._lin_input = np.tile(np.eye(3) / self.mass, (1, 4))
         steps = np.arange(self.config.horizon)
@@ -167,6 +168,19 @@ class ConvexMPC:
         ac = self._continuous_state_matrix(yaw)
         return np.eye(N_STATES) + ac * dt + ac @ ac * (dt * dt / 2.0), ac
 
+    def _slack_inputs(self, bd: np.ndarray) -> np.ndarray:
+        """Input matrices (n, 13, 12) acting on slack variables s (f = T s per foot) instead of forces."""
+        n = bd.shape[0]
+        return (bd.reshape(n, N_STATES, 4, 3) @ self._slack_map).reshape(n, N_STATES, 12)
+
+    def _regulariser(self, n_feet: int) -> np.ndarray:
+        """alpha ||f||^2 in slack variables: block-diagonal alpha T^T T, cached per size."""
+        reg = self._reg_cache.get(n_feet)
+        if reg is None:
+            reg = np.kron(np.eye(n_feet), self.config.force_weight * (self._slack_map.T @ self._slack_map))
+            self._reg_cache[n_feet] = reg
+        return reg
+
     def _run_structure(self, schedule: np.ndarray):
         """Per-schedule constants, cached: runs, their contact flags, and the power-sum coefficients."""
         key = schedule.tobytes()
@@ -186,9 +200,72 @@ class ConvexMPC:
         summing = np.zeros((n_h, len(runs)))
         for i, (b0, b1) in enumerate(runs):
             summing[b0:b1, i] = 1.0
+        # Columns (run, leg, axis) of the stance feet in a (rows, n_runs * 12) matrix.
+        columns = np.flatnonzero(np.repeat(run_contact.reshape(-1), 3))
         if len(self._structure_cache) > 256:
             self._structure_cache.clear()
-        cached = (runs, run_contact, coeff_i, coeff_ac, summing)
+        cached = (runs, run_contact, coeff_i, coeff_ac, summing, columns)
+        self._structure_cache[key] = cached
+        return cached
+
+    def _input_matrix(self, yaw: float, foot_rel: np.ndarray) -> np.ndarray:
+        """(n, 13, 12) discrete input matrices for n sets of foot positions foot_rel (n, 4, 3)."""
+        dt = self.config.dt
+        rz = yaw_matrix(yaw)
+        inv_inertia = rz @ self._inv_inertia_body @ rz.T  # yaw-rotated world inertia, inverted
+        n = foot_rel.shape[0]
+        x, y, z = foot_rel[..., 0], foot_rel[..., 1], foot_rel[..., 2]
+        # [r_1]x ... [r_4]x side by side: (n, 3, 12)
+        skews = np.zeros((n, 3, 12))
+        skews[:, 0, 1::3], skews[:, 0, 2::3] = -z, y
+        skews[:, 1, 0::3], skews[:, 1, 2::3] = z, -x
+        skews[:, 2, 0::3], skews[:, 2, 1::3] = -y, x
+        ang = inv_inertia @ skews  # omega_dot per unit force
+        bd = np.empty((n, N_STATES, 12))
+        bd[:, 0:3] = (dt * dt / 2.0) * (rz.T @ ang)
+        bd[:, 3:6] = (dt * dt / 2.0) * self._lin_input
+        bd[:, 6:9] = dt * ang
+        bd[:, 9:12] = dt * self._lin_input
+        bd[:, 12] = 0.0
+        return bd
+
+    def _slack_inputs(self, bd: np.ndarray) -> np.ndarray:
+        """Input matrices (n, 13, 12) acting on slack variables s (f = T s per foot) instead of forces."""
+        n = bd.shape[0]
+        return (bd.reshape(n, N_STATES, 4, 3) @ self._slack_map).reshape(n, N_STATES, 12)
+
+    def _regulariser(self, n_feet: int) -> np.ndarray:
+        """alpha ||f||^2 in slack variables: block-diagonal alpha T^T T, cached per size."""
+        reg = self._reg_cache.get(n_feet)
+        if reg is None:
+            reg = np.kron(np.eye(n_feet), self.config.force_weight * (self._slack_map.T @ self._slack_map))
+            self._reg_cache[n_feet] = reg
+        return reg
+
+    def _run_structure(self, schedule: np.ndarray):
+        """Per-schedule constants, cached: runs, their contact flags, and the power-sum coefficients."""
+        key = schedule.tobytes()
+        cached = self._structure_cache.get(key)
+        if cached is not None:
+            return cached
+        n_h = schedule.shape[0]
+        runs = self._blocks(schedule)
+        run_contact = schedule[[b0 for b0, _ in runs]]
+        k = np.arange(n_h)[:, None]
+        first = np.array([b0 for b0, _ in runs])[None, :]
+        last = np.array([b1 - 1 for _, b1 in runs])[None, :]
+        hi = np.clip(k - first + 1, 0, None)  # powers Ad^0 .. Ad^(hi-1) of block (k, run): i from lo to hi-1
+        lo = np.minimum(np.clip(k - last, 0, None), hi)
+        coeff_i = (hi - lo).astype(np.float64)  # sum of 1
+        coeff_ac = (hi * (hi - 1) - lo * (lo - 1)) / 2.0  # sum of i
+        summing = np.zeros((n_h, len(runs)))
+        for i, (b0, b1) in enumerate(runs):
+            summing[b0:b1, i] = 1.0
+        # Columns (run, leg, axis) of the stance feet in a (rows, n_runs * 12) matrix.
+        columns = np.flatnonzero(np.repeat(run_contact.reshape(-1), 3))
+        if len(self._structure_cache) > 256:
+            self._structure_cache.clear()
+        cached = (runs, run_contact, coeff_i, coeff_ac, summing, columns)
         self._structure_cache[key] = cached
         return cached
 
@@ -271,29 +348,29 @@ class ConvexMPC:
         steps = np.arange(1, n_h + 1, dtype=np.float64)
         aqp = (np.eye(N_STATES) + (steps * dt)[:, None, None] * ac
                + (0.5 * (steps * dt) ** 2)[:, None, None] * ac2).reshape(-1, N_STATES)
-        runs, run_contact, coeff_i, coeff_ac, summing = self._run_structure(schedule)
+        runs, run_contact, coeff_i, coeff_ac, summing, columns = self._run_structure(schedule)
         n_runs = len(runs)
+        n_feet = columns.size // 3
+        rows = n_h * N_STATES
+        # Friction pyramid as slack variables s >= 0 (f = T s), folded into the input matrices once, so the QP
+        # is posed in s directly: only one general inequality row per foot.
         if per_step_feet:
-            bd = self._input_matrix(yaw, foot_rel)  # (n_h, 13, 12)
+            bd = self._slack_inputs(self._input_matrix(yaw, foot_rel))  # (n_h, 13, 12)
             powers = np.concatenate([np.eye(N_STATES)[None], aqp.reshape(n_h, N_STATES, N_STATES)[:-1]])
             blocks4 = (powers[:, None] @ bd[None])[self._lag, np.arange(n_h)[None, :]] * self._causal
             per_run = np.tensordot(blocks4, summing, axes=([1], [0])).transpose(0, 1, 3, 2)
         else:
-            bd = self._input_matrix(yaw, foot_rel[None])[0]
+            bd = self._slack_inputs(self._input_matrix(yaw, foot_rel[None]))[0]
             # Block (k, run) = sum_{j in run, j <= k} Ad^(k-j) Bd = a I Bd + b Ac Bd (Ac^2 Bd = 0), with the
             # scalar sums a, b of the powers' coefficients precomputed per schedule.
             per_run = coeff_i[:, :, None, None] * bd + (coeff_ac * dt)[:, :, None, None] * (ac @ bd)
             per_run = per_run.transpose(0, 2, 1, 3)  # (n_h, 13, n_runs, 12)
-        b_sel = per_run.reshape(n_h * N_STATES, n_runs, 4, 3)[:, run_contact]  # (rows, n_feet, 3)
-        n_feet = b_sel.shape[1]
-        # Friction pyramid as slack variables s >= 0 (f = T s): only one general inequality row per foot.
-        b_slack = (b_sel.reshape(-1, 3) @ self._slack_map).reshape(-1, 3 * n_feet)
+        b_slack = per_run.reshape(rows, n_runs * 12)[:, columns]  # stance feet only: (rows, 3 n_feet)
         b_weighted = b_slack * self._sqrt_weights[:, None]
         error0 = aqp @ x0 - x_ref.reshape(-1)
-        hessian = 2.0 * (b_weighted.T @ b_weighted)
-        reg_block = 2.0 * cfg.force_weight * (self._slack_map.T @ self._slack_map)
-        h4 = hessian.reshape(n_feet, 3, n_feet, 3)
-        h4[np.arange(n_feet), :, np.arange(n_feet), :] += reg_block
+        hessian = b_weighted.T @ b_weighted
+        hessian += self._regulariser(n_feet)
+        hessian *= 2.0
         gradient = 2.0 * (b_weighted.T @ (error0 * self._sqrt_weights))
 
         n_var = 3 * n_feet
@@ -320,8 +397,7 @@ class ConvexMPC:
         run_forces = np.zeros((n_runs, 4, 3))
         run_forces[run_contact] = slack.reshape(n_feet, 3) @ self._slack_map.T
         forces = np.repeat(run_forces, [b1 - b0 for b0, b1 in runs], axis=0)
-        predicted = (aqp @ x0 + b_sel.reshape(n_h * N_STATES, -1) @ run_forces[run_contact].reshape(-1)
-                     ).reshape(n_h, N_STATES)
+        predicted = (aqp @ x0 + b_slack @ slack).reshape(n_h, N_STATES)
         return MPCSolution(forces=forces, status="solved", solve_ms=solve_ms, n_variables=n_var,
                            predicted_states=predicted)
 
