@@ -383,11 +383,10 @@ class LocoManipController:
         self._com_vel_ref = vel
         return pos, vel
 
-    def _stand_com_target(self, kin, feet_w, com_w) -> np.ndarray:
+    def _stand_com_target(self, kin, feet_w) -> np.ndarray:
         """CoM target for four-leg stance: over the feet centroid (xy) at the commanded trunk height."""
         centre = feet_w.mean(axis=0)
-        return np.array([centre[0] + (com_w[0] - self._last_state.base_pos[0]) * 0.0,
-                         centre[1], self._height + kin.com[2]])
+        return np.array([centre[0], centre[1], self._height + kin.com[2]])
 
     # --- internals: FSM -------------------------------------------------------------------------------
     def _set_state(self, name: str, phase: str = "") -> None:
@@ -564,7 +563,7 @@ class LocoManipController:
                 self._foot_traj = None
                 self._set_state("post_com_shift")
                 self._plan = None
-                self._move_com(self._stand_com_target(kin, feet_w, com_w), cfg.com_shift_time)
+                self._move_com(self._stand_com_target(kin, feet_w), cfg.com_shift_time)
         elif self._fsm == "post_com_shift":
             self._stance[:] = True
             if t - self._state_start >= cfg.com_shift_time + cfg.settle_time:
@@ -605,7 +604,7 @@ class LocoManipController:
             self._vel_ref = np.zeros(3)
             self._yaw_rate_ref = 0.0
         if self._stopping:
-            self._vel_ref = np.zeros(3) if self._walk_target is None else self._vel_ref * 0.0
+            self._vel_ref = np.zeros(3)
             self._yaw_rate_ref = 0.0
         contact = self._gait.contact(t)
         # Stop only at a half-cycle boundary, when all feet are down together.
@@ -655,10 +654,7 @@ class LocoManipController:
     def _schedule(self, t0: float) -> np.ndarray:
         cfg = self.config.mpc
         if self._fsm == "walking" and self._gait is not None:
-            sched = self._gait.horizon(t0, cfg.horizon, cfg.dt)
-            if self._stopping:
-                sched[:] = sched | False
-            return sched
+            return self._gait.horizon(t0, cfg.horizon, cfg.dt)
         return np.tile(self._stance, (cfg.horizon, 1))
 
     def _stance_forces(self, est: RobotState, kin, feet_w, com_w) -> np.ndarray:
