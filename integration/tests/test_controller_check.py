@@ -74,3 +74,14 @@ def test_bad_arguments():
         cc.run_scenario("dance", "mujoco")
     with pytest.raises(SystemExit):
         cc.main(["--sim", "gazebo"])
+
+
+def test_a_crashing_scenario_is_reported_not_raised(monkeypatch):
+    def boom(*args, **kwargs):
+        raise RuntimeError("simulated crash")
+
+    monkeypatch.setattr(cc, "run_scenario", boom)
+    report = cc.run_checks(["mujoco"], ["stand", "walk"])
+    assert report["pass"] is False
+    assert [r["scenario"] for r in report["results"]] == ["stand", "walk"]
+    assert all("simulated crash" in r["error"] for r in report["results"])

@@ -341,7 +341,12 @@ def run_checks(sims: list[str], scenarios: list[str] | None = None, short: bool 
     results = []
     for backend in sims:
         for scenario in scenarios or SCENARIOS:
-            results.append(run_scenario(scenario, backend, short, estimator).to_dict())
+            try:
+                results.append(run_scenario(scenario, backend, short, estimator).to_dict())
+            except Exception as err:  # noqa: BLE001 - one broken scenario must not hide the others' results
+                results.append({"scenario": scenario, "sim": backend, "fell": None, "metrics": {}, "pass": False,
+                                "mpc_solve_ms_median": float("nan"), "realtime_factor": float("nan"),
+                                "cpu_realtime_factor": float("nan"), "error": f"{type(err).__name__}: {err}"})
     return {"results": results, "pass": bool(results) and all(r["pass"] for r in results), "short": short,
             "estimator": estimator}
 
@@ -364,6 +369,9 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(report, indent=2))
     else:
         for r in report["results"]:
+            if "error" in r:
+                print(f"{r['sim']:8s} {r['scenario']:14s} ERROR {r['error']}")
+                continue
             keys = [k for k in r["metrics"]]
             values = ", ".join(f"{k}={r[k]:.4f}" for k in keys)
             print(f"{r['sim']:8s} {r['scenario']:14s} {'PASS' if r['pass'] else 'FAIL'} fell={r['fell']} {values} "
