@@ -15,7 +15,7 @@ import numpy as np
 
 from .estimation import make_estimator
 from .gait import GaitConfig, GaitSchedule, bezier_swing, min_jerk, raibert_foothold
-from .impedance import ImpedanceGains, clip_torques, impedance_torques, joint_limit_torques
+from .impedance import JOINT_LIMIT_BUFFER, ImpedanceGains, clip_torques, impedance_torques, joint_limit_torques
 from .model import RobotModel, UnreachableError
 from .mpc import GRAVITY, ConvexMPC, MPCConfig, MPCError, StandQPConfig, solve_stand_qp
 from .state import RobotState, cross3, quat_to_rpy, wrap_angle, yaw_matrix
@@ -124,6 +124,8 @@ class LocoManipController:
         self.config = config or default_config()
         cfg = self.config
         self._stand_q = np.tile([0.0, 0.9, -1.8], 4)
+        # Nominal foot positions (base frame, xy; z = 0) for the footholds: the standing pose's feet.
+        self._nominal_feet_b = model.foot_positions_base(self._stand_q) * np.array([1.0, 1.0, 0.0])
         self.mpc = ConvexMPC(model.mass, model.centroidal_inertia(self._stand_q), cfg.mpc)
         self.estimator = make_estimator(cfg.estimator, model, cfg.dt)
         self._events: deque[ControllerEvent] = deque()
@@ -131,6 +133,9 @@ class LocoManipController:
         self.solve_times_ms: list[float] = []
         self._stance_kd = np.asarray(cfg.stance_kd, dtype=np.float64)
         self._cos_fall_tilt = float(np.cos(cfg.fall_tilt))
+        # joint_limit_torques acts within 0.05 rad of a limit; outside that band it is exactly zero.
+        self._limit_lo = model.joint_lower + JOINT_LIMIT_BUFFER
+        self._limit_hi = model.joint_upper - JOINT_LIMIT_BUFFER
         self.reset()
 
     # --- public API -----------------------------------------------------------------------------------
@@ -317,7 +322,9 @@ class LocoManipController:
             gains = self.config.gains if self._fsm == "manipulation" else self.config.swing_gains
             tau[sl] = impedance_torques(kin.jacobians[leg], kin.foot_pos[leg], kin.foot_vel[leg], p_des_b,
                                         v_des_b, gains, kin.gravity_torques[sl])
-        tau += joint_limit_torques(est.q, est.dq, self.model.joint_lower, self.model.joint_upper)
+        q = est.q
+        if (q < self._limit_lo).any() or (q > self._limit_hi).any():  # near a joint limit: virtual end stop
+            tau += joint_limit_torques(q, est.dq, self.model.joint_lower, self.model.joint_upper)
         self._steps += 1
         return clip_torques(tau, self.model.torque_limits)
 
@@ -607,6 +614,8 @@ class LocoManipController:
             self._vel_ref = np.zeros(3)
             self._yaw_rate_ref = 0.0
         contact = self._gait.contact(t)
+        self._swing_progress = self._gait.swing_progress(t)
+        self._yaw_rot = yaw_matrix(yaw)
         # Stop only at a half-cycle boundary, when all feet are down together.
         phase_in_half = ((t - self._gait.start_time) % (cfg.gait.period / 2.0))
         if self._stopping and phase_in_half < cfg.dt * 0.5 and t > self._gait.start_time + cfg.dt:
@@ -637,14 +646,13 @@ class LocoManipController:
         t = est.time
         if self._fsm == "manipulation":
             return self._foot_traj.sample(t)
-        # Walking swing leg: Bezier from lift-off to the Raibert foothold.
+        # Walking swing leg: Bezier from lift-off to the Raibert foothold, centred on the leg's nominal standing
+        # foot position (below the hip, offset by the hip-thigh spacing) rotated with the trunk's yaw.
         gait = self._gait
         start = self._swing_start[leg] if self._swing_start[leg] is not None else feet_w[leg]
-        s = float(gait.swing_progress(t)[leg])
+        s = float(self._swing_progress[leg])
         swing_left = (1.0 - s) * gait.swing_duration
-        rot_yaw = yaw_matrix(est.rpy[2])
-        hip_w = est.base_pos + rot_yaw @ self.model.hip_positions[leg]
-        hip_w = hip_w + rot_yaw @ np.array([0.0, 0.08 if self.model.hip_positions[leg][1] > 0 else -0.08, 0.0])
+        hip_w = est.base_pos + self._yaw_rot @ self._nominal_feet_b[leg]
         foothold = raibert_foothold(hip_w, est.base_pos, est.base_lin_vel, self._vel_ref, self._yaw_rate_ref,
                                     gait.stance_duration, swing_left, cfg.gait.raibert_gain,
                                     ground_height=start[2])

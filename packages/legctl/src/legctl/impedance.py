@@ -6,7 +6,9 @@ import dataclasses
 
 import numpy as np
 
-__all__ = ["ImpedanceGains", "impedance_torques", "joint_limit_torques", "clip_torques"]
+__all__ = ["ImpedanceGains", "impedance_torques", "joint_limit_torques", "clip_torques", "JOINT_LIMIT_BUFFER"]
+
+JOINT_LIMIT_BUFFER = 0.05  # rad inside each joint limit where the virtual end stop acts
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -40,7 +42,7 @@ def impedance_torques(jacobian: np.ndarray, foot_pos: np.ndarray, foot_vel: np.n
 
 
 def joint_limit_torques(q: np.ndarray, dq: np.ndarray, lower: np.ndarray, upper: np.ndarray,
-                        buffer: float = 0.05, stiffness: float = 200.0, damping: float = 2.0) -> np.ndarray:
+                        buffer: float = JOINT_LIMIT_BUFFER, stiffness: float = 200.0, damping: float = 2.0) -> np.ndarray:
     """Restoring torques (N m) that act only within `buffer` rad of a joint limit (a virtual end stop)."""
     below = np.maximum(lower + buffer - q, 0.0)
     above = np.maximum(q - (upper - buffer), 0.0)
