@@ -42,7 +42,8 @@ def impedance_torques(jacobian: np.ndarray, foot_pos: np.ndarray, foot_vel: np.n
 
 
 def joint_limit_torques(q: np.ndarray, dq: np.ndarray, lower: np.ndarray, upper: np.ndarray,
-                        buffer: float = JOINT_LIMIT_BUFFER, stiffness: float = 200.0, damping: float = 2.0) -> np.ndarray:
+                        buffer: float = JOINT_LIMIT_BUFFER, stiffness: float = 200.0,
+                        damping: float = 2.0) -> np.ndarray:
     """Restoring torques (N m) that act only within `buffer` rad of a joint limit (a virtual end stop)."""
     below = np.maximum(lower + buffer - q, 0.0)
     above = np.maximum(q - (upper - buffer), 0.0)
