@@ -173,3 +173,14 @@ def test_single_observation_predict():
     vector, _ = model.predict(obs, deterministic=True)
     assert vector.shape == (5,)
     assert model.action_space.contains(vector)
+
+
+def test_leg_selection_trains_and_stores_both_legs():
+    env_config = dataclasses.replace(tiny_env_config(), legs=("FL", "FR"))
+    model, env = _tiny_model(n_envs=2, env_config=env_config, learning_starts=20, batch_size=8)
+    assert model.beta == 0.05
+    model.learn(30)
+    legs_used = np.unique(model.replay_buffer.actions[: model.replay_buffer.pos, :, 1])
+    np.testing.assert_array_equal(legs_used, [0.0, 1.0])
+    vectors, _ = model.predict(env.reset(), deterministic=True)
+    assert vectors.shape == (2, 5) and set(vectors[:, 1]) <= {0.0, 1.0}

@@ -25,8 +25,8 @@ class SelftestConfig:
     total_steps: int = 3000
     n_envs: int = 4
     learning_starts: int = 500
-    learning_rate: float = 3e-4
-    tau: float = 0.005
+    learning_rate: float = 1e-3  # paper 1e-4 over 50k steps; 3000 steps need faster steps
+    tau: float = 0.01
     beta: float | None = None  # None: the paper's temperature for the number of legs
     buffer_size: int = 20_000
     eval_episodes: int = 100
