@@ -18,9 +18,9 @@ import pcpolicy
 from legmanip.executor import ExecutorConfig, PrimitiveResult, make_executor
 from legmanip.flow import mean_flow
 from legmanip.perception import (
-    GroundTruthPose,
     PerceptionConfig,
     PerceptionError,
+    make_pose_source,
     observation_flow,
     split_clouds,
 )
@@ -43,6 +43,7 @@ class EnvConfig:
     unreachable_penalty: float = 0.05  # subtracted from the reward when the contact is out of reach
     fall_penalty: float = 1.0
     task_overrides: tuple[tuple[str, object], ...] = ()
+    pose_source: str = "ground_truth"  # or "registration[:<ptreg method>]": goal flow from the camera alone
 
     def task_config(self) -> TaskConfig:
         """Returns the task configuration with this env's overrides applied."""
@@ -58,7 +59,7 @@ class LegManipEnv(gym.Env):
                  **overrides):
         self.config = dataclasses.replace(config or EnvConfig(), **overrides)
         self.task = self.config.task_config()
-        self.pose_source = pose_source or GroundTruthPose()
+        self.pose_source = pose_source or make_pose_source(self.config.pose_source)
         self.render_mode = render_mode
         n_object, n_background = self.config.perception.n_object, self.config.perception.n_background
         self.observation_space = pc_spaces.observation_space(n_object, n_background)
@@ -172,9 +173,7 @@ class LegManipEnv(gym.Env):
         frame = scene.sim.capture("head", noise=noise)
         perceived = split_clouds(frame, scene.object_name, self.config.perception,
                                  seed=int(self._rng.integers(2**31)))
-        base_pose = scene.base_pose()
-        relative = self.pose_source.relative_goal_base(
-            scene.sim, scene.object_name, scene.goal_pose, base_pose, perceived.raw_object_points)
+        relative = self.pose_source.relative_goal_base(scene, perceived.raw_object_points)
         flow = observation_flow(perceived.object_points, relative)
         return pcpolicy.Observation(object_points=perceived.object_points,
                                     background_points=perceived.background_points, goal_flow=flow)

@@ -128,6 +128,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--lateral-offset", type=float, nargs=2, default=None, metavar=("LO", "HI"),
                         help="extra lateral object offset range (m), for the leg-selection ablation")
     parser.add_argument("--checkpoint", default=None)
+    parser.add_argument("--pose-source", default="ground_truth",
+                        help="'ground_truth' or 'registration[:<ptreg method>]' (goal flow from the camera alone)")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
     parser.add_argument("--progress", action="store_true")
@@ -139,13 +141,14 @@ def main(argv: list[str] | None = None) -> int:
     if args.lateral_offset:
         overrides["lateral_offset_m"] = tuple(args.lateral_offset)
     config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(args.method),
-                       task_overrides=tuple(overrides.items()))
+                       task_overrides=tuple(overrides.items()), pose_source=args.pose_source)
     env = LegManipEnv(config)
     policy = make_policy(args.method, args.task, args.checkpoint, args.seed, config.executor.motion_scale_m)
     outcomes = run_episodes(env, policy, args.episodes, args.seed, progress=args.progress)
     env.close()
     result = summarise(outcomes, task=args.task, method=args.method, sim=args.sim, fidelity=args.fidelity,
-                       seed=args.seed, split=args.split if "multi" in args.task else None)
+                       seed=args.seed, split=args.split if "multi" in args.task else None,
+                       pose_source=args.pose_source)
     text = json.dumps(result, indent=None if args.json else 2)
     print(text)
     if args.out:

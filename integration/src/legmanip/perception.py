@@ -91,35 +91,58 @@ class GroundTruthPose:
 
     name = "ground_truth"
 
-    def relative_goal_base(self, sim, object_name: str, goal_pose_world: np.ndarray, base_pose_world: np.ndarray,
-                           observed_points_base: np.ndarray | None = None) -> np.ndarray:
-        """Returns T_goal_current in the base frame (4x4) from the simulator's object pose."""
-        relative_world = goal_pose_world @ invert(sim.object_pose(object_name))
-        return invert(base_pose_world) @ relative_world @ base_pose_world
+    def relative_goal_base(self, scene, observed_points_base: np.ndarray | None = None) -> np.ndarray:
+        """Returns T_goal_current in the base frame (4x4) from the simulator's object pose.
+
+        Args:
+          scene: the live EpisodeScene (simulator, object name, goal pose).
+          observed_points_base: unused; the simulator knows the pose.
+        """
+        base_pose = scene.base_pose()
+        relative_world = scene.goal_pose @ invert(scene.object_pose())
+        return invert(base_pose) @ relative_world @ base_pose
 
 
 class RegistrationPose:
-    """Pose source that registers the observed object points to the full scan placed at the goal."""
+    """Pose source that registers the observed object points to the object's full scan placed at the goal.
+
+    This is the deployed system's path (paper, Point-cloud Registration Module): the simulator's pose is
+    not used, only the camera's points and the known goal.
+    """
 
     name = "registration"
 
-    def __init__(self, model_points: dict[str, np.ndarray], method: str = "multi-rpmnet", **options):
-        """`model_points` maps object names to (N, 3) full-scan points in the object frame."""
-        self.model_points = model_points
+    def __init__(self, method: str = "multi-rpmnet", **options):
+        """`method` and `options` go to `ptreg.register`."""
         self.method = method
         self.options = options
         self.last_result = None
 
-    def relative_goal_base(self, sim, object_name: str, goal_pose_world: np.ndarray, base_pose_world: np.ndarray,
-                           observed_points_base: np.ndarray | None = None) -> np.ndarray:
-        """Returns T_goal_current in the base frame (4x4) registered from the observed points."""
+    def relative_goal_base(self, scene, observed_points_base: np.ndarray | None = None) -> np.ndarray:
+        """Returns T_goal_current in the base frame (4x4) registered from the observed points.
+
+        Args:
+          scene: the live EpisodeScene (its goal pose and the object's full scan, `model_points`).
+          observed_points_base: (M, 3) the object points the camera sees, base frame (m).
+        """
         if observed_points_base is None:
             raise ValueError("registration needs the observed object points")
-        goal_in_base = invert(base_pose_world) @ goal_pose_world
-        target = transform_points(goal_in_base, self.model_points[object_name])
-        result = ptreg.register(observed_points_base, target, method=self.method, **self.options)
+        goal_in_base = invert(scene.base_pose()) @ scene.goal_pose
+        target = transform_points(goal_in_base, scene.model_points)
+        result = ptreg.register(np.asarray(observed_points_base, dtype=np.float64), target, method=self.method,
+                                **self.options)
         self.last_result = result
         return result.transform
+
+
+def make_pose_source(name: str, **options):
+    """Returns a pose source by name: 'ground_truth', or 'registration[:<ptreg method>]'."""
+    if name == "ground_truth":
+        return GroundTruthPose()
+    if name.startswith("registration"):
+        method = name.split(":", 1)[1] if ":" in name else "multi-rpmnet"
+        return RegistrationPose(method, **options)
+    raise ValueError(f"unknown pose source {name!r}; expected 'ground_truth' or 'registration[:method]'")
 
 
 def observation_flow(points_base: np.ndarray, relative_goal_base: np.ndarray) -> np.ndarray:
