@@ -241,7 +241,8 @@ class LocoManipController:
 
     def manipulate(self, leg: str, contact_point_base: np.ndarray, motion_base: np.ndarray) -> bool:
         """Move leg (FL or FR) to 4 cm before contact_point_base (3,) along motion_base (3,), touch, push by
-        motion_base (both base frame at the time of the call, m). A motion beyond the reachable workspace is
+        motion_base (m, base frame when the primitive starts: at the call when standing; a command queued
+        behind a running one uses the trunk pose at its start). A motion beyond the reachable workspace is
         clamped to it; a motion into an object sets the contact force (Kp x overshoot), as in HACMan.
 
         Returns False (and reports an `unreachable` event, staying in QP Stand) when the contact point or the
@@ -254,9 +255,9 @@ class LocoManipController:
         return self._begin_manipulation(state, leg, contact, motion)
 
     def lift_leg(self, leg: str, foot_target_base: np.ndarray) -> bool:
-        """COM shift, lift leg (FL or FR) and hold its foot at foot_target_base (3,) (base frame at the time of
-        the call, m) until the next lift_leg (moves it) or stand() (puts it down). False + `unreachable` event
-        if the target is out of reach."""
+        """COM shift, lift leg (FL or FR) and hold its foot at foot_target_base (3,) (m, base frame when the
+        command starts, as for manipulate) until the next lift_leg (moves it) or stand() (puts it down).
+        False + `unreachable` event if the target is out of reach."""
         contact, _ = self._check_manipulation_args(leg, foot_target_base, np.array([0.0, 0.0, 1e-3]))
         state = self._require_state("lift_leg")
         if self._fsm == "manipulation" and self._manip_leg == leg and self._holding:
