@@ -132,6 +132,9 @@ class LocoManipController:
         self._event_log: list[ControllerEvent] = []
         self.solve_times_ms: list[float] = []
         self._stance_kd = np.asarray(cfg.stance_kd, dtype=np.float64)
+        self._manip_gains = (np.asarray(cfg.gains.kp, dtype=np.float64), np.asarray(cfg.gains.kd, dtype=np.float64))
+        self._swing_gains = (np.asarray(cfg.swing_gains.kp, dtype=np.float64),
+                             np.asarray(cfg.swing_gains.kd, dtype=np.float64))
         self._cos_fall_tilt = float(np.cos(cfg.fall_tilt))
         # joint_limit_torques acts within 0.05 rad of a limit; outside that band it is exactly zero.
         self._limit_lo = model.joint_lower + JOINT_LIMIT_BUFFER
@@ -320,9 +323,10 @@ class LocoManipController:
             p_des_b = (p_des_w - est.base_pos) @ rot
             omega_w = rot @ est.base_ang_vel
             v_des_b = (v_des_w - est.base_lin_vel - cross3(omega_w, p_des_w - est.base_pos)) @ rot
-            gains = self.config.gains if self._fsm == "manipulation" else self.config.swing_gains
-            tau[sl] = impedance_torques(kin.jacobians[leg], kin.foot_pos[leg], kin.foot_vel[leg], p_des_b,
-                                        v_des_b, gains, kin.gravity_torques[sl])
+            kp, kd = self._manip_gains if self._fsm == "manipulation" else self._swing_gains
+            # impedance_torques() inlined with pre-converted gains (this runs every control step)
+            force = kp * (p_des_b - kin.foot_pos[leg]) + kd * (v_des_b - kin.foot_vel[leg])
+            tau[sl] = kin.jacobians[leg].T @ force + kin.gravity_torques[sl]
         q = est.q
         if (q < self._limit_lo).any() or (q > self._limit_hi).any():  # near a joint limit: virtual end stop
             tau += joint_limit_torques(q, est.dq, self.model.joint_lower, self.model.joint_upper)

@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
+import bisect
 import dataclasses
 
 import numpy as np
-
-from .gait import min_jerk
 
 __all__ = ["Segment", "FootTrajectory"]
 
@@ -26,14 +25,26 @@ class Segment:
             raise ValueError(f"unknown segment profile {self.profile!r}")
         if not self.duration > 0:
             raise ValueError(f"segment duration must be positive, got {self.duration}")
+        start = np.asarray(self.start, dtype=np.float64)
+        end = np.asarray(self.end, dtype=np.float64)
+        if start.shape != (3,) or end.shape != (3,) or not np.all(np.isfinite(start) & np.isfinite(end)):
+            raise ValueError("segment end points must be finite (3,) vectors")
+        object.__setattr__(self, "start", start)
+        object.__setattr__(self, "end", end)
+        object.__setattr__(self, "_delta", end - start)
 
     def sample(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Position and velocity (3,) at time t (s) since the segment began."""
-        s = np.clip(t / self.duration, 0.0, 1.0)
+        d = self.duration
+        s = min(max(t / d, 0.0), 1.0)
         if self.profile == "min_jerk":
-            return min_jerk(self.start, self.end, s, self.duration)
-        vel = (self.end - self.start) / self.duration if s < 1.0 else np.zeros(3)
-        return self.start + (self.end - self.start) * s, vel
+            s2 = s * s
+            shape = s2 * s * (10.0 - 15.0 * s + 6.0 * s2)
+            rate = 30.0 * s2 * (1.0 - s) * (1.0 - s) / d
+            return self.start + self._delta * shape, self._delta * rate
+        if s < 1.0:
+            return self.start + self._delta * s, self._delta / d
+        return self.end.copy(), np.zeros(3)
 
 
 class FootTrajectory:
@@ -44,27 +55,28 @@ class FootTrajectory:
             raise ValueError("a foot trajectory needs at least one segment")
         self.segments = list(segments)
         self.start_time = float(start_time)
-        self._ends = np.cumsum([seg.duration for seg in self.segments])
+        self._ends = np.cumsum([seg.duration for seg in self.segments]).tolist()
+        self._begins = [0.0, *self._ends[:-1]]
 
     @property
     def duration(self) -> float:
         """Total duration, s."""
-        return float(self._ends[-1])
+        return self._ends[-1]
 
     def finished(self, t: float) -> bool:
         """Whether time t (s) is past the last segment."""
-        return t - self.start_time >= self.duration
+        return t - self.start_time >= self._ends[-1]
+
+    def _index(self, t: float) -> int:
+        return bisect.bisect_right(self._ends, t - self.start_time)
 
     def segment_at(self, t: float) -> Segment:
         """The segment active at time t."""
-        i = int(np.searchsorted(self._ends, t - self.start_time, side="right"))
-        return self.segments[min(i, len(self.segments) - 1)]
+        return self.segments[min(self._index(t), len(self.segments) - 1)]
 
     def sample(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Desired position and velocity (3,) world at time t (s)."""
-        local = t - self.start_time
-        i = int(np.searchsorted(self._ends, local, side="right"))
+        i = self._index(t)
         if i >= len(self.segments):
             return self.segments[-1].end.copy(), np.zeros(3)
-        begin = self._ends[i - 1] if i > 0 else 0.0
-        return self.segments[i].sample(local - begin)
+        return self.segments[i].sample(t - self.start_time - self._begins[i])
