@@ -155,3 +155,29 @@ def test_backbone_target_subset_equals_full_map():
 def test_indices_reject_bad_shapes():
     with pytest.raises(ValueError, match=r"\(B, N, 3\)"):
         compute_sampling_indices(torch.rand(10, 3), cpu_network_config().backbone, 5)
+
+
+@pytest.mark.parametrize("global_pool", [False, True])
+def test_single_layer_pooling_gradient_matches_autograd_of_max(global_pool):
+    torch.manual_seed(0)
+    layer = SetAbstraction(in_features=4, mlp=(8,), global_pool=global_pool)
+    points, features = torch.rand(2, 40, 3), torch.rand(2, 40, 4, requires_grad=True)
+    centres = farthest_point_sample(points, 10)
+    neighbours = ball_query(points, batched_gather(points, centres), 0.4, 5)
+    args = () if global_pool else (centres, neighbours)
+    _, fast = layer(points, features, *args)
+    (fast * torch.arange(fast.numel()).reshape(fast.shape)).sum().backward()
+    fast_grads = [features.grad.clone(), layer.first.weight.grad.clone()]
+    features.grad = None
+    layer.zero_grad()
+    inputs = torch.cat([points, features], dim=-1)
+    if global_pool:
+        grouped = inputs - torch.cat([points.mean(1, keepdim=True), torch.zeros(2, 1, 4)], dim=-1)
+        naive = torch.relu(layer.first(grouped)).amax(dim=1, keepdim=True)
+    else:
+        centre = torch.cat([batched_gather(points, centres), torch.zeros(2, 10, 4)], dim=-1)
+        naive = torch.relu(layer.first(batched_gather(inputs, neighbours) - centre.unsqueeze(2))).amax(dim=2)
+    torch.testing.assert_close(fast, naive, atol=1e-5, rtol=1e-5)
+    (naive * torch.arange(naive.numel()).reshape(naive.shape)).sum().backward()
+    torch.testing.assert_close(fast_grads[0], features.grad, atol=1e-5, rtol=1e-5)
+    torch.testing.assert_close(fast_grads[1], layer.first.weight.grad, atol=1e-4, rtol=1e-4)

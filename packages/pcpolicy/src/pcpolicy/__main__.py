@@ -15,15 +15,18 @@ import numpy as np
 import torch
 
 
-def _median_ms(fn: Callable[[], Any], repeats: int, warmup: int = 2) -> float:
+def _median_ms(fn: Callable[[], Any], repeats: int, warmup: int = 2) -> tuple[float, float]:
+    """Median wall-clock and process-CPU milliseconds of ``fn`` (CPU time is what load on a shared
+    machine does not inflate, as long as this process runs single-threaded)."""
     for _ in range(warmup):
         fn()
-    times = []
+    wall, cpu = [], []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start_wall, start_cpu = time.perf_counter(), time.process_time()
         fn()
-        times.append((time.perf_counter() - start) * 1000.0)
-    return statistics.median(times)
+        wall.append((time.perf_counter() - start_wall) * 1000.0)
+        cpu.append((time.process_time() - start_cpu) * 1000.0)
+    return statistics.median(wall), statistics.median(cpu)
 
 
 def bench_config(
@@ -50,18 +53,20 @@ def bench_config(
     model.learn(2 * batch_size)  # fill the replay buffer with real transitions (uniform warm-up actions)
     policy = model.to_policy()
     obs = Observation.from_dict({k: v[0] for k, v in env.reset().items()})
-    act_ms = _median_ms(lambda: policy.act(obs), repeats)
+    act_ms, act_cpu = _median_ms(lambda: policy.act(obs), repeats)
     model.policy.set_training_mode(True)
-    critic_ms = _median_ms(lambda: model.critic_update(model.replay_buffer.sample(batch_size)), repeats)
-    actor_ms = _median_ms(
+    critic_ms, critic_cpu = _median_ms(lambda: model.critic_update(model.replay_buffer.sample(batch_size)), repeats)
+    actor_ms, actor_cpu = _median_ms(
         lambda: model.actor_update(model.replay_buffer.sample(batch_size)), max(3, repeats // 2)
     )
-    target_ms = _median_ms(model.target_update, repeats)
+    target_ms, target_cpu = _median_ms(model.target_update, repeats)
     actor_share = config.actor_updates_per_env_step / config.critic_updates_per_env_step
     target_share = config.target_updates_per_env_step / config.critic_updates_per_env_step
     return {
         "act_ms": round(act_ms, 2),
         "update_ms": round(critic_ms + actor_share * actor_ms + target_share * target_ms, 2),
+        "act_cpu_ms": round(act_cpu, 2),
+        "update_cpu_ms": round(critic_cpu + actor_share * actor_cpu + target_share * target_cpu, 2),
         "critic_update_ms": round(critic_ms, 2),
         "actor_update_ms": round(actor_ms, 2),
         "target_update_ms": round(target_ms, 2),
@@ -70,8 +75,7 @@ def bench_config(
         "legs": list(legs),
         "config": scale,
         "parameters": int(
-            sum(p.numel() for p in model.actor.parameters())
-            + sum(p.numel() for p in model.critic.parameters())
+            sum(p.numel() for p in model.actor.parameters()) + sum(p.numel() for p in model.critic.parameters())
         ),
     }
 
@@ -83,6 +87,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
         "cpu", legs=legs, n_points=args.points, batch_size=args.batch_size, repeats=args.repeats
     )
     result["threads"] = args.threads
+    result["load_average_1min"] = round(os.getloadavg()[0], 2)
     result["targets"] = {"act_ms": 20.0, "update_ms": 150.0}
     if not args.skip_paper:
         result["paper"] = bench_config(

@@ -160,12 +160,6 @@ class SetAbstraction(nn.Module):
         hidden = shared_mlp(mlp[1:], mlp[0])
         self.rest = nn.Sequential(nn.ReLU(), *list(hidden)[:-1]) if len(mlp) > 1 else None
 
-    def _pool(self, grouped: torch.Tensor, centre_term: torch.Tensor, dim: int) -> torch.Tensor:
-        if self.rest is None:
-            # One linear layer: the centre's share is constant over the neighbourhood, subtract it after max.
-            return torch.relu(grouped.amax(dim=dim) - centre_term)
-        return torch.relu(self.rest(grouped - centre_term.unsqueeze(dim)).amax(dim=dim))
-
     def forward(
         self,
         points: torch.Tensor,
@@ -178,13 +172,19 @@ class SetAbstraction(nn.Module):
         xyz_weight = self.first.weight[:, :3]
         if self.global_pool:
             centre_points = points.mean(dim=1, keepdim=True)
-            return centre_points, self._pool(
-                per_point, (centre_points @ xyz_weight.T)[:, 0], dim=1
-            ).unsqueeze(1)
-        assert centres is not None and neighbours is not None
-        centre_points = batched_gather(points, centres)
-        grouped = batched_gather(per_point, neighbours)
-        return centre_points, self._pool(grouped, centre_points @ xyz_weight.T, dim=2)
+            grouped, neighbours = per_point, None
+        else:
+            assert centres is not None and neighbours is not None
+            centre_points = batched_gather(points, centres)
+            grouped = batched_gather(per_point, neighbours)
+        centre_term = centre_points @ xyz_weight.T  # (B, M, C): the centre's share of the first layer
+        if self.rest is None:
+            # One linear layer: the centre's share is constant over the neighbourhood, subtract it after max.
+            pooled = grouped.amax(dim=1, keepdim=True) if self.global_pool else grouped.amax(dim=2)
+            return centre_points, torch.relu(pooled - centre_term)
+        dim = 1 if self.global_pool else 2
+        hidden = self.rest(grouped - (centre_term if self.global_pool else centre_term.unsqueeze(2)))
+        return centre_points, torch.relu(hidden.amax(dim=dim, keepdim=self.global_pool))
 
 
 class FeaturePropagation(nn.Module):
