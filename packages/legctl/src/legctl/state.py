@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import math
 
 import numpy as np
 
@@ -132,10 +133,9 @@ def quat_to_rpy(quat: np.ndarray) -> np.ndarray:
 
 def rotation_to_rpy(m: np.ndarray) -> np.ndarray:
     """(3,3) rotation -> (3,) roll, pitch, yaw with R = Rz(yaw) Ry(pitch) Rx(roll)."""
-    pitch = np.arcsin(np.clip(-m[2, 0], -1.0, 1.0))
-    roll = np.arctan2(m[2, 1], m[2, 2])
-    yaw = np.arctan2(m[1, 0], m[0, 0])
-    return np.array([roll, pitch, yaw])
+    r = np.asarray(m).tolist()  # plain floats: math is much faster than numpy on scalars
+    pitch = math.asin(min(max(-r[2][0], -1.0), 1.0))
+    return np.array([math.atan2(r[2][1], r[2][2]), pitch, math.atan2(r[1][0], r[0][0])])
 
 
 def rpy_to_matrix(rpy: np.ndarray) -> np.ndarray:
