@@ -173,3 +173,19 @@ def test_action_decodes_in_env():
     assert reward == pytest.approx(-info["mean_flow"]) and isinstance(terminated, bool)
     with pytest.raises(IndexError):
         env.step(np.array([40, 0, 0, 0, 0], dtype=np.float32))
+
+
+def test_shipped_checkpoint_solves_the_selftest_task():
+    from pcpolicy import shipped_checkpoint
+    from pcpolicy.testing import evaluate, selftest_env_config
+
+    policy = Policy.from_checkpoint(shipped_checkpoint())
+    assert policy.legs == ("FL",) and policy.config.n_object == 64
+    learned = evaluate(policy, selftest_env_config(64, 64), episodes=30, seed=7_000)
+    random_location = evaluate(
+        RandomLocationPolicy(policy, seed=0), selftest_env_config(64, 64), episodes=30, seed=7_000
+    )
+    assert learned.success_rate >= 0.7
+    assert learned.success_rate >= random_location.success_rate + 0.2
+    with pytest.raises(ValueError, match="unknown shipped checkpoint"):
+        shipped_checkpoint("nope")

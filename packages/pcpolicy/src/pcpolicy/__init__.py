@@ -21,7 +21,14 @@ from .config import (  # noqa: E402
     network_config,
     paper_network_config,
 )
-from .policy import FlowPolicy, PlanningPolicy, PointCloudPolicy, Policy, RandomLocationPolicy  # noqa: E402
+from .policy import (  # noqa: E402
+    FlowPolicy,
+    PlanningPolicy,
+    PointCloudPolicy,
+    Policy,
+    RandomLocationPolicy,
+    shipped_checkpoint,
+)
 from .spaces import Action, Observation, action_space, decode_action, encode_action, observation_space  # noqa: E402
 from .td3 import HybridReplayBuffer, HybridTD3, PointCloudTD3Policy  # noqa: E402
 
@@ -48,4 +55,5 @@ __all__ = [
     "RandomLocationPolicy",
     "FlowPolicy",
     "PlanningPolicy",
+    "shipped_checkpoint",
 ]

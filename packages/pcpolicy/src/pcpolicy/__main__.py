@@ -55,7 +55,9 @@ def bench_config(
     obs = Observation.from_dict({k: v[0] for k, v in env.reset().items()})
     act_ms, act_cpu = _median_ms(lambda: policy.act(obs), repeats)
     model.policy.set_training_mode(True)
-    critic_ms, critic_cpu = _median_ms(lambda: model.critic_update(model.replay_buffer.sample(batch_size)), repeats)
+    critic_ms, critic_cpu = _median_ms(
+        lambda: model.critic_update(model.replay_buffer.sample(batch_size)), repeats
+    )
     actor_ms, actor_cpu = _median_ms(
         lambda: model.actor_update(model.replay_buffer.sample(batch_size)), max(3, repeats // 2)
     )
@@ -75,7 +77,8 @@ def bench_config(
         "legs": list(legs),
         "config": scale,
         "parameters": int(
-            sum(p.numel() for p in model.actor.parameters()) + sum(p.numel() for p in model.critic.parameters())
+            sum(p.numel() for p in model.actor.parameters())
+            + sum(p.numel() for p in model.critic.parameters())
         ),
     }
 

@@ -178,6 +178,20 @@ class Policy(PointCloudPolicy):
         return policy
 
 
+#: Checkpoints shipped as package data: name -> what produced them.
+SHIPPED_CHECKPOINTS = {
+    "pushbox_selftest_cpu": "python -m pcpolicy selftest --seed 0 (PushBoxEnv selftest task, 64+64 points, "
+    "CPU network, one leg FL, 3000 env steps)",
+}
+
+
+def shipped_checkpoint(name: str = "pushbox_selftest_cpu") -> pathlib.Path:
+    """Path of a checkpoint shipped with the package (see SHIPPED_CHECKPOINTS); load with Policy.from_checkpoint."""
+    if name not in SHIPPED_CHECKPOINTS:
+        raise ValueError(f"unknown shipped checkpoint {name!r}; available: {sorted(SHIPPED_CHECKPOINTS)}")
+    return pathlib.Path(__file__).resolve().parent / "checkpoints" / f"{name}.pt"
+
+
 class RandomLocationPolicy(PointCloudPolicy):
     """Baseline: uniformly random object point (and leg); motion from a learned actor map at that point."""
 
