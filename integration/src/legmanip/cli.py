@@ -16,6 +16,7 @@ SUBCOMMANDS = {
     "eval": ("legmanip.evaluate", "evaluate a policy or baseline on a task"),
     "report": ("legmanip.report", "turn eval JSON files into a table and a bar plot"),
     "bench": ("legmanip.bench", "env steps per second and training updates per second"),
+    "long-push": ("legmanip.long_horizon", "push an object to a distant goal, walking between pushes"),
 }
 
 

@@ -41,8 +41,9 @@ class TaskConfig:
     box_height: tuple[float, float] = (0.04, 0.08)
     box_mass_kg: tuple[float, float] = (0.15, 0.4)
     object_friction: float = 0.5
-    # Nominal object centre in the base frame: in front of the front-left foot.
-    object_xy: tuple[float, float] = (0.36, 0.11)
+    # Nominal object centre in the base frame: in front of the front-left foot, close enough that its back
+    # face stays within the leg's reach (x <= ~0.48 m at 3 cm height) after the farthest goal (+20 cm).
+    object_xy: tuple[float, float] = (0.30, 0.11)
     object_xy_jitter: float = 0.01
     object_yaw_jitter_rad: float = 0.05
     lateral_offset_m: tuple[float, float] = (0.0, 0.0)  # leg-selection ablation: extra y offset range
