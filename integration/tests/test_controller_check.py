@@ -85,3 +85,12 @@ def test_a_crashing_scenario_is_reported_not_raised(monkeypatch):
     assert report["pass"] is False
     assert [r["scenario"] for r in report["results"]] == ["stand", "walk"]
     assert all("simulated crash" in r["error"] for r in report["results"])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sim", ["mujoco", "pybullet"])
+def test_press_force_grows_with_motion_and_is_capped(sim):
+    result = cc.run_scenario("press_FL", sim).to_dict()
+    assert result["fell"] is False and result["box_moved_m"] < 0.01
+    assert result["push_force_5cm_N"] + 3.0 < result["push_force_10cm_N"] <= 40.0 + 1e-6
+    assert result["pass"] is True

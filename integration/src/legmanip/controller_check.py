@@ -22,7 +22,7 @@ __all__ = ["SCENARIOS", "TARGETS", "ScenarioResult", "to_controller_state", "run
 
 SCENARIOS = ("stand", "lift_FL", "lift_FR", "track_FL", "track_FR", "walk", "push_recovery")
 # Not in the default matrix; `--scenario NAME` runs them.
-EXTRA_SCENARIOS = ("proxy_track_FL", "proxy_track_FR", "push_box_FL", "push_box_FR")
+EXTRA_SCENARIOS = ("proxy_track_FL", "proxy_track_FR", "push_box_FL", "push_box_FR", "press_FL", "press_FR")
 # metric -> upper bound (issue 3)
 TARGETS = {
     "stand": {"base_height_err_m": 0.01},
@@ -315,6 +315,44 @@ def _push_box(backend: str, leg: str, short: bool, estimator: str = "ground_trut
     return out
 
 
+def _press(backend: str, leg: str, short: bool, estimator: str = "ground_truth") -> ScenarioResult:
+    """HACMan's "motion beyond reach sets the force": push a 30 kg box that cannot slide with motions of 5 and
+    10 cm; the foot's impedance force during the push must grow with the commanded motion (up to legctl's
+    max_push_force cap) and the robot must stay up."""
+    side = 1.0 if leg == "FL" else -1.0
+    forces, moved, last = {}, 0.0, None
+    for motion in (0.05, 0.10):
+        box = legsim.BoxObject(name="box", position=(0.38, 0.10 * side, 0.03), mass=30.0, friction=0.8)
+        r = _Runner(backend, estimator=estimator, scene=legsim.SceneConfig().with_objects(box))
+        r.run(1.0)
+        start = r.sim.object_pose("box")[:3, 3].copy()
+        rot = r.state.rotation
+        contact_b = rot.T @ (start - np.array([0.04, 0.0, 0.0]) - r.state.base_pos)
+        if not r.controller.manipulate(leg, contact_b, rot.T @ np.array([motion, 0.0, 0.0])):
+            raise RuntimeError(f"press contact unexpectedly unreachable: {r.controller.events[-1]}")
+        peak = [0.0]
+
+        def record(run, peak=peak):
+            if run.controller.phase in ("push", "hold"):
+                peak[0] = max(peak[0], float(np.linalg.norm(run.controller.manipulation_force)))
+
+        r.run(15.0, record, until=lambda run: not run.controller.busy)
+        moved = max(moved, float(np.linalg.norm(r.sim.object_pose("box")[:3, 3] - start)))
+        forces[f"push_force_{int(round(motion * 100))}cm_N"] = peak[0]
+        if last is not None:
+            r.sim_time += last.sim_time
+            r.wall += last.wall
+            r.cpu += last.cpu
+            r.fell = r.fell or last.fell
+        r.close()
+        last = r
+    metrics = {**forces, "box_moved_m": moved}
+    out = last.result(f"press_{leg}", metrics, {})
+    if not (forces["push_force_10cm_N"] > forces["push_force_5cm_N"] + 3.0 > 3.0 and moved < 0.01):
+        out = dataclasses.replace(out, passed=False)
+    return out
+
+
 def run_scenario(scenario: str, backend: str, short: bool = False, estimator: str = "ground_truth") -> ScenarioResult:
     """Run one scenario ('stand', 'lift_FL', ...) in one backend ('mujoco' or 'pybullet'); estimator is
     'ground_truth' (simulator state) or 'kalman' (legctl's IMU + leg-kinematics filter)."""
@@ -328,6 +366,8 @@ def run_scenario(scenario: str, backend: str, short: bool = False, estimator: st
         return _walk(backend, short, estimator)
     if scenario == "push_recovery":
         return _push_recovery(backend, short, estimator)
+    if scenario in ("press_FL", "press_FR"):
+        return _press(backend, scenario[-2:], short, estimator)
     if scenario in ("push_box_FL", "push_box_FR"):
         return _push_box(backend, scenario[-2:], short, estimator)
     if scenario in ("proxy_track_FL", "proxy_track_FR"):

@@ -144,3 +144,25 @@ def test_constant_and_per_step_feet_agree(blocking):
     b = mpc.solve(x0, np.tile(_x0(0.28), (n, 1)), np.tile(FEET, (n, 1, 1)), schedule)
     np.testing.assert_allclose(a.forces, b.forces, atol=1e-6)
     np.testing.assert_allclose(a.predicted_states, b.predicted_states, atol=1e-9)
+
+
+def test_external_force_enters_the_prediction_and_is_counteracted():
+    mpc = ConvexMPC(MASS, INERTIA)
+    n = mpc.config.horizon
+    push = np.array([-40.0, 0.0, 0.0])  # an object pushing the front foot backwards
+    point = FEET[0] + np.array([0.1, 0.0, 0.05])
+    sol = mpc.solve(_x0(), np.tile(_x0(), (n, 1)), FEET, np.ones((n, 4), bool), external_force=push,
+                    external_point=point)
+    # the prediction integrates the same discrete dynamics with the disturbance added
+    x = _x0()
+    d = mpc._input_matrix(0.0, np.array([[point, point, point, point]]))[0][:, 0:3] @ push
+    for k in range(n):
+        ad, bd = mpc.discrete_dynamics(0.0, FEET)
+        x = ad @ x + bd @ sol.forces[k].reshape(-1) + d
+        np.testing.assert_allclose(x, sol.predicted_states[k], atol=1e-9)
+    # the stance feet push forward to cancel it
+    assert sol.first_forces[:, 0].sum() > 30.0
+    still = mpc.solve(_x0(), np.tile(_x0(), (n, 1)), FEET, np.ones((n, 4), bool))
+    assert abs(still.first_forces[:, 0].sum()) < 1.0
+    with pytest.raises(ValueError, match="external_force"):
+        mpc.solve(_x0(), np.tile(_x0(), (n, 1)), FEET, np.ones((n, 4), bool), external_force=np.ones(2))

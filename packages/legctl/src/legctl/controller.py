@@ -76,6 +76,13 @@ class ControllerConfig:
     stand_kd: tuple[float, float, float] = (40.0, 40.0, 60.0)
     stand_rot_kp: float = 200.0
     stand_rot_kd: float = 20.0
+    # Feed the manipulating foot's impedance force back into the MPC as a known external force on the trunk
+    # (the reaction of what the foot pushes), so the stance legs brace against it.
+    compensate_foot_force: bool = True
+    foot_force_replan_n: float = 10.0  # N change of that force that triggers an early re-solve
+    # N: cap on the manipulating foot's impedance force. Measured: pressing a 30 kg box that does not move,
+    # 5 cm of overshoot gives ~33 N, 10 cm ~55 N, and 55 N tipped the three-leg stance in PyBullet.
+    max_push_force: float = 40.0
     on_mpc_failure: str = "fallback"  # "fallback": last good forces, then the stand QP; "raise": MPCError
     max_plan_reuse: int = 2  # re-solve periods a last good plan may be reused after failures
     estimator: str = "ground_truth"  # or "kalman"
@@ -110,6 +117,7 @@ class _Plan:
     forces: np.ndarray  # (horizon, 4, 3)
     start_time: float
     schedule: np.ndarray  # (horizon, 4)
+    external_force: np.ndarray | None = None  # (3,) world force the plan braced against
 
     def __post_init__(self):
         # Byte keys make the per-step "does the plan still match the contact set" check cheap.
@@ -132,6 +140,7 @@ class LocoManipController:
         self._event_log: list[ControllerEvent] = []
         self.solve_times_ms: list[float] = []
         self._stance_kd = np.asarray(cfg.stance_kd, dtype=np.float64)
+        self._max_push_force = float(cfg.max_push_force)
         self._manip_gains = (np.asarray(cfg.gains.kp, dtype=np.float64), np.asarray(cfg.gains.kd, dtype=np.float64))
         self._swing_gains = (np.asarray(cfg.swing_gains.kp, dtype=np.float64),
                              np.asarray(cfg.swing_gains.kd, dtype=np.float64))
@@ -178,6 +187,8 @@ class LocoManipController:
         self._event_log.clear()
         self.solve_times_ms.clear()
         self._foot_des_world = np.full((4, 3), np.nan)
+        self._foot_reaction = None
+        self._manipulation_force = np.zeros(3)
         self.estimator.reset()
 
     @property
@@ -208,6 +219,11 @@ class LocoManipController:
     def foot_targets_world(self) -> np.ndarray:
         """(4,3) desired world positions of impedance-controlled feet at the last step (NaN for stance)."""
         return self._foot_des_world.copy()
+
+    @property
+    def manipulation_force(self) -> np.ndarray:
+        """(3,) Cartesian impedance force the manipulating foot applied at the last step (world, N)."""
+        return self._manipulation_force.copy()
 
     @property
     def velocity_command(self) -> tuple[float, float, float]:
@@ -326,7 +342,17 @@ class LocoManipController:
             kp, kd = self._manip_gains if self._fsm == "manipulation" else self._swing_gains
             # impedance_torques() inlined with pre-converted gains (this runs every control step)
             force = kp * (p_des_b - kin.foot_pos[leg]) + kd * (v_des_b - kin.foot_vel[leg])
+            if self._fsm == "manipulation":
+                # A blocked push grows the force with the overshoot (HACMan); cap it at what three stance legs
+                # can brace against.
+                magnitude = float(np.sqrt(force @ force))
+                if magnitude > self._max_push_force:
+                    force = force * (self._max_push_force / magnitude)
             tau[sl] = kin.jacobians[leg].T @ force + kin.gravity_torques[sl]
+            if self._fsm == "manipulation":
+                self._manipulation_force = rot @ force
+                # What the foot pushes on pushes back: -force on the trunk, at the foot (for the next MPC solve).
+                self._foot_reaction = (-(rot @ force), feet_w[leg] - com_w)
         q = est.q
         if (q < self._limit_lo).any() or (q > self._limit_hi).any():  # near a joint limit: virtual end stop
             tau += joint_limit_torques(q, est.dq, self.model.joint_lower, self.model.joint_upper)
@@ -573,6 +599,7 @@ class LocoManipController:
                 # Foot back on the ground: Post-Act COM Shift to the four-foot centre.
                 self._stance[:] = True
                 self._foot_traj = None
+                self._foot_reaction = None
                 self._set_state("post_com_shift")
                 self._plan = None
                 self._move_com(self._stand_com_target(kin, feet_w), cfg.com_shift_time)
@@ -678,6 +705,12 @@ class LocoManipController:
         if not need:
             index = min(int((t - self._plan.start_time + 1e-9) / mpc_cfg.dt), mpc_cfg.horizon - 1)
             need = self._plan.schedule_keys[index] != stance.tobytes()
+        if not need and self._foot_reaction is not None and self.config.compensate_foot_force:
+            # The foot force the plan braced against changed a lot (contact made or lost): re-plan now
+            # rather than push against a force that is no longer there for up to a whole solve period.
+            assumed = self._plan.external_force
+            change = self._foot_reaction[0] - (assumed if assumed is not None else 0.0)
+            need = float(change @ change) > self.config.foot_force_replan_n ** 2
         if need:
             self._solve(est, kin, feet_w, com_w)
             index = 0
@@ -711,10 +744,14 @@ class LocoManipController:
         if not schedule.any(axis=1).all():
             schedule[~schedule.any(axis=1)] = self._stance
         foot_rel = feet_w - com_w
+        external = (None, None)
+        if cfg.compensate_foot_force and self._fsm == "manipulation" and self._foot_reaction is not None:
+            external = self._foot_reaction
         try:
-            sol = self.mpc.solve(x0, x_ref, foot_rel, schedule)
+            sol = self.mpc.solve(x0, x_ref, foot_rel, schedule, *external)
             self.solve_times_ms.append(sol.solve_ms)
-            self._plan = _Plan(forces=sol.forces, start_time=est.time, schedule=schedule)
+            self._plan = _Plan(forces=sol.forces, start_time=est.time, schedule=schedule,
+                               external_force=None if external[0] is None else external[0].copy())
             self._last_good = self._plan
             self._failures = 0
             return

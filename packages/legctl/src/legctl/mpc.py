@@ -168,6 +168,19 @@ class ConvexMPC:
         ac = self._continuous_state_matrix(yaw)
         return np.eye(N_STATES) + ac * dt + ac @ ac * (dt * dt / 2.0), ac
 
+    def _disturbance(self, yaw: float, ac: np.ndarray, force, point) -> np.ndarray:
+        """(horizon * 13,) state offsets from a constant external force: row k = sum_{i<=k} Ad^i d."""
+        force = np.asarray(force, dtype=np.float64)
+        point = np.zeros(3) if point is None else np.asarray(point, dtype=np.float64)
+        if force.shape != (3,) or point.shape != (3,) or not np.isfinite(force @ force + point @ point):
+            raise ValueError("external_force and external_point must be finite (3,) vectors")
+        feet = np.zeros((1, 4, 3))
+        feet[0, 0] = point
+        d = self._input_matrix(yaw, feet)[0][:, 0:3] @ force  # discrete effect of one step of the force
+        k = np.arange(self.config.horizon, dtype=np.float64)
+        # sum_{i=0}^{k} Ad^i d = (k+1) d + dt k(k+1)/2 Ac d   (Ac^2 d = 0, as for any input column)
+        return ((k + 1.0)[:, None] * d + (self.config.dt * k * (k + 1.0) / 2.0)[:, None] * (ac @ d)).reshape(-1)
+
     def _slack_inputs(self, bd: np.ndarray) -> np.ndarray:
         """Input matrices (n, 13, 12) acting on slack variables s (f = T s per foot) instead of forces."""
         n = bd.shape[0]
@@ -228,6 +241,19 @@ class ConvexMPC:
         bd[:, 9:12] = dt * self._lin_input
         bd[:, 12] = 0.0
         return bd
+
+    def _disturbance(self, yaw: float, ac: np.ndarray, force, point) -> np.ndarray:
+        """(horizon * 13,) state offsets from a constant external force: row k = sum_{i<=k} Ad^i d."""
+        force = np.asarray(force, dtype=np.float64)
+        point = np.zeros(3) if point is None else np.asarray(point, dtype=np.float64)
+        if force.shape != (3,) or point.shape != (3,) or not np.isfinite(force @ force + point @ point):
+            raise ValueError("external_force and external_point must be finite (3,) vectors")
+        feet = np.zeros((1, 4, 3))
+        feet[0, 0] = point
+        d = self._input_matrix(yaw, feet)[0][:, 0:3] @ force  # discrete effect of one step of the force
+        k = np.arange(self.config.horizon, dtype=np.float64)
+        # sum_{i=0}^{k} Ad^i d = (k+1) d + dt k(k+1)/2 Ac d   (Ac^2 d = 0, as for any input column)
+        return ((k + 1.0)[:, None] * d + (self.config.dt * k * (k + 1.0) / 2.0)[:, None] * (ac @ d)).reshape(-1)
 
     def _slack_inputs(self, bd: np.ndarray) -> np.ndarray:
         """Input matrices (n, 13, 12) acting on slack variables s (f = T s per foot) instead of forces."""
@@ -302,16 +328,21 @@ class ConvexMPC:
                         for k in range(b0, b1, self.config.input_blocking))
         return runs
 
-    def solve(self, x0: np.ndarray, x_ref: np.ndarray, foot_rel: np.ndarray, schedule: np.ndarray) -> MPCSolution:
+    def solve(self, x0: np.ndarray, x_ref: np.ndarray, foot_rel: np.ndarray, schedule: np.ndarray,
+              external_force: np.ndarray | None = None, external_point: np.ndarray | None = None) -> MPCSolution:
         """Solve the horizon QP (see _solve); BLAS limited to config.threads threads meanwhile."""
         if self._blas is None:
-            return self._solve(x0, x_ref, foot_rel, schedule)
+            return self._solve(x0, x_ref, foot_rel, schedule, external_force, external_point)
         with self._blas.limit(limits=self.config.threads, user_api="blas"):
-            return self._solve(x0, x_ref, foot_rel, schedule)
+            return self._solve(x0, x_ref, foot_rel, schedule, external_force, external_point)
 
-    def _solve(self, x0: np.ndarray, x_ref: np.ndarray, foot_rel: np.ndarray, schedule: np.ndarray) -> MPCSolution:
+    def _solve(self, x0: np.ndarray, x_ref: np.ndarray, foot_rel: np.ndarray, schedule: np.ndarray,
+               external_force: np.ndarray | None = None, external_point: np.ndarray | None = None) -> MPCSolution:
         """Solve the horizon QP.
 
+        external_force (3,) world, N, acting on the body at external_point (3,) (relative to the CoM, world)
+        for the whole horizon, e.g. the reaction of an object the manipulating foot pushes: a known
+        disturbance the stance forces then counteract.
         x0: (13,) current state [rpy, com_pos_world, omega_world, com_vel_world, g];
         x_ref: (horizon, 13) reference for steps 1..horizon; foot_rel: (4,3) foot minus CoM positions,
         world frame, m (or (horizon,4,3) per step, e.g. with planned footholds); schedule: (horizon, 4) bool
@@ -367,7 +398,10 @@ class ConvexMPC:
             per_run = per_run.transpose(0, 2, 1, 3)  # (n_h, 13, n_runs, 12)
         b_slack = per_run.reshape(rows, n_runs * 12)[:, columns]  # stance feet only: (rows, 3 n_feet)
         b_weighted = b_slack * self._sqrt_weights[:, None]
-        error0 = aqp @ x0 - x_ref.reshape(-1)
+        free = aqp @ x0
+        if external_force is not None:
+            free = free + self._disturbance(yaw, ac, external_force, external_point)
+        error0 = free - x_ref.reshape(-1)
         hessian = b_weighted.T @ b_weighted
         hessian += self._regulariser(n_feet)
         hessian *= 2.0
@@ -397,7 +431,7 @@ class ConvexMPC:
         run_forces = np.zeros((n_runs, 4, 3))
         run_forces[run_contact] = slack.reshape(n_feet, 3) @ self._slack_map.T
         forces = np.repeat(run_forces, [b1 - b0 for b0, b1 in runs], axis=0)
-        predicted = (aqp @ x0 + b_slack @ slack).reshape(n_h, N_STATES)
+        predicted = (free + b_slack @ slack).reshape(n_h, N_STATES)
         return MPCSolution(forces=forces, status="solved", solve_ms=solve_ms, n_variables=n_var,
                            predicted_states=predicted)
 
