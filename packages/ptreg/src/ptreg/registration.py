@@ -283,12 +283,14 @@ def _fpfh(problem: _Problem, source: np.ndarray, *, seed: int) -> np.ndarray:
     src_cloud, src_feat = prepared(source, problem.camera_position)
     tgt_cloud, tgt_feat = prepared(problem.target, None)
     threshold = 1.5 * voxel
-    result = reg.registration_ransac_based_on_feature_matching(
-        src_cloud, tgt_cloud, src_feat, tgt_feat, True, threshold,
-        reg.TransformationEstimationPointToPoint(False), 3,
-        [reg.CorrespondenceCheckerBasedOnEdgeLength(0.9), reg.CorrespondenceCheckerBasedOnDistance(threshold)],
-        reg.RANSACConvergenceCriteria(100000, 0.999),
-    )
+    # Sparse views often leave few mutual matches; Open3D then falls back to all matches and warns.
+    with o3d.utility.VerbosityContextManager(o3d.utility.VerbosityLevel.Error):
+        result = reg.registration_ransac_based_on_feature_matching(
+            src_cloud, tgt_cloud, src_feat, tgt_feat, True, threshold,
+            reg.TransformationEstimationPointToPoint(False), 3,
+            [reg.CorrespondenceCheckerBasedOnEdgeLength(0.9), reg.CorrespondenceCheckerBasedOnDistance(threshold)],
+            reg.RANSACConvergenceCriteria(100000, 0.999),
+        )
     return _icp(problem, source, np.asarray(result.transformation), estimation="point_to_plane",
                 distance=0.15 * problem.radius)
 
