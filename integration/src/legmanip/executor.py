@@ -10,6 +10,7 @@ An unreachable contact or a fall ends the primitive early and is reported in the
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import time
 from dataclasses import dataclass
@@ -32,6 +33,7 @@ class ExecutorConfig:
     stance_kp: float = 60.0  # proxy: joint PD that holds the stance legs, N m/rad
     stance_kd: float = 2.0
     primitive_timeout_s: float = 6.0
+    proxy_dt: float = 0.001  # proxy only: simulator and leg-controller period, s (the full robot runs at 1 kHz)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -69,8 +71,6 @@ def robot_model() -> legctl.RobotModel:
 
 def to_controller_state(sim_state) -> legctl.RobotState:
     """Returns legctl's RobotState from legsim's (the two share field names)."""
-    import dataclasses
-
     names = [f.name for f in dataclasses.fields(legctl.RobotState)]
     return legctl.RobotState(**{name: getattr(sim_state, name) for name in names})
 
@@ -87,7 +87,7 @@ def make_executor(fidelity: str, config: ExecutorConfig):
 def _settle_object(scene, hold_step, max_s: float, speed: float) -> None:
     """Steps the simulator with `hold_step` until the object is at rest (or `max_s` passes)."""
     sim = scene.sim
-    steps = int(round(max_s / 0.001))
+    steps = int(round(max_s / sim.dt))
     for i in range(steps):
         hold_step()
         if i % 20 == 19:
@@ -104,7 +104,8 @@ class ProxyExecutor:
     def __init__(self, config: ExecutorConfig):
         self.config = config
         self.model = robot_model()
-        self.controller_config = legctl.default_config()
+        self.controller_config = dataclasses.replace(legctl.default_config(), dt=config.proxy_dt)
+        self.sim_dt = config.proxy_dt
 
     def nominal_base_height(self) -> float:
         """Returns the trunk height (m) the controller stands at."""
@@ -170,7 +171,7 @@ class ProxyExecutor:
             return result(unreachable=True, reason=event.detail if event else "unreachable")
         li = self.model.leg_index(leg)
         path, contact_error = [], float("nan")
-        for k in range(int(round(config.primitive_timeout_s / 0.001))):
+        for k in range(int(round(config.primitive_timeout_s / sim.dt))):
             state = to_controller_state(sim.state())
             sim.step(leg_controller.step(state))
             if k % 10 == 0:
@@ -210,6 +211,7 @@ class FullExecutor:
         self.config = config
         self.model = robot_model()
         self.controller_config = legctl.default_config()
+        self.sim_dt = self.controller_config.dt
 
     def nominal_base_height(self) -> float:
         """Returns the trunk height (m) the controller stands at."""
@@ -227,7 +229,7 @@ class FullExecutor:
         scene.sim.step(controller.step(to_controller_state(scene.sim.state())))
 
     def _run(self, scene, controller, seconds: float) -> None:
-        for _ in range(int(round(seconds / 0.001))):
+        for _ in range(int(round(seconds / scene.sim.dt))):
             self._control_step(scene, controller)
 
     def execute(self, scene, leg: str, contact_base: np.ndarray, motion: np.ndarray, frames=None) -> PrimitiveResult:
@@ -242,7 +244,7 @@ class FullExecutor:
         controller.manipulate(leg, contact_base, push)
         path = []
         event = None
-        n_max = int(round(config.primitive_timeout_s / 0.001))
+        n_max = int(round(config.primitive_timeout_s / sim.dt))
         for k in range(n_max):
             self._control_step(scene, controller)
             if k % 10 == 0:

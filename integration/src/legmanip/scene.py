@@ -105,7 +105,7 @@ def build_episode_scene(episode: Episode, task: TaskConfig, backend: str, execut
         robot_base_position=tuple(robot_pose[:3, 3]),
         robot_base_quat=tuple(matrix_to_quat(robot_pose[:3, :3])),
     )
-    sim = legsim.make(backend, scene_config, seed=seed)
+    sim = legsim.make(backend, scene_config, dt=executor.sim_dt, seed=seed)
     scene = EpisodeScene(sim=sim, episode=episode, object_name=OBJECT_NAME,
                          model_points=model_points_of(obj, seed=seed), goal_pose=np.eye(4), start_pose=np.eye(4))
 

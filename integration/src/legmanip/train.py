@@ -24,6 +24,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
 from legmanip.evaluate import method_legs, run_episodes, summarise
+from legmanip.executor import ExecutorConfig
 
 TRAINABLE_METHODS = ("ours", "ours-left-leg")
 
@@ -121,6 +122,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--resume", action="store_true")
     parser.add_argument("--n-envs", type=int, default=2)
     parser.add_argument("--network", default="cpu", choices=("cpu", "paper"))
+    parser.add_argument("--proxy-dt", type=float, default=0.002,
+                        help="proxy fidelity's simulator/controller period, s (halves the cost at 0.002; the "
+                             "proxy-to-full gap is measured, not assumed)")
     parser.add_argument("--learning-starts", type=int, default=None, help="default: min(10000, steps / 5)")
     parser.add_argument("--checkpoint-every", type=int, default=200)
     parser.add_argument("--eval-every", type=int, default=0)
@@ -131,7 +135,8 @@ def main(argv: list[str] | None = None) -> int:
 
     # Environments
     legs = method_legs(args.method)
-    env_config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=legs)
+    env_config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=legs,
+                           executor=ExecutorConfig(proxy_dt=args.proxy_dt))
     env = make_vec_env(env_config, args.n_envs, args.seed)
     args.out.mkdir(parents=True, exist_ok=True)
 
@@ -155,6 +160,7 @@ def main(argv: list[str] | None = None) -> int:
             "command": "legmanip train " + " ".join(argv if argv is not None else sys.argv[1:]),
             "task": args.task, "method": args.method, "fidelity": args.fidelity, "sim": args.sim,
             "seed": args.seed, "steps": args.steps, "n_envs": args.n_envs, "network": args.network,
+            "proxy_dt": args.proxy_dt,
             "learning_starts": learning_starts, "legmanip": _versions(),
         }, indent=2))
 
