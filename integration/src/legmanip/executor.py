@@ -241,28 +241,43 @@ class FullExecutor:
         push = np.asarray(motion, dtype=np.float64) * config.motion_scale_m
         while controller.poll_event() is not None:  # events of earlier commands (the stand) are history
             pass
+        base_pose = scene.base_pose()
+        contact_world = base_pose[:3, :3] @ contact_base + base_pose[:3, 3]
         controller.manipulate(leg, contact_base, push)
-        path = []
-        event = None
+        li = self.model.leg_index(leg)
+        path, contact_error = [], float("nan")
+        fell = unreachable = timed_out = finished = False
+        detail = ""
         n_max = int(round(config.primitive_timeout_s / sim.dt))
         for k in range(n_max):
             self._control_step(scene, controller)
             if k % 10 == 0:
                 state = sim.state()
-                li = self.model.leg_index(leg)
-                path.append(self.model.foot_positions_world(state.base_pos, state.base_quat, state.q)[li])
+                foot = self.model.foot_positions_world(state.base_pos, state.base_quat, state.q)[li]
+                path.append(foot)
+                gap = float(np.linalg.norm(foot - contact_world))
+                contact_error = gap if np.isnan(contact_error) else min(contact_error, gap)
             if frames is not None and k % 40 == 0:
                 frames.append(sim.render(320, 240))
             event = controller.poll_event()
-            if event is not None and (event.kind == "fell" or (
-                    event.command == "manipulate" and event.kind in ("done", "unreachable", "timeout"))):
+            if event is None:
+                continue
+            detail = event.detail or detail
+            fell |= event.kind == "fell"
+            if event.command == "manipulate":
+                unreachable |= event.kind == "unreachable"
+                timed_out |= event.kind == "timeout"  # the controller then retracts the leg and reports done
+                finished |= event.kind == "done"
+            if fell or unreachable or finished:
                 break
-        kind = event.kind if event is not None else "timeout"
-        if kind != "fell":
+        else:
+            timed_out = True
+        outcome = "fell" if fell else "unreachable" if unreachable else "timeout" if timed_out else "done"
+        if outcome != "fell":
             _settle_object(scene, lambda: self._control_step(scene, controller), config.settle_s,
                            config.settle_speed_mps)
         return PrimitiveResult(
-            leg=leg, contact_base=contact_base, motion_base=push, unreachable=kind == "unreachable",
-            fell=kind == "fell", timed_out=kind == "timeout", sim_time_s=sim.time - t0,
-            wall_time_s=time.perf_counter() - started,
-            foot_path_world=np.array(path), reason=event.detail if event is not None else "no event")
+            leg=leg, contact_base=contact_base, motion_base=push, unreachable=outcome == "unreachable",
+            fell=outcome == "fell", timed_out=outcome == "timeout", sim_time_s=sim.time - t0,
+            wall_time_s=time.perf_counter() - started, contact_error_m=contact_error,
+            foot_path_world=np.array(path), reason=detail)
