@@ -184,3 +184,50 @@ def test_leg_selection_trains_and_stores_both_legs():
     np.testing.assert_array_equal(legs_used, [0.0, 1.0])
     vectors, _ = model.predict(env.reset(), deterministic=True)
     assert vectors.shape == (2, 5) and set(vectors[:, 1]) <= {0.0, 1.0}
+
+
+def test_flow_baseline_training_uses_flow_motion_and_no_actor():
+    model, env = _tiny_model(
+        n_envs=2, learning_starts=20, batch_size=8, motion_policy="flow", flow_motion_scale=0.12
+    )
+    actor_before = [p.detach().clone() for p in model.actor.parameters()]
+    model.learn(30)
+    buffer = model.replay_buffer
+    for t in (0, 5, 14):  # warm-up and learned steps alike: the motion is the flow at the chosen point
+        for e in range(2):
+            point = int(buffer.actions[t, e, 0])
+            expected = np.clip(buffer.observations["goal_flow"][t, e, point] / 0.12, -1, 1)
+            np.testing.assert_allclose(buffer.actions[t, e, 2:], expected, atol=1e-6)
+    assert all(torch.equal(a, b) for a, b in zip(actor_before, model.actor.parameters(), strict=True))
+    assert model._n_updates == 20
+    policy = model.to_policy()
+    obs = {k: v[0] for k, v in env.reset().items()}
+    action = policy.act(obs)
+    np.testing.assert_allclose(
+        action.motion, np.clip(obs["goal_flow"][action.point_index] / 0.12, -1, 1), atol=1e-6
+    )
+
+
+def test_random_location_baseline_training_keeps_locations_uniform():
+    model, env = _tiny_model(
+        n_envs=2, learning_starts=10, batch_size=8, location_policy="random", epsilon=0.0
+    )
+    model.learn(60)
+    points = model.replay_buffer.actions[5:30, :, 0].ravel()  # all after warm-up
+    assert len(np.unique(points)) > 20
+    target = critic_target_values(
+        torch.zeros(1),
+        torch.zeros(1),
+        torch.tensor([[[-1.0], [-3.0]]]),
+        torch.tensor([[[-1.0], [-3.0]]]),
+        beta=0.1,
+        gamma=1.0,
+        q_clamp=(-20, 0),
+        uniform_location=True,
+    )
+    assert target.item() == pytest.approx(-2.0)
+    policy = model.to_policy()
+    obs = {k: v[0] for k, v in env.reset().items()}
+    assert len({policy.act(obs).point_index for _ in range(30)}) > 10
+    with pytest.raises(ValueError, match="location_policy"):
+        default_config(location_policy="nearest")

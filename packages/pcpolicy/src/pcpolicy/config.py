@@ -163,8 +163,20 @@ class HybridTD3Config:
     actor_updates_per_env_step: float = 0.5
     target_updates_per_env_step: float = 0.5
     q_clamp: tuple[float, float] = (-20.0, 0.0)
+    #: "learned" (HybridTD3) or "random": the paper's random-location baseline, trained with uniform locations.
+    location_policy: str = "learned"
+    #: "learned" (actor map) or "flow": the paper's flow baseline, motion = goal flow / flow_motion_scale.
+    motion_policy: str = "learned"
+    #: Metres of executed motion per unit motion (the executor's scale); used by motion_policy="flow".
+    flow_motion_scale: float = 0.12
 
     def __post_init__(self) -> None:
+        if self.location_policy not in ("learned", "random"):
+            raise ValueError(f"location_policy must be 'learned' or 'random', got {self.location_policy!r}")
+        if self.motion_policy not in ("learned", "flow"):
+            raise ValueError(f"motion_policy must be 'learned' or 'flow', got {self.motion_policy!r}")
+        if self.flow_motion_scale <= 0:
+            raise ValueError(f"flow_motion_scale must be > 0, got {self.flow_motion_scale}")
         if not self.legs or len(set(self.legs)) != len(self.legs):
             raise ValueError(f"legs must be distinct and non-empty, got {self.legs}")
         if self.beta is not None and self.beta <= 0:

@@ -161,6 +161,12 @@ class CriticMap(nn.Module):
         return self.q_maps(self.point_features(observation, indices), motion)
 
 
+def flow_motion_map(goal_flow: torch.Tensor, n_legs: int, motion_scale: float) -> torch.Tensor:
+    """Flow baseline's motions: goal flow (B, N_o, 3) / ``motion_scale`` clipped to [-1, 1], per leg (B, N_o, L, 3)."""
+    motion = (goal_flow / motion_scale).clamp(-1.0, 1.0)
+    return motion.unsqueeze(2).expand(-1, -1, n_legs, -1)
+
+
 @dataclass(frozen=True)
 class LocationChoice:
     """Chosen location per observation: point (B,), leg (B,), motion (B, 3), and the scores it came from."""

@@ -20,6 +20,7 @@ from .maps import (
     ActorMap,
     CriticMap,
     choose_locations,
+    flow_motion_map,
     observation_indices,
     observation_to_tensors,
     prepare_inputs,
@@ -64,6 +65,7 @@ class Policy(PointCloudPolicy):
         self.device = torch.device(device)
         self.actor = actor.to(self.device).eval()
         self.critic = critic.to(self.device).eval()
+        self._rng = np.random.default_rng(0)
 
     @classmethod
     def create(cls, config: HybridTD3Config, seed: int = 0) -> Policy:
@@ -94,8 +96,12 @@ class Policy(PointCloudPolicy):
         obs = as_observation(observation)
         tensors = observation_to_tensors(_batch(obs), self.device)
         indices = observation_indices(tensors, self.config.network)
-        tensors = prepare_inputs(tensors, self.config.network.flow_scale)
-        motion = self.actor(tensors, indices)
+        inputs = prepare_inputs(tensors, self.config.network.flow_scale)
+        if self.config.motion_policy == "flow":  # trained as the flow baseline: motion is the goal flow
+            motion = flow_motion_map(tensors["goal_flow"], len(self.legs), self.config.flow_motion_scale)
+        else:
+            motion = self.actor(inputs, indices)
+        tensors = inputs
         q1 = self.critic.q_maps(self.critic.point_features(tensors, indices), motion, n_heads=1)[0]
         return q1[0].cpu().numpy(), motion[0].cpu().numpy()
 
@@ -118,8 +124,15 @@ class Policy(PointCloudPolicy):
         return q1[0].cpu().numpy()
 
     def act(self, observation: Observation | dict[str, Any]) -> Action:
-        """Greedy action: the (point, leg) of highest Q and the actor map's motion there."""
+        """Greedy action: the (point, leg) of highest Q and the actor map's motion there.
+
+        A policy trained as a baseline acts as one: ``location_policy="random"`` picks a uniform (point, leg)
+        (seeded rng), ``motion_policy="flow"`` uses the goal flow as motion.
+        """
         q_map, motion_map = self.maps(observation)
+        if self.config.location_policy == "random":
+            point, leg = int(self._rng.integers(q_map.shape[0])), int(self._rng.integers(q_map.shape[1]))
+            return Action(leg=self.legs[leg], point_index=point, motion=motion_map[point, leg])
         choice = choose_locations(
             torch.as_tensor(q_map[None]), torch.as_tensor(motion_map[None]), beta=1.0, deterministic=True
         )

@@ -12,6 +12,9 @@ overridden extension points:
   at the target actor's noisy per-point motions, clamped to ``q_clamp``; critic loss at the stored point, leg
   and motion; actor loss -Σ softmax(Q1/β) · Q1 over object points and legs (weights not differentiated);
   critic / actor / target updates at configurable rates per env step (paper: 2 / 0.5 / 0.5).
+
+The paper's learned baselines train through the same class: ``location_policy="random"`` (uniform location
+everywhere) and ``motion_policy="flow"`` (motion = goal flow / ``flow_motion_scale``, no actor).
 """
 
 from __future__ import annotations
@@ -35,6 +38,7 @@ from .maps import (
     CriticMap,
     LocationChoice,
     choose_locations,
+    flow_motion_map,
     location_probabilities,
     observation_indices,
     observation_to_tensors,
@@ -64,13 +68,18 @@ def critic_target_values(
     beta: float,
     gamma: float,
     q_clamp: tuple[float, float],
+    uniform_location: bool = False,
 ) -> torch.Tensor:
     """TD target (B,): r + γ(1-done) E_{softmax(min Q'/β)}[min Q'] over points and legs, clamped.
 
     rewards, dones (B,); next_q1, next_q2 (B, N_o, L) target-critic maps at the target actor's motions.
+    ``uniform_location``: expectation under the uniform location policy (random-location baseline).
     """
     next_q = torch.minimum(next_q1, next_q2)
-    weights = location_probabilities(next_q, beta)
+    if uniform_location:
+        weights = torch.full_like(next_q.reshape(next_q.shape[0], -1), 1.0 / next_q[0].numel())
+    else:
+        weights = location_probabilities(next_q, beta)
     next_value = (weights * next_q.reshape(next_q.shape[0], -1)).sum(dim=1)
     target = rewards + (1.0 - dones) * gamma * next_value
     return target.clamp(q_clamp[0], q_clamp[1])
@@ -395,17 +404,25 @@ class HybridTD3(TD3):
         self, observations: dict[str, np.ndarray], indices: IndexArrays, *, deterministic: bool, explore: bool
     ) -> LocationChoice:
         """Location policy batched over observations; ``explore`` adds ε-uniform locations and motion noise."""
-        tensors = prepare_inputs(
-            observation_to_tensors(observations, self.device), self.config.network.flow_scale
-        )
-        q1, motion = self.policy.maps(tensors, self._indices_to_torch(indices))
+        cfg = self.config
+        raw = observation_to_tensors(observations, self.device)
+        tensors = prepare_inputs(raw, cfg.network.flow_scale)
+        torch_indices = self._indices_to_torch(indices)
+        if cfg.motion_policy == "flow":
+            motion = flow_motion_map(raw["goal_flow"], len(cfg.legs), cfg.flow_motion_scale)
+            with torch.no_grad():
+                features = self.critic.point_features(tensors, torch_indices)
+                q1 = self.critic.q_maps(features, motion, n_heads=1)[0]
+        else:
+            q1, motion = self.policy.maps(tensors, torch_indices)
+        random_location = cfg.location_policy == "random"
         return choose_locations(
             q1,
             motion,
             beta=self.beta,
-            deterministic=deterministic,
-            epsilon=self.config.epsilon if explore else 0.0,
-            motion_noise=self.config.exploration_noise if explore else 0.0,
+            deterministic=deterministic and not random_location,
+            epsilon=1.0 if random_location else (cfg.epsilon if explore else 0.0),
+            motion_noise=cfg.exploration_noise if explore and cfg.motion_policy == "learned" else 0.0,
             rng=self._rng,
         )
 
@@ -441,7 +458,11 @@ class HybridTD3(TD3):
             vectors = np.zeros((n_envs, 5), dtype=np.float32)
             vectors[:, POINT_INDEX_SLOT] = self._rng.integers(0, n_object, size=n_envs)
             vectors[:, LEG_INDEX_SLOT] = self._rng.integers(0, n_legs, size=n_envs)
-            vectors[:, MOTION_SLOTS] = self._rng.uniform(-1.0, 1.0, size=(n_envs, 3))
+            if self.config.motion_policy == "flow":  # the flow baseline's motion is never free
+                flow = np.asarray(observations["goal_flow"])[np.arange(n_envs), vectors[:, 0].astype(int)]
+                vectors[:, MOTION_SLOTS] = np.clip(flow / self.config.flow_motion_scale, -1.0, 1.0)
+            else:
+                vectors[:, MOTION_SLOTS] = self._rng.uniform(-1.0, 1.0, size=(n_envs, 3))
         else:
             choice = self.choose(observations, self._last_obs_indices, deterministic=False, explore=True)  # type: ignore[arg-type]
             vectors = encode_choice(choice)
@@ -543,11 +564,16 @@ class HybridTD3(TD3):
         cfg = self.config
         with torch.no_grad():
             next_inputs = prepare_inputs(data.next_observations, cfg.network.flow_scale)
-            next_motion = self.actor_target(next_inputs, data.next_indices)
-            noise = (torch.randn_like(next_motion) * self.target_policy_noise).clamp(
-                -self.target_noise_clip, self.target_noise_clip
-            )
-            next_motion = (next_motion + noise).clamp(-1.0, 1.0)
+            if cfg.motion_policy == "flow":
+                next_motion = flow_motion_map(
+                    data.next_observations["goal_flow"], len(cfg.legs), cfg.flow_motion_scale
+                )
+            else:
+                next_motion = self.actor_target(next_inputs, data.next_indices)
+                noise = (torch.randn_like(next_motion) * self.target_policy_noise).clamp(
+                    -self.target_noise_clip, self.target_noise_clip
+                )
+                next_motion = (next_motion + noise).clamp(-1.0, 1.0)
             next_q1, next_q2 = self.critic_target(next_inputs, data.next_indices, next_motion)[:2]
             target = critic_target_values(
                 data.rewards,
@@ -557,6 +583,7 @@ class HybridTD3(TD3):
                 beta=self.beta,
                 gamma=self.gamma,
                 q_clamp=cfg.q_clamp,
+                uniform_location=cfg.location_policy == "random",
             )
         point = data.actions[:, POINT_INDEX_SLOT].round().long()
         leg = data.actions[:, LEG_INDEX_SLOT].round().long()
@@ -574,12 +601,17 @@ class HybridTD3(TD3):
 
     def actor_update(self, data: HybridReplayBufferSamples) -> float:
         """One actor step on -Σ softmax(Q1/β)·Q1 over object points and legs; returns the loss."""
+        if self.config.motion_policy == "flow":
+            return 0.0  # the flow baseline has no actor to train
         inputs = prepare_inputs(data.observations, self.config.network.flow_scale)
         motion = self.actor(inputs, data.indices)
         with torch.no_grad():  # critic features do not depend on the motion
             features = self.critic.point_features(inputs, data.indices)
         q1 = self.critic.q_maps(features, motion, n_heads=1)[0]
-        weights = location_probabilities(q1.detach(), self.beta)
+        if self.config.location_policy == "random":  # motion for a uniformly chosen location
+            weights = torch.full_like(q1.reshape(q1.shape[0], -1), 1.0 / q1[0].numel())
+        else:
+            weights = location_probabilities(q1.detach(), self.beta)
         loss = -(weights * q1.reshape(q1.shape[0], -1)).sum(dim=1).mean()
         self.actor.optimizer.zero_grad()
         loss.backward()
