@@ -63,11 +63,24 @@ def test_bad_configuration_is_refused(bad):
         LongPushConfig(**bad)
 
 
-def test_learned_method_without_checkpoint_is_refused():
-    with pytest.raises(ValueError, match="checkpoint"):
-        make_policy("ours", None, 0.12)
+def test_unknown_method_or_missing_checkpoint_is_refused():
+    with pytest.raises(ValueError, match="unknown method"):
+        make_policy("teleop", None, 0.12)
     with pytest.raises(FileNotFoundError):
         make_policy("ours", "/nonexistent/policy.pt", 0.12)
+
+
+def test_learned_policy_checkpoint_drives_the_loop(tmp_path, capsys):
+    """The --checkpoint path: a (here untrained) two-leg pcpolicy.Policy acts through the full FSM."""
+    import pcpolicy
+
+    path = pcpolicy.Policy.create(pcpolicy.HybridTD3Config(legs=("FL", "FR")), seed=0).save(tmp_path / "p.pt")
+    argv = ["--distance", "0.25", "--max-steps", "1", "--method", "ours", "--checkpoint", str(path), "--json"]
+    assert main(argv) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["steps"] == 1 and report["method"] == "ours:p.pt"
+    assert report["per_episode"][0]["reason"].startswith("step cap")
+    assert report["falls"] == 0
 
 
 def test_short_long_push_walks_and_brings_the_box_much_closer():

@@ -33,6 +33,8 @@ import numpy as np
 
 import legsim
 import pcpolicy
+from legmanip import evaluate
+from legmanip.evaluate import METHODS
 from legmanip.executor import ExecutorConfig, FullExecutor, to_controller_state
 from legmanip.flow import mean_flow
 from legmanip.geometry import invert, rotation_about_axis, yaw_of
@@ -47,6 +49,8 @@ from legmanip.scene import EpisodeScene, build_episode_scene
 from legmanip.tasks import SUCCESS_MEAN_FLOW_M, Episode, TaskConfig, sample_episode, task_config, with_overrides
 
 CONTROL_DT_S = 0.001  # legsim and legctl both run at 1 kHz
+WALK_REISSUE_STEPS = 200  # re-command the walk target this often (control steps) until the walk is done
+POLICY_TASK = "box-push-random"  # the close-goal task whose policy is reused for the sub-goals
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -241,8 +245,9 @@ class LongPushRunner:
         steps = walks = falls = unreachable = 0
         log: list[CycleRecord] = []
         reference = scene.start_pose.copy()  # the last pose estimate: where registration looks first
-        need_walk = False
+        need_walk = ""  # why the next cycle must walk first ("" : it need not)
         just_walked = False
+        walks_in_a_row = 0
         reason = "step cap"
 
         while True:
@@ -268,24 +273,34 @@ class LongPushRunner:
                     reason = f"lost sight of the object: {error}"
                     break
                 estimate = None
-                need_walk = True
+                need_walk = "lost sight"
 
-            if need_walk or self._out_of_reach(scene, reference, line_heading):
+            reach = self._reach_check(scene, reference, line_heading)
+            trigger = need_walk or reach["out_of_reach"]
+            # Walk at most twice in a row: if two walks cannot bring the object into the reach box, push
+            # anyway and let the controller say whether the contact is reachable (that costs a step).
+            if trigger and walks_in_a_row < 2:
                 if walks >= config.max_walks:
                     reason = f"walk cap ({config.max_walks}) reached"
                     break
                 target = approach_pose(reference, scene.goal_pose, line_heading, config.object_xy_base)
                 walk = self._walk(scene, controller, target)
                 walks += 1
+                walks_in_a_row += 1
+                cause = need_walk or reach["out_of_reach"]
                 log.append(CycleRecord(kind="walk", object_xy_world=tuple(true_pose[:2, 3].round(4)),
-                                       final_flow_m=round(flow, 5), detail=walk))
+                                       final_flow_m=round(flow, 5), detail={"trigger": cause, "before": reach} | walk))
                 if walk["fell"]:
                     falls += 1
                     reason = "fell while walking"
                     break
-                need_walk = False
+                need_walk = ""
                 just_walked = True
                 continue
+            if estimate is None:
+                reason = "lost sight of the object"
+                break
+            walks_in_a_row = 0
             just_walked = False
 
             # Act toward the sub-goal
@@ -315,7 +330,7 @@ class LongPushRunner:
                 reason = "fell during a primitive"
                 break
             # An unreachable contact: the robot is badly placed for this object; step closer.
-            need_walk = result.unreachable
+            need_walk = "unreachable" if result.unreachable else ""
 
         final_pose = scene.object_pose()
         x_error, y_error = goal_line_errors(final_pose, scene.goal_pose, line_heading)
@@ -343,16 +358,23 @@ class LongPushRunner:
         return ObjectEstimate(object_points=perceived.object_points, background_points=perceived.background_points,
                               pose_world=invert(relative_world) @ reference)
 
-    def _out_of_reach(self, scene: EpisodeScene, object_pose: np.ndarray, line_heading: float) -> bool:
-        """Whether the object has left the box in the base frame where the FL foot can push it."""
+    def _reach_check(self, scene: EpisodeScene, object_pose: np.ndarray, line_heading: float) -> dict:
+        """Returns where the object sits relative to the FL foot's pushing spot, and whether it left reach.
+
+        The result has `offset_xy` (m, base frame, from `object_xy_base`), `yaw_error_rad` (robot heading vs.
+        the approach heading) and `out_of_reach`: "" while in reach, else "ahead", "behind", "aside" or "yaw".
+        """
         config = self.config
         base = scene.base_pose()
         local = (invert(base) @ object_pose)[:3, 3]
         dx, dy = local[0] - config.object_xy_base[0], local[1] - config.object_xy_base[1]
         _, _, wanted_yaw = approach_pose(object_pose, scene.goal_pose, line_heading, config.object_xy_base)
         yaw_error = _wrap(wanted_yaw - yaw_of(base[:3, :3]))
-        return bool(dx > config.reach_ahead_m or dx < -config.reach_behind_m
-                    or abs(dy) > config.reach_lateral_m or abs(yaw_error) > config.reach_yaw_rad)
+        why = ("ahead" if dx > config.reach_ahead_m else "behind" if dx < -config.reach_behind_m
+               else "aside" if abs(dy) > config.reach_lateral_m else "yaw" if abs(yaw_error) > config.reach_yaw_rad
+               else "")
+        return {"out_of_reach": why, "offset_xy": [round(float(dx), 4), round(float(dy), 4)],
+                "yaw_error_rad": round(yaw_error, 4)}
 
     def _walk(self, scene: EpisodeScene, controller, target: tuple[float, float, float]) -> dict:
         """Commands walk_to(target) and runs the FSM until its walk event; then stands briefly."""
@@ -363,9 +385,15 @@ class LongPushRunner:
         controller.walk_to(*target)
         limit = int(round((controller.config.walk_timeout + 5.0) / CONTROL_DT_S))
         event = None
-        for _ in range(limit):
+        for k in range(limit):
             sim.step(controller.step(to_controller_state(sim.state())))
             event = controller.poll_event()
+            if event is None and k % WALK_REISSUE_STEPS == WALK_REISSUE_STEPS - 1:
+                # legctl stops the trot only on an exact half-cycle boundary of the float sim time, which it
+                # can miss for many cycles; meanwhile it trots in place with no position feedback and
+                # drifts (measured: "done" 0.25 m off, or the 40 s timeout). The same target again turns
+                # the position feedback back on; it changes nothing else in the walk.
+                controller.walk_to(*target)
             if event is not None and (event.kind == "fell" or (
                     event.command == "walk_to" and event.kind in ("done", "timeout"))):
                 break
@@ -415,16 +443,19 @@ def summarise(outcomes: list[LongPushOutcome], *, with_log: bool = False, **head
     return {k: v for k, v in report.items() if v is not None}
 
 
-def make_policy(method: str, checkpoint: str | Path | None, motion_scale_m: float):
-    """Returns the policy: pcpolicy.PlanningPolicy (FL leg) or a learned pcpolicy.Policy from a checkpoint."""
-    if checkpoint:
-        path = Path(checkpoint)
-        if not path.exists():
-            raise FileNotFoundError(f"checkpoint {path} does not exist")
-        return pcpolicy.Policy.from_checkpoint(path)
-    if method != "planning":
-        raise ValueError(f"method {method!r} needs --checkpoint (a learned pcpolicy.Policy)")
-    return pcpolicy.PlanningPolicy(legs=("FL",), motion_scale=motion_scale_m)
+def make_policy(method: str, checkpoint: str | Path | None, motion_scale_m: float, *, task: str = POLICY_TASK,
+                seed: int = 0):
+    """Returns the policy of a method, as `legmanip eval` builds it (legmanip.evaluate.make_policy).
+
+    'planning' is pcpolicy.PlanningPolicy on the FL leg; 'ours' / 'ours-left-leg' a learned pcpolicy.Policy
+    (from `checkpoint`, or the checkpoint shipped for `task`); 'flow' / 'random-location' the baselines
+    built on a learned policy. Raises FileNotFoundError when a learned method has no checkpoint.
+    """
+    if method not in METHODS:
+        raise ValueError(f"unknown method {method!r}; expected one of {METHODS}")
+    if checkpoint is not None and not Path(checkpoint).exists():
+        raise FileNotFoundError(f"checkpoint {checkpoint} does not exist")
+    return evaluate.make_policy(method, task, checkpoint, seed, motion_scale_m)
 
 
 def run_long_push(config: LongPushConfig, policy, episodes: int = 1, seed: int = 0, *, pose_source=None,
@@ -454,8 +485,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--subgoal-step", type=float, default=0.10, help="largest sub-goal displacement (m)")
     parser.add_argument("--max-steps", type=int, default=20, help="fail beyond this many primitives")
     parser.add_argument("--sim", default="mujoco", choices=("mujoco", "pybullet"))
-    parser.add_argument("--method", default="planning", help="'planning', or any name with --checkpoint")
+    parser.add_argument("--method", default="planning", choices=METHODS,
+                        help="planning (scripted), or a learned method (needs a checkpoint)")
     parser.add_argument("--checkpoint", default=None, help="a learned pcpolicy.Policy checkpoint (.pt)")
+    parser.add_argument("--policy-task", default=POLICY_TASK,
+                        help="the close-goal task whose shipped checkpoint a learned method loads")
     parser.add_argument("--pose-source", default="ground_truth",
                         help="'ground_truth' or 'registration[:<ptreg method>]'")
     parser.add_argument("--episodes", type=int, default=1)
@@ -470,7 +504,8 @@ def main(argv: list[str] | None = None) -> int:
     config = LongPushConfig(distance_m=args.distance, box_size=tuple(args.box), box_mass_kg=args.mass,
                             subgoal_step_m=args.subgoal_step, max_steps=args.max_steps, sim=args.sim,
                             pose_source=args.pose_source, camera_noise=not args.no_camera_noise)
-    policy = make_policy(args.method, args.checkpoint, config.executor.motion_scale_m)
+    policy = make_policy(args.method, args.checkpoint, config.executor.motion_scale_m, task=args.policy_task,
+                         seed=args.seed)
     method = args.method if not args.checkpoint else f"{args.method}:{Path(args.checkpoint).name}"
     outcomes = run_long_push(config, policy, args.episodes, args.seed, progress=args.progress)
     report = summarise(outcomes, with_log=args.log, distance_m=args.distance, box_size_m=list(args.box), sim=args.sim,
