@@ -6,6 +6,7 @@ import legsim
 import numpy as np
 import pytest
 from legsim import GO1, DepthNoise
+from legsim.robot import quat_to_matrix
 
 BACKENDS = ["mujoco", "pybullet"]
 KP, KD = 60.0, 2.0
@@ -306,3 +307,98 @@ def test_velocity_frames_in_free_flight(sim):
     angle = np.arctan2(rel[2, 1], rel[1, 1])  # about base x
     assert angle == pytest.approx(0.5 * t, rel=0.1)
     assert abs(rel[0, 2]) < 0.1 * 0.5 * t and abs(rel[1, 0]) < 0.1 * 0.5 * t
+
+
+# ---------------------------------------------------------------------- held trunk: fixed-base dynamics
+class _FixedBaseModel:
+    """Joint-space inertia and gravity torques of the Go1 with its trunk fixed in space: the joint rows of
+    MuJoCo's floating-base equations at rest (zero base acceleration)."""
+
+    def __init__(self):
+        self._ref = legsim.make("mujoco", "flat")
+
+    def at(self, q) -> tuple[np.ndarray, np.ndarray]:
+        """(inertia (12, 12), gravity torques (12,)) at joint angles ``q`` (12,)."""
+        import mujoco
+
+        self._ref.set_robot_state([0.0, 0.0, 0.5], [1.0, 0.0, 0.0, 0.0], q)
+        M = np.zeros((self._ref.model.nv, self._ref.model.nv))
+        mujoco.mj_fullM(self._ref.model, self._ref.data, M)
+        return M[6:18, 6:18].copy(), self._ref.data.qfrc_bias[6:18].copy()
+
+    def close(self):
+        self._ref.close()
+
+
+@pytest.fixture(scope="module")
+def fixed_base():
+    model = _FixedBaseModel()
+    yield model
+    model.close()
+
+
+def test_held_trunk_gives_the_joint_accelerations_of_a_fixed_base_robot(sim, fixed_base):
+    """One step from rest: the joints accelerate as M_jj^-1 (tau - g), not as on a recoiling, falling trunk
+    (snapping the trunk back after a free step got the FL abduction acceleration 29 % wrong)."""
+    q0 = GO1.standing_q.copy()
+    q0[0:3] = [0.1, 0.5, -1.2]
+    tau = np.zeros(12)
+    tau[0:3] = [2.0, -3.0, 4.0]
+    M, gravity = fixed_base.at(q0)
+    expected = np.linalg.solve(M, tau - gravity)
+    sim.set_robot_state([0.0, 0.0, 0.5], [1.0, 0.0, 0.0, 0.0], q0)
+    sim.hold_base()
+    sim.step(tau)
+    measured = sim.state().dq / sim.dt
+    assert np.linalg.norm(measured - expected) < 2e-3 * np.linalg.norm(expected)
+
+
+def _foot_jacobian(leg, q_leg, eps=1e-6):
+    J = np.empty((3, 3))
+    for k in range(3):
+        dq = np.zeros(3)
+        dq[k] = eps
+        J[:, k] = (GO1.foot_position_leg(leg, q_leg + dq) - GO1.foot_position_leg(leg, q_leg - dq)) / (2 * eps)
+    return J
+
+
+def test_held_trunk_leg_tracks_under_cartesian_impedance_and_trunk_stays_put(sim, fixed_base):
+    """Trunk held at a standing pose, three feet on the ground under joint PD, FL under a Cartesian impedance
+    law (Kp 450 N/m, Kd 10 N s/m, gravity feed-forward) tracing a 4 cm, 1 Hz loop: small error, and over 2 s
+    of that motion the weld alone (no post-step snap) keeps the trunk within 1e-4 m and 1e-4 rad."""
+    kp, kd = 450.0, 10.0
+    T = legsim.pose_matrix([0.02, 0.0, 0.28], [1.0, 0.0, 0.0, 0.0])
+    sim.set_robot_state(T[:3, 3], [1.0, 0.0, 0.0, 0.0], GO1.standing_q)
+    sim.hold_base(T)
+    sim._snap_held_base = False  # measure the constraint itself
+    try:
+        centre = GO1.foot_position_leg("FL", GO1.standing_q[0:3]) + np.array([0.04, 0.0, 0.08])
+        errors, max_shift, max_turn = [], 0.0, 0.0
+        w = 2 * np.pi * 1.0
+        for i in range(2000):
+            s = sim.state()
+            t = s.time
+            target = centre + 0.04 * np.array([np.cos(w * t) - 1.0, 0.5 * np.sin(w * t), np.sin(w * t)])
+            target_vel = 0.04 * w * np.array([-np.sin(w * t), 0.5 * np.cos(w * t), np.cos(w * t)])
+            q_leg, dq_leg = s.q[0:3], s.dq[0:3]
+            J = _foot_jacobian("FL", q_leg)
+            foot = GO1.foot_position_leg("FL", q_leg)
+            if i >= 500:  # after the initial transient from the standing foot position
+                errors.append(np.linalg.norm(foot - target))
+            tau = pd(s)
+            _, gravity = fixed_base.at(s.q)  # both trunks level: the same gravity torques
+            tau[0:3] = J.T @ (kp * (target - foot) + kd * (target_vel - J @ dq_leg)) + gravity[0:3]
+            sim.step(tau)
+            s = sim.state()
+            max_shift = max(max_shift, np.linalg.norm(s.base_pos - T[:3, 3]))
+            R = quat_to_matrix(s.base_quat)
+            max_turn = max(max_turn, np.arccos(np.clip((np.trace(T[:3, :3].T @ R) - 1) / 2, -1, 1)))
+        rms = float(np.sqrt(np.mean(np.square(errors))))
+        print(f"{sim.backend}: FL rms {rms * 1e3:.2f} mm, trunk drift {max_shift:.2e} m, {max_turn:.2e} rad")
+        assert rms < 4e-3, rms
+        assert max_shift < 1e-4 and max_turn < 1e-4, (max_shift, max_turn)
+        assert sim.state().foot_contact[1:].all()  # the other feet stayed on the ground
+    finally:
+        sim._snap_held_base = True
+    sim.release_base()
+    assert not sim.base_held

@@ -18,6 +18,14 @@ from .sim import SimulatorBase
 CONTACT_SOLREF = (0.005, 1.0)
 CONTACT_SOLIMP = (0.95, 0.99, 0.001, 0.5, 2.0)
 
+# The weld of ``hold_base``: trunk frame to a mocap anchor. The stiffest MuJoCo allows: time constant
+# 2 dt (the stable minimum) and impedance 0.9999 (the maximum), so the constraint removes all but
+# 1e-4 of the trunk's unconstrained acceleration and the solver's joint accelerations are those of a
+# fixed-base robot; the step then snaps away the residual (measured < 1e-9 m, see test_contract).
+HOLD_ANCHOR = "base_hold_anchor"
+HOLD_WELD = "base_hold"
+HOLD_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
+
 
 def _camera_xml(camera: CameraConfig) -> str:
     return (
@@ -105,7 +113,16 @@ def scene_mjcf(scene: SceneConfig, robot: RobotDescription = GO1, *, dt: float =
             '    <camera name="overview" mode="targetbody" target="trunk" pos="0.9 -1.1 0.75"/>',
             mjcf_robot_body(robot, contype=0, conaffinity=0, camera_xml=cams),
             *bodies,
+            # Last, so that adding it shifts no other body id; no geoms, so it is invisible and collides with nothing.
+            f'    <body name="{HOLD_ANCHOR}" mocap="true" pos="{_fmt(scene.robot_base_position)}" '
+            f'quat="{_fmt(scene.robot_base_quat)}"/>',
             "  </worldbody>",
+            # relpose identity: the trunk frame coincides with the anchor's (MuJoCo's default would be
+            # the pose of the reference configuration). Inactive until hold_base.
+            "  <equality>",
+            f'    <weld name="{HOLD_WELD}" body1="{robot.base_link}" body2="{HOLD_ANCHOR}" relpose="0 0 0 1 0 0 0" '
+            f'active="false" solref="{_fmt((2 * dt, 1.0))}" solimp="{_fmt(HOLD_SOLIMP)}"/>',
+            "  </equality>",
             "  <contact>",
             *pairs,
             "  </contact>",
@@ -221,6 +238,8 @@ class MujocoSimulator(SimulatorBase):
         self.data = mujoco.MjData(self.model)
         m = self.model
         self._trunk_body = m.body(robot.base_link).id
+        self._hold_weld = m.equality(HOLD_WELD).id
+        self._hold_mocap = m.body_mocapid[m.body(HOLD_ANCHOR).id]
         self._joint_qpos = np.array([m.jnt_qposadr[m.joint(j).id] for j in robot.joint_names])
         self._joint_qvel = np.array([m.jnt_dofadr[m.joint(j).id] for j in robot.joint_names])
         if np.array_equal(self._joint_qpos, np.arange(7, 19)) and np.array_equal(self._joint_qvel, np.arange(6, 18)):
@@ -261,6 +280,15 @@ class MujocoSimulator(SimulatorBase):
 
     def _sync(self) -> None:
         self._mj.mj_forward(self.model, self.data)
+
+    def _engage_hold(self, pos, quat) -> None:
+        d = self.data
+        d.mocap_pos[self._hold_mocap] = pos
+        d.mocap_quat[self._hold_mocap] = quat
+        d.eq_active[self._hold_weld] = 1
+
+    def _disengage_hold(self) -> None:
+        self.data.eq_active[self._hold_weld] = 0
 
     def _physics_step(self, torques, push_force) -> None:
         d = self.data

@@ -18,6 +18,9 @@ from .sim import SimulatorBase
 SOLVER_ITERATIONS = 50
 """Bullet's sequential-impulse iterations per step; enough for the 4-foot stance to converge."""
 
+HOLD_MAX_FORCE = 1e5
+"""N: the fixed constraint of ``hold_base`` may push as hard as it needs (the robot weighs 125 N)."""
+
 
 def _xyzw(quat_wxyz) -> list[float]:
     w, x, y, z = quat_wxyz
@@ -98,6 +101,7 @@ class PybulletSimulator(SimulatorBase):
         self._objects: list[_Body] = []
         for obj in scene.objects:
             self._objects.append(self._create_object(obj))
+        self._hold_constraint: int | None = None  # resetSimulation removed any earlier one
         self._uid_label = {self._ground: 0, uid: 1}
         self._uid_label.update({body.uid: 2 + i for i, body in enumerate(self._objects)})
 
@@ -161,6 +165,21 @@ class PybulletSimulator(SimulatorBase):
         # A rebuilt world: restoreState leaves contact caches of free bodies behind (a reset run
         # then drifts ~1e-6 m from a fresh one); rebuilding repeats a fresh run bit for bit.
         self._build_world()
+
+    def _engage_hold(self, pos, quat) -> None:
+        pb, c, body = self._pb, self._client, self._robot
+        self._disengage_hold()
+        # The base's constraint frame is its COM frame: weld that frame to where it sits at the held pose.
+        p_com, q_com = pb.multiplyTransforms(list(pos), _xyzw(quat), body.com_pos, body.com_orn, physicsClientId=c)
+        self._hold_constraint = pb.createConstraint(
+            body.uid, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], list(p_com),
+            childFrameOrientation=list(q_com), physicsClientId=c)
+        pb.changeConstraint(self._hold_constraint, maxForce=HOLD_MAX_FORCE, physicsClientId=c)
+
+    def _disengage_hold(self) -> None:
+        if self._hold_constraint is not None:
+            self._pb.removeConstraint(self._hold_constraint, physicsClientId=self._client)
+            self._hold_constraint = None
 
     def _physics_step(self, torques, push_force) -> None:
         pb, c, uid = self._pb, self._client, self._robot.uid

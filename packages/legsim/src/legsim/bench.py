@@ -49,6 +49,10 @@ def bench_backend(backend: str, *, steps: int = 1000, repeats: int = 5, captures
     step_cpu, step_wall = _timings(lambda: sim.step(tau), steps, repeats, time.thread_time)
     state_cpu, state_wall = _timings(sim.state, steps // 2, repeats, time.thread_time)
     loop_cpu, loop_wall = _timings(control_step, steps, repeats, time.thread_time)
+    # The proxy fidelity's step: trunk welded where it stands (one more 6-row constraint in the solver).
+    sim.hold_base()
+    held_cpu, held_wall = _timings(lambda: sim.step(tau), steps, repeats, time.thread_time)
+    sim.release_base()
     sim.capture()  # the first capture creates the GL context / renderer
     # Rendering may run on helper threads (llvmpipe), so capture CPU time counts the whole process.
     capture_cpu, capture_wall = _timings(sim.capture, captures, 3, time.process_time)
@@ -56,17 +60,18 @@ def bench_backend(backend: str, *, steps: int = 1000, repeats: int = 5, captures
     sim.close()
     return {
         "step_us": step_cpu * 1e6,
+        "held_step_us": held_cpu * 1e6,
         "capture_ms": capture_cpu * 1e3,
         "state_us": state_cpu * 1e6,
         "control_loop_us": loop_cpu * 1e6,
-        "wall": {"step_us": step_wall * 1e6, "capture_ms": capture_wall * 1e3, "state_us": state_wall * 1e6,
-                 "control_loop_us": loop_wall * 1e6},
+        "wall": {"step_us": step_wall * 1e6, "held_step_us": held_wall * 1e6, "capture_ms": capture_wall * 1e3,
+                 "state_us": state_wall * 1e6, "control_loop_us": loop_wall * 1e6},
         "trunk_height_m": height,
     }
 
 
 def run_bench() -> dict:
-    """Bench of every backend: {backend: {step_us, state_us, control_loop_us, capture_ms, ...}}."""
+    """Bench of every backend: {backend: {step_us, held_step_us, state_us, control_loop_us, capture_ms, ...}}."""
     out = {b: bench_backend(b) for b in BACKENDS}
     out["config"] = {
         "scene": "Go1 standing under joint PD + one 8x8x6 cm box",

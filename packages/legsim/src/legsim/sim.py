@@ -125,6 +125,7 @@ class SimulatorBase(ABC):
         self._rng = np.random.default_rng(self._seed)
         self._steps = 0
         self._held_pose: tuple[np.ndarray, np.ndarray] | None = None
+        self._snap_held_base = True  # off only to measure the constraint's own drift (tests)
         self._push_force = np.zeros(3)
         self._push_steps_left = 0
         self._prev_lin_vel = np.zeros(3)
@@ -163,6 +164,12 @@ class SimulatorBase(ABC):
     def _render_depth_labels(self, camera: CameraConfig) -> tuple[np.ndarray, np.ndarray]: ...
     @abstractmethod
     def _after_reset(self) -> None: ...
+    @abstractmethod
+    def _engage_hold(self, pos, quat) -> None:
+        """Constrain the trunk frame to (pos (3,), quat w x y z) in the world (replacing any earlier hold)."""
+    @abstractmethod
+    def _disengage_hold(self) -> None:
+        """Remove the trunk constraint of ``_engage_hold`` (no-op when none is active)."""
 
     # ------------------------------------------------------------------ accessors
     @property
@@ -250,7 +257,9 @@ class SimulatorBase(ABC):
         self._last_command = tau
         self._forces_valid = True
         self._steps += 1
-        if self._held_pose is not None:
+        if self._held_pose is not None and self._snap_held_base:
+            # The constraint already carried the dynamics (the trunk moved < 1e-6 m, see
+            # test_contract); restoring the pose exactly keeps the solver's residual from accumulating.
             self._write_base(self._held_pose[0], self._held_pose[1], self._zero3, self._zero3)
 
     @property
@@ -298,7 +307,9 @@ class SimulatorBase(ABC):
         ang = np.zeros(3) if base_ang_vel is None else _vector(base_ang_vel, 3, "base_ang_vel")
         self._place_robot(pos, quat, q, dq, lin, ang)
         if self._held_pose is not None:
+            # A held trunk stays held, at its new pose.
             self._held_pose = (pos.copy(), quat / np.linalg.norm(quat))
+            self._engage_hold(*self._held_pose)
         self._sync()
 
     def _index(self, name: str) -> int:
@@ -335,20 +346,27 @@ class SimulatorBase(ABC):
     def hold_base(self, T=None) -> None:
         """Fix the trunk at T_world_base (4, 4) (default: where it is) until ``release_base``.
 
-        Each step the trunk pose is restored and its velocity zeroed after integration, so the legs
-        move as on a fixed-base robot (the proxy fidelity of DESIGN.md).
+        The trunk is welded to the world by a constraint the solver enforces together with the joints
+        and contacts (MuJoCo: an equality weld to a mocap anchor; PyBullet: a fixed constraint), so
+        the legs move with the dynamics of a fixed-base robot (the proxy fidelity of DESIGN.md).
+        After each step the pose is restored exactly and the trunk velocity zeroed, which removes
+        the solver's sub-micrometre residual.
         """
         if T is None:
             pos, quat, _, _, _ = self._read_base()
         else:
             pos, quat = check_pose(T, "hold_base pose")
+        quat = quat / np.linalg.norm(quat)
         self._held_pose = (pos, quat)
         q, dq = self._read_joints()
         self._place_robot(pos, quat, q, dq, np.zeros(3), np.zeros(3))
+        self._engage_hold(pos, quat)
         self._sync()
 
     def release_base(self) -> None:
         """Let the trunk move freely again (no-op when it is not held)."""
+        if self._held_pose is not None:
+            self._disengage_hold()
         self._held_pose = None
 
     def apply_base_force(self, force, duration_s: float) -> None:
