@@ -12,12 +12,13 @@ import torch
 
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
+from legmanip.executor import ExecutorConfig
 
 
 def _planning_steps(env: LegManipEnv, n_steps: int, seed: int) -> tuple[float, float, int]:
     """Runs planning-baseline primitives; returns (seconds in step(), seconds in reset(), steps done)."""
     policy = pcpolicy.PlanningPolicy(legs=env.config.legs, motion_scale=env.config.executor.motion_scale_m)
-    step_s = reset_s = 0.0
+    step_s = reset_s = step_cpu_s = 0.0
     done, steps, episode = True, 0, 0
     while steps < n_steps:
         if done:
@@ -26,20 +27,26 @@ def _planning_steps(env: LegManipEnv, n_steps: int, seed: int) -> tuple[float, f
             reset_s += time.perf_counter() - started
             episode += 1
         action = pcpolicy.spaces.encode_action(policy.act(pcpolicy.Observation.from_dict(obs)), env.config.legs)
-        started = time.perf_counter()
+        started, cpu_started = time.perf_counter(), time.process_time()
         obs, _, terminated, truncated, _ = env.step(action)
         step_s += time.perf_counter() - started
+        step_cpu_s += time.process_time() - cpu_started
         steps += 1
         done = terminated or truncated
-    return step_s, reset_s, steps
+    return step_s, step_cpu_s, reset_s, steps
 
 
-def bench_env(fidelity: str, sim: str, n_steps: int, seed: int) -> dict:
-    """Returns env steps per second (one step = one primitive, object settling included)."""
-    env = LegManipEnv(EnvConfig(task="box-push-random", sim=sim, fidelity=fidelity))
-    step_s, reset_s, steps = _planning_steps(env, n_steps, seed)
+def bench_env(fidelity: str, sim: str, n_steps: int, seed: int, proxy_dt: float = 0.001) -> dict:
+    """Returns env steps per second (one step = one primitive, object settling included).
+
+    Wall-clock and process CPU time are both given: on a shared machine the CPU figure is the stable one.
+    """
+    env = LegManipEnv(EnvConfig(task="box-push-random", sim=sim, fidelity=fidelity,
+                                executor=ExecutorConfig(proxy_dt=proxy_dt)))
+    step_s, step_cpu_s, reset_s, steps = _planning_steps(env, n_steps, seed)
     env.close()
     return {"env_steps_per_s": round(steps / step_s, 3), "s_per_env_step": round(step_s / steps, 3),
+            "cpu_s_per_env_step": round(step_cpu_s / steps, 3), "cpu_env_steps_per_s": round(steps / step_cpu_s, 3),
             "s_per_reset": round(reset_s / max(1, steps), 3), "steps": steps}
 
 
@@ -50,10 +57,15 @@ def bench_updates(n_updates: int, seed: int) -> dict:
     env = make_push_vec_env(1, selftest_env_config(400, 400), seed=seed)
     model = pcpolicy.HybridTD3("PointCloudPolicy", env, pcpolicy.default_config(learning_starts=64), seed=seed)
     model.learn(80)  # fills the buffer past learning_starts with real transitions
-    started = time.perf_counter()
-    model.train(gradient_steps=n_updates, batch_size=64)
-    seconds = time.perf_counter() - started
-    return {"updates_per_s": round(n_updates / seconds, 2), "batch_size": 64, "points": [400, 400],
+    critic_before = model._n_updates
+    started, cpu_started = time.perf_counter(), time.process_time()
+    model.train(gradient_steps=n_updates, batch_size=64)  # env steps' worth of updates at the paper's rates
+    seconds, cpu_seconds = time.perf_counter() - started, time.process_time() - cpu_started
+    critic_updates = model._n_updates - critic_before
+    return {"env_steps_of_updates_per_s": round(n_updates / seconds, 3),
+            "critic_updates_per_s": round(critic_updates / seconds, 2),
+            "cpu_critic_updates_per_s": round(critic_updates / cpu_seconds, 2),
+            "critic_updates": int(critic_updates), "batch_size": 64, "points": [400, 400],
             "network": model.config.network.name}
 
 
@@ -68,13 +80,15 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     result = {
         "proxy": bench_env("proxy", args.sim, args.steps, args.seed),
+        "proxy_2ms": bench_env("proxy", args.sim, args.steps, args.seed, proxy_dt=0.002),
         "full": bench_env("full", args.sim, args.steps, args.seed),
         "training": bench_updates(args.updates, args.seed),
         "sim": args.sim,
         "machine": {"cpus": os.cpu_count(), "torch_threads": torch.get_num_threads(),
                     "python": platform.python_version()},
     }
-    result["full_over_proxy_cost"] = round(result["full"]["s_per_env_step"] / result["proxy"]["s_per_env_step"], 2)
+    result["full_over_proxy_cpu_cost"] = round(
+        result["full"]["cpu_s_per_env_step"] / result["proxy"]["cpu_s_per_env_step"], 2)
     print(json.dumps(result, indent=None if args.json else 2))
     return 0
 

@@ -42,14 +42,13 @@ def make_policy(method: str, task: str, checkpoint: str | Path | None, seed: int
     """Returns an object with `act(Observation) -> Action` for a method."""
     if method == "planning":
         return pcpolicy.PlanningPolicy(legs=method_legs(method), motion_scale=motion_scale_m)
-    # The baselines that learn part of the action reuse a trained critic/actor map: random-location takes
-    # the learned motion at a uniform point, flow the learned location with the goal flow as the motion.
-    trained_as = "ours-left-leg" if method in ("random-location", "flow") else method
-    path = Path(checkpoint) if checkpoint else bundled_checkpoint(task, trained_as)
+    # The baselines learn part of the action (trained by `legmanip train --method <baseline>`): random-location
+    # acts with the learned motion at a uniform point, flow with the learned location and the goal flow.
+    path = Path(checkpoint) if checkpoint else bundled_checkpoint(task, method)
     if path is None:
         raise FileNotFoundError(
             f"no checkpoint for method {method!r} on task {task!r}: pass --checkpoint or train one with "
-            f"`legmanip train --task {task} --method {trained_as}`")
+            f"`legmanip train --task {task} --method {method}`")
     policy = pcpolicy.Policy.from_checkpoint(path)
     if method == "random-location":
         return pcpolicy.RandomLocationPolicy(policy, seed=seed)

@@ -17,6 +17,13 @@ observe (legsim head camera -> object/background clouds -> pose source -> object
 
 The episode ends at success (mean flow to the final goal < 3 cm; the final goal keeps the start
 orientation), a fall, a lateral (y) error beyond 20 cm, or after 20 primitives (the paper's failure rule).
+
+Usage:
+
+```bash
+legmanip long-push --distance 1.0 --episodes 5 --seed 0 [--method planning | --method ours --checkpoint P.pt]
+                   [--pose-source registration:icp] [--sim pybullet] [--log] [--out runs/long_push.json]
+```
 """
 
 from __future__ import annotations
@@ -412,35 +419,39 @@ class LongPushRunner:
 
 # --------------------------------------------------------------------------------------------------- summary
 def summarise(outcomes: list[LongPushOutcome], *, with_log: bool = False, **header) -> dict:
-    """Returns the report JSON: per-episode outcomes and mean ± std of steps and y-error (Table 1)."""
+    """Returns the report JSON: per-episode outcomes and mean ± std of steps and y-error (Table 1).
+
+    `steps`, `walks`, `final_y_error_m` and `final_flow_m` are per-episode means (the episode's own value
+    when there is one), `success` is whether every episode succeeded, `falls` and `unreachable` are totals;
+    the `*_std` figures are sample standard deviations over episodes (0 for one episode).
+    """
     if not outcomes:
         raise ValueError("summarise needs at least one episode outcome")
-    steps = np.array([o.steps for o in outcomes], dtype=float)
-    y_error = np.array([o.final_y_error_m for o in outcomes])
-    flows = np.array([o.final_flow_m for o in outcomes])
     n = len(outcomes)
-    report = header | {
+    ddof = 1 if n > 1 else 0
+
+    def column(name: str) -> np.ndarray:
+        return np.array([getattr(o, name) for o in outcomes], dtype=float)
+
+    steps, walks, y_error, flows = column("steps"), column("walks"), column("final_y_error_m"), column("final_flow_m")
+    return header | {
         "episodes": n,
-        "success": bool(all(o.success for o in outcomes)) if n == 1 else None,
+        "success": bool(all(o.success for o in outcomes)),
         "success_rate": sum(o.success for o in outcomes) / n,
-        "steps": int(steps[0]) if n == 1 else None,
-        "steps_mean": float(steps.mean()),
-        "steps_std": float(steps.std()),
-        "walks": int(sum(o.walks for o in outcomes)),
-        "walks_mean": float(np.mean([o.walks for o in outcomes])),
-        "final_y_error_m": float(y_error[0]) if n == 1 else None,
-        "final_y_error_mean_m": float(y_error.mean()),
-        "final_y_error_std_m": float(y_error.std()),
-        "final_flow_m": float(flows[0]) if n == 1 else None,
-        "final_flow_mean_m": float(flows.mean()),
+        "steps": float(steps.mean()),
+        "steps_std": float(steps.std(ddof=ddof)),
+        "walks": float(walks.mean()),
+        "walks_std": float(walks.std(ddof=ddof)),
+        "final_y_error_m": float(y_error.mean()),
+        "final_y_error_std_m": float(y_error.std(ddof=ddof)),
+        "final_flow_m": float(flows.mean()),
+        "final_flow_std_m": float(flows.std(ddof=ddof)),
         "falls": int(sum(o.falls for o in outcomes)),
         "unreachable": int(sum(o.unreachable for o in outcomes)),
         "sim_time_s": float(sum(o.sim_time_s for o in outcomes)),
         "wall_s": float(sum(o.wall_s for o in outcomes)),
         "per_episode": [o.summary(with_log) for o in outcomes],
     }
-    # Only one-episode reports carry the scalar keys; drop the placeholders of multi-episode ones.
-    return {k: v for k, v in report.items() if v is not None}
 
 
 def make_policy(method: str, checkpoint: str | Path | None, motion_scale_m: float, *, task: str = POLICY_TASK,

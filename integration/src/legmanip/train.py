@@ -26,7 +26,16 @@ from legmanip.env import EnvConfig, LegManipEnv
 from legmanip.evaluate import method_legs, run_episodes, summarise
 from legmanip.executor import ExecutorConfig
 
-TRAINABLE_METHODS = ("ours", "ours-left-leg")
+TRAINABLE_METHODS = ("ours", "ours-left-leg", "random-location", "flow")
+
+
+def method_overrides(method: str, motion_scale_m: float) -> dict:
+    """Returns the HybridTD3 settings that make a method: the paper's baselines learn only part of the action."""
+    if method == "random-location":
+        return {"location_policy": "random"}
+    if method == "flow":
+        return {"motion_policy": "flow", "flow_motion_scale": motion_scale_m}
+    return {}
 
 
 def make_env_factory(config: EnvConfig, seed: int, rank: int):
@@ -153,7 +162,8 @@ def main(argv: list[str] | None = None) -> int:
         # The replay buffer holds every transition of the run (800 points x 3 per observation, twice): size it
         # to the run rather than to SB3's 1M default, which would not fit in memory.
         agent_config = pcpolicy.default_config(legs=legs, scale=args.network, learning_starts=learning_starts,
-                                               buffer_size=max(args.steps, 1))
+                                               buffer_size=max(args.steps, 1),
+                                               **method_overrides(args.method, env_config.executor.motion_scale_m))
         model = pcpolicy.HybridTD3("PointCloudPolicy", env, agent_config, seed=args.seed)
         model.set_logger(_logger(args.out))
         (args.out / "train_config.json").write_text(json.dumps({
