@@ -91,21 +91,24 @@ def evaluate(methods: list[str], n: int, seed: int, objects_dir: str | None = No
 
 def bench(methods: list[str], n: int = 10, seed: int = 0) -> dict:
     """Median milliseconds per call of each registration method and of the processing steps."""
-    import torch
-
     from .processing import downsample_to_count, estimate_normals, hidden_point_removal, segment_objects
 
     cases = benchmark_cases(n, seed)
-    out: dict = {"machine": "2-core CPU dev machine", "torch_threads": torch.get_num_threads(), "n": n,
+    out: dict = {"machine": "2-core CPU dev machine", "load_average_1min": os.getloadavg()[0], "n": n,
                  "methods": {}, "processing": {}}
     for method in methods:
         register(cases[0].source, cases[0].target, method, camera_position=cases[0].camera_position)  # warm-up
-        times = []
+        times, cpu = [], []
         for case in cases:
-            start = time.perf_counter()
+            start, start_cpu = time.perf_counter(), time.process_time()
             register(case.source, case.target, method, camera_position=case.camera_position, seed=seed)
             times.append(time.perf_counter() - start)
-        out["methods"][method] = {"ms_per_call": 1000 * float(np.median(times)), "ms_mean": 1000 * float(np.mean(times))}
+            cpu.append(time.process_time() - start_cpu)
+        # CPU time is reported beside wall time because the shared machine's load inflates wall time;
+        # for single-threaded work (RPM-Net runs on one torch thread) it approximates an idle-machine
+        # wall time, for Open3D's multi-threaded parts it sums over threads.
+        out["methods"][method] = {"ms_per_call": 1000 * float(np.median(times)), "ms_mean": 1000 * float(np.mean(times)),
+                                  "cpu_ms_per_call": 1000 * float(np.median(cpu))}
 
     def timed(fn):
         times = []
