@@ -54,6 +54,7 @@ def bench_updates(n_updates: int, seed: int) -> dict:
     """Returns HybridTD3 gradient updates per second (critic, plus the paper's share of actor) at batch 64."""
     from pcpolicy.testing import make_push_vec_env, selftest_env_config
 
+    torch.set_num_threads(1)  # as in training: one thread per process, one process per core
     env = make_push_vec_env(1, selftest_env_config(400, 400), seed=seed)
     model = pcpolicy.HybridTD3("PointCloudPolicy", env, pcpolicy.default_config(learning_starts=64), seed=seed)
     model.learn(80)  # fills the buffer past learning_starts with real transitions
