@@ -13,6 +13,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 from legmanip.geometry import planar_transform  # noqa: E402
 from legmanip.long_horizon import (  # noqa: E402
     LongPushConfig,
+    LongPushOutcome,
     approach_pose,
     goal_line_errors,
     main,
@@ -54,6 +55,22 @@ def test_goal_line_errors_split_along_and_across_the_line():
     obj = planar_transform(0.7, -0.05, 0.0)
     assert goal_line_errors(obj, goal, 0.0) == pytest.approx((0.3, 0.05))
     assert goal_line_errors(obj, goal, np.pi / 2) == pytest.approx((0.05, -0.3))
+
+
+def test_summary_gives_mean_and_sample_std_over_episodes():
+    def outcome(i, steps, y_error, success=True):
+        return LongPushOutcome(index=i, success=success, steps=steps, walks=steps - 1, falls=0, unreachable=1,
+                               final_flow_m=0.02, final_y_error_m=y_error, final_x_error_m=0.0,
+                               start_distance_m=1.0, reason="success", sim_time_s=60.0, wall_s=50.0)
+
+    report = summarise([outcome(0, 12, 0.05), outcome(1, 14, 0.09, success=False)], distance_m=1.0)
+    assert report["steps"] == 13 and report["steps_std"] == pytest.approx(np.sqrt(2))
+    assert report["final_y_error_m"] == pytest.approx(0.07) and report["final_y_error_std_m"] == pytest.approx(
+        np.sqrt(2) * 0.02)
+    assert report["success"] is False and report["success_rate"] == 0.5 and report["unreachable"] == 2
+    assert report["episodes"] == 2 and len(report["per_episode"]) == 2
+    with pytest.raises(ValueError):
+        summarise([])
 
 
 @pytest.mark.parametrize("bad", [dict(distance_m=-1.0), dict(distance_m=float("nan")), dict(box_size=(0.08, 0.0, 0.06)),
