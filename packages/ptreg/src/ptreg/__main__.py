@@ -46,7 +46,8 @@ def _print_table(table: dict) -> None:
     print(f"{'method':<22}{'success':>9}{'rot med':>9}{'rot mean':>10}{'t med mm':>10}{'t mean mm':>11}{'ms/call':>9}")
     for name, row in table["methods"].items():
         print(f"{name:<22}{row['success_rate']:>9.2f}{row['rot_err_deg']['median']:>9.2f}{row['rot_err_deg']['mean']:>10.2f}"
-              f"{1000 * row['trans_err_m']['median']:>10.2f}{1000 * row['trans_err_m']['mean']:>11.2f}{row['ms_per_call']:>9.1f}")
+              f"{1000 * row['trans_err_m']['median']:>10.2f}{1000 * row['trans_err_m']['mean']:>11.2f}"
+              f"{row['ms_per_call']:>9.1f}")
 
 
 def _bench(args: argparse.Namespace) -> int:

@@ -40,7 +40,9 @@ def _benchmark_shapes(objects_dir: str | None) -> tuple[Shape, ...]:
     return tuple(shapes)
 
 
-def benchmark_cases(n: int, seed: int, objects_dir: str | None = None, depth_noise: float = 0.0015) -> list[RegistrationCase]:
+def benchmark_cases(
+    n: int, seed: int, objects_dir: str | None = None, depth_noise: float = 0.0015
+) -> list[RegistrationCase]:
     """n cases: a partial view at 0.3-0.6 m with depth noise vs. the full scan moved by a task transform."""
     shapes = benchmark_shapes(objects_dir)
     rng = np.random.default_rng(seed)
@@ -69,7 +71,9 @@ def evaluate(methods: list[str], n: int, seed: int, objects_dir: str | None = No
         rot, trans, seconds = [], [], []
         for k, case in enumerate(cases):
             start = time.perf_counter()
-            result = register(case.source, case.target, method, camera_position=case.camera_position, seed=seed + k, **opts)
+            result = register(
+                case.source, case.target, method, camera_position=case.camera_position, seed=seed + k, **opts
+            )
             seconds.append(time.perf_counter() - start)
             r, t = object_frame_errors(case, result.transform)
             rot.append(r)
@@ -107,8 +111,11 @@ def bench(methods: list[str], n: int = 10, seed: int = 0) -> dict:
         # CPU time is reported beside wall time because the shared machine's load inflates wall time;
         # for single-threaded work (RPM-Net runs on one torch thread) it approximates an idle-machine
         # wall time, for Open3D's multi-threaded parts it sums over threads.
-        out["methods"][method] = {"ms_per_call": 1000 * float(np.median(times)), "ms_mean": 1000 * float(np.mean(times)),
-                                  "cpu_ms_per_call": 1000 * float(np.median(cpu))}
+        out["methods"][method] = {
+            "ms_per_call": 1000 * float(np.median(times)),
+            "ms_mean": 1000 * float(np.mean(times)),
+            "cpu_ms_per_call": 1000 * float(np.median(cpu)),
+        }
 
     def timed(fn):
         times = []
@@ -119,11 +126,15 @@ def bench(methods: list[str], n: int = 10, seed: int = 0) -> dict:
         return 1000 * float(np.median(times))
 
     rng = np.random.default_rng(seed)
-    ground = np.column_stack([rng.uniform(-0.3, 0.3, 3000), rng.uniform(-0.3, 0.3, 3000), rng.normal(0, 0.001, 3000)])
+    ground = np.column_stack(
+        [rng.uniform(-0.3, 0.3, 3000), rng.uniform(-0.3, 0.3, 3000), rng.normal(0, 0.001, 3000)]
+    )
     out["processing"] = {
         "estimate_normals_400_ms": timed(lambda c: estimate_normals(c.source, c.camera_position, radius=0.01)),
         "downsample_to_count_fps_1000_to_400_ms": timed(lambda c: downsample_to_count(c.target, 400)),
         "hidden_point_removal_1000_ms": timed(lambda c: hidden_point_removal(c.target, c.camera_position)),
-        "segment_objects_3400_ms": timed(lambda c: segment_objects(np.vstack([ground, c.source - c.source.min(0) * [0, 0, 1] + [0, 0, 0.004]]))),
+        "segment_objects_3400_ms": timed(
+            lambda c: segment_objects(np.vstack([ground, c.source - c.source.min(0) * [0, 0, 1] + [0, 0, 0.004]]))
+        ),
     }
     return out

@@ -224,7 +224,8 @@ def _rank(problem: _Problem, candidates: list[np.ndarray], chamfer_weight: float
     scores = flow_rank + chamfer_weight * chamfer_rank
     order = np.lexsort((chamfers, scores))  # ties broken by Chamfer
     hypotheses = [
-        Hypothesis(index=i, transform=candidates[i], flow=float(flows[i]), chamfer=float(chamfers[i]), score=float(scores[i]))
+        Hypothesis(index=i, transform=candidates[i], flow=float(flows[i]), chamfer=float(chamfers[i]),
+                   score=float(scores[i]))
         for i in range(len(candidates))
     ]
     return hypotheses, int(order[0])

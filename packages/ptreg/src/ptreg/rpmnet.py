@@ -263,7 +263,9 @@ def load_model(path: str | None = None) -> RPMNet:
     """Load an RPM-Net from a checkpoint file (default: the shipped one); no network access."""
     path = path or shipped_checkpoint_path()
     if not os.path.exists(path):
-        raise FileNotFoundError(f"RPM-Net checkpoint not found at {path!r}; train one with `python -m ptreg train-rpmnet`")
+        raise FileNotFoundError(
+            f"RPM-Net checkpoint not found at {path!r}; train one with `python -m ptreg train-rpmnet`"
+        )
     payload = torch.load(path, map_location="cpu", weights_only=False)
     config = payload["config"]
     config = RPMNetConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in config.items()})

@@ -22,10 +22,10 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
+from ._rpm_input import RPMInputs, prepare_inputs
 from .geometry import make_transform
 from .metrics import rotation_error_deg
 from .rpmnet import RPMNet, RPMNetConfig, save_checkpoint
-from ._rpm_input import RPMInputs, prepare_inputs
 from .shapes import HELDOUT_URDF_INDICES, PRIMITIVE_KINDS, Shape, primitive_shape, random_urdf_shape
 from .views import make_case
 
@@ -77,7 +77,9 @@ class PairSampler:
             except ValueError:  # a broken mesh (e.g. 168 is all NaN): leave it out
                 self.skipped.append(i)
         self.primitives = [
-            primitive_shape(PRIMITIVE_KINDS[i % len(PRIMITIVE_KINDS)], np.random.default_rng(10_000 + i), config.shape_points)
+            primitive_shape(
+                PRIMITIVE_KINDS[i % len(PRIMITIVE_KINDS)], np.random.default_rng(10_000 + i), config.shape_points
+            )
             for i in range(config.n_primitives)
         ]
 
@@ -191,7 +193,8 @@ def train(
     optimiser = torch.optim.Adam(model.parameters(), lr=config.lr)
     schedule = torch.optim.lr_scheduler.LambdaLR(
         optimiser,
-        lambda step: config.lr_final_fraction + (1 - config.lr_final_fraction) * 0.5 * (1 + np.cos(np.pi * min(step / config.steps, 1.0))),
+        lambda step: config.lr_final_fraction
+        + (1 - config.lr_final_fraction) * 0.5 * (1 + np.cos(np.pi * min(step / config.steps, 1.0))),
     )
     rng = np.random.default_rng(config.seed)
     torch.manual_seed(config.seed)
@@ -220,14 +223,14 @@ def train(
             "steps_planned": config.steps,
             "training_minutes": round(elapsed / 60, 2),
             "finished": final,
-            "machine": "2-core CPU dev machine, torch threads=%d, nice 10" % threads,
+            "machine": f"2-core CPU dev machine, torch threads={threads}, nice 10",
             "train_config": asdict(config),
             "net_config": asdict(net),
             "data": {
                 "random_urdfs_indices": f"{config.urdf_first:03d}-{config.urdf_last:03d} (000-099 reserved for legsim, "
                                         "never used; 900-999 held out)",
                 "primitives": list(PRIMITIVE_KINDS),
-                "validation": "random_urdfs 900-999, %d cases" % config.val_cases,
+                "validation": f"random_urdfs 900-999, {config.val_cases} cases",
             },
             "history": history[-20:],
         }
