@@ -135,7 +135,7 @@ def register(
       estimation "point_to_point" | "point_to_plane" (icp); rotations "cube24" | "random6" and
       chamfer_weight (multi-); n_iters (rpmnet, default 5); checkpoint path (rpmnet); torch_threads
       (rpmnet, default 1); coarse_iters (multi-rpmnet: iterations run on every start before the 4
-      best continue, default 1); refine_top (+icp on multi-: how many lowest-Chamfer candidates to refine, 4);
+      best continue, default 1); refine_top (+icp on multi-: how many lowest-Chamfer candidates to refine, 8);
       inlier_threshold m for fitness (default 10% of the target radius); estimate_missing_normals
       (default True; False raises when normals are needed but missing).
     """
@@ -162,7 +162,7 @@ def register(
     init = None if init is None else as_transform(init, "init")
     n_iters = int(opts.pop("n_iters", 5))
     torch_threads = int(opts.pop("torch_threads", 1))
-    refine_top = int(opts.pop("refine_top", 4))
+    refine_top = int(opts.pop("refine_top", 8))
     coarse_iters = int(opts.pop("coarse_iters", 1))
     checkpoint = opts.pop("checkpoint", None)
     estimation = opts.pop("estimation", "point_to_point")
