@@ -57,6 +57,7 @@ from legmanip.tasks import SUCCESS_MEAN_FLOW_M, Episode, TaskConfig, sample_epis
 
 CONTROL_DT_S = 0.001  # legsim and legctl both run at 1 kHz
 WALK_REISSUE_STEPS = 200  # re-command the walk target this often (control steps) until the walk is done
+WALK_NEAR_M, WALK_NEAR_RAD, WALK_NEAR_S = 0.03, 0.05, 0.6  # this close to the target this long: stop walking
 POLICY_TASK = "box-push-random"  # the close-goal task whose policy is reused for the sub-goals
 
 
@@ -384,34 +385,58 @@ class LongPushRunner:
                 "yaw_error_rad": round(yaw_error, 4)}
 
     def _walk(self, scene: EpisodeScene, controller, target: tuple[float, float, float]) -> dict:
-        """Commands walk_to(target) and runs the FSM until its walk event; then stands briefly."""
+        """Commands walk_to(target) and runs the FSM until the robot stands at it again; returns what happened.
+
+        Two behaviours of legctl's walk are worked around here (measured in 1 m runs; see the report):
+        the trot stops only on an exact half-cycle boundary of the float sim time, which it can miss for many
+        cycles while trotting in place without position feedback (it drifts); and its position converges to
+        about the 2 cm tolerance, so a walk can hover just outside it until the 40 s timeout. So the target is
+        re-commanded every WALK_REISSUE_STEPS (position feedback back on), and once the base has stayed within
+        WALK_NEAR_M / WALK_NEAR_RAD of the target for WALK_NEAR_S the walk is ended with stand(). Either way
+        the loop returns only with the FSM back in QP Stand (or fallen).
+        """
         sim = scene.sim
         t0 = sim.time
         while controller.poll_event() is not None:  # events of earlier commands are history
             pass
         controller.walk_to(*target)
         limit = int(round((controller.config.walk_timeout + 5.0) / CONTROL_DT_S))
-        event = None
+        kind, near_since, stop_requested = "timeout", None, False
         for k in range(limit):
             sim.step(controller.step(to_controller_state(sim.state())))
             event = controller.poll_event()
-            if event is None and k % WALK_REISSUE_STEPS == WALK_REISSUE_STEPS - 1:
-                # legctl stops the trot only on an exact half-cycle boundary of the float sim time, which it
-                # can miss for many cycles; meanwhile it trots in place with no position feedback and
-                # drifts (measured: "done" 0.25 m off, or the 40 s timeout). The same target again turns
-                # the position feedback back on; it changes nothing else in the walk.
-                controller.walk_to(*target)
-            if event is not None and (event.kind == "fell" or (
-                    event.command == "walk_to" and event.kind in ("done", "timeout"))):
+            if event is not None and event.kind == "fell":
+                kind = "fell"
                 break
-        kind = event.kind if event is not None else "timeout"
+            if event is not None and event.command == "walk_to" and event.kind in ("done", "timeout"):
+                kind = event.kind
+                if controller.fsm_state == "qp_stand":
+                    break
+                stop_requested = True  # a walk timeout leaves the trot running: stop it
+                controller.stand()
+            if stop_requested:
+                if controller.fsm_state == "qp_stand":
+                    break
+                continue
+            if k % 20 == 0:
+                base = scene.base_pose()
+                near = (np.linalg.norm(base[:2, 3] - np.array(target[:2])) < WALK_NEAR_M
+                        and abs(_wrap(target[2] - yaw_of(base[:3, :3]))) < WALK_NEAR_RAD)
+                near_since = (near_since if near_since is not None else sim.time) if near else None
+                if near_since is not None and sim.time - near_since >= WALK_NEAR_S:
+                    kind, stop_requested = "stopped_near_target", True
+                    controller.stand()
+                    continue
+            if k % WALK_REISSUE_STEPS == WALK_REISSUE_STEPS - 1:
+                controller.walk_to(*target)
         if kind != "fell":
             for _ in range(int(round(self.config.walk_settle_s / CONTROL_DT_S))):
                 sim.step(controller.step(to_controller_state(sim.state())))
         base = scene.base_pose()
         error = float(np.linalg.norm(base[:2, 3] - np.array(target[:2])))
         object_base = (invert(base) @ scene.object_pose())[:2, 3]
-        return {"event": kind, "fell": kind == "fell", "sim_time_s": round(sim.time - t0, 3),
+        return {"event": kind, "fell": kind == "fell", "fsm_state": controller.fsm_state,
+                "sim_time_s": round(sim.time - t0, 3),
                 "target": [round(v, 4) for v in target], "position_error_m": round(error, 4),
                 "yaw_error_rad": round(abs(_wrap(target[2] - yaw_of(base[:3, :3]))), 4),
                 "object_base_xy": np.round(object_base, 4).tolist()}
