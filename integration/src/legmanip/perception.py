@@ -112,7 +112,7 @@ class RegistrationPose:
 
     name = "registration"
 
-    def __init__(self, method: str = "multi-rpmnet", **options):
+    def __init__(self, method: str = "multi-rpmnet+icp", **options):
         """`method` and `options` go to `ptreg.register`."""
         self.method = method
         self.options = options
@@ -129,8 +129,13 @@ class RegistrationPose:
             raise ValueError("registration needs the observed object points")
         goal_in_base = invert(scene.base_pose()) @ scene.goal_pose
         target = transform_points(goal_in_base, scene.model_points)
+        # Source normals face the camera that saw the points (the head camera, base frame). Flow and Chamfer
+        # ranks weigh equally: the tasks' boxes are symmetric, and only the flow rank (least motion) tells a
+        # box from its 180-degree turn; measured on 4 box-push-random resets: 3/4 sub-mm with weight 1,
+        # 1/4 with 4, 0/4 with ptreg's Chamfer-first default.
+        options = {"camera_position": scene.sim.camera_pose_base("head")[:3, 3], "chamfer_weight": 1.0} | self.options
         result = ptreg.register(np.asarray(observed_points_base, dtype=np.float64), target, method=self.method,
-                                **self.options)
+                                **options)
         self.last_result = result
         return result.transform
 
@@ -140,7 +145,7 @@ def make_pose_source(name: str, **options):
     if name == "ground_truth":
         return GroundTruthPose()
     if name.startswith("registration"):
-        method = name.split(":", 1)[1] if ":" in name else "multi-rpmnet"
+        method = name.split(":", 1)[1] if ":" in name else "multi-rpmnet+icp"
         return RegistrationPose(method, **options)
     raise ValueError(f"unknown pose source {name!r}; expected 'ground_truth' or 'registration[:method]'")
 
