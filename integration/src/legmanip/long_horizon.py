@@ -57,6 +57,7 @@ from legmanip.tasks import SUCCESS_MEAN_FLOW_M, Episode, TaskConfig, sample_epis
 
 CONTROL_DT_S = 0.001  # legsim and legctl both run at 1 kHz
 WALK_REISSUE_STEPS = 200  # re-command the walk target this often (control steps) until the walk is done
+WALK_CLOCK_STRETCH = 1.0 + 1e-10  # see LongPushRunner._walk
 WALK_NEAR_M, WALK_NEAR_RAD, WALK_NEAR_S = 0.03, 0.05, 0.6  # this close to the target this long: stop walking
 POLICY_TASK = "box-push-random"  # the close-goal task whose policy is reused for the sub-goals
 
@@ -403,7 +404,13 @@ class LongPushRunner:
         limit = int(round((controller.config.walk_timeout + 5.0) / CONTROL_DT_S))
         kind, near_since, stop_requested = "timeout", None, False
         for k in range(limit):
-            sim.step(controller.step(to_controller_state(sim.state())))
+            state = to_controller_state(sim.state())
+            # legctl stops the trot when (t - gait start) % half period < dt/2; float round-off puts about
+            # half of the exact boundaries just below a multiple (measured: 348 of 1200 missed in a row
+            # test), so a stop can wait many cycles. A clock stretched by 1e-10 (0.1 ns per second, nothing
+            # physical) lands every boundary on the hitting side (0 of 1200 missed).
+            controller_state = dataclasses.replace(state, time=state.time * WALK_CLOCK_STRETCH)
+            sim.step(controller.step(controller_state))
             event = controller.poll_event()
             if event is not None and event.kind == "fell":
                 kind = "fell"
