@@ -649,8 +649,12 @@ class LocoManipController:
         self._swing_progress = self._gait.swing_progress(t)
         self._yaw_rot = yaw_matrix(yaw)
         # Stop only at a half-cycle boundary, when all feet are down together.
-        phase_in_half = ((t - self._gait.start_time) % (cfg.gait.period / 2.0))
-        if self._stopping and phase_in_half < cfg.dt * 0.5 and t > self._gait.start_time + cfg.dt:
+        half_period = cfg.gait.period / 2.0
+        phase_in_half = (t - self._gait.start_time) % half_period
+        # Round-off puts about half of the half-cycle boundaries just below a multiple of the half period:
+        # measure the distance to the nearest boundary on either side, or the stop is missed.
+        at_boundary = min(phase_in_half, half_period - phase_in_half) < cfg.dt * 0.5
+        if self._stopping and at_boundary and t > self._gait.start_time + cfg.dt:
             self._gait = None
             self._stance[:] = True
             self._plan = None
