@@ -39,7 +39,12 @@ def bundled_checkpoint(task: str, method: str) -> Path | None:
 
 
 def make_policy(method: str, task: str, checkpoint: str | Path | None, seed: int, motion_scale_m: float):
-    """Returns an object with `act(Observation) -> Action` for a method."""
+    """Returns an object with `act(Observation) -> Action` for a method; unknown methods and missing
+    checkpoints raise."""
+    if method not in METHODS:
+        raise ValueError(f"unknown method {method!r}; expected one of {METHODS}")
+    if checkpoint is not None and not Path(checkpoint).exists():
+        raise FileNotFoundError(f"checkpoint {checkpoint} does not exist")
     if method == "planning":
         return pcpolicy.PlanningPolicy(legs=method_legs(method), motion_scale=motion_scale_m)
     # The baselines learn part of the action (trained by `legmanip train --method <baseline>`): random-location
@@ -148,9 +153,14 @@ def main(argv: list[str] | None = None) -> int:
     result = summarise(outcomes, task=args.task, method=args.method, sim=args.sim, fidelity=args.fidelity,
                        seed=args.seed, split=args.split if "multi" in args.task else None,
                        pose_source=args.pose_source)
-    text = json.dumps(result, indent=None if args.json else 2)
-    print(text)
-    if args.out:
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        args.out.write_text(text + "\n")
+    emit_json(result, compact=args.json, out=args.out)
     return 0
+
+
+def emit_json(result: dict, *, compact: bool, out: Path | None) -> None:
+    """Prints a result as JSON (one line when `compact`) and, when `out` is given, writes it there too."""
+    text = json.dumps(result, indent=None if compact else 2)
+    print(text)
+    if out:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(text + "\n")

@@ -30,7 +30,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import sys
 import time
 from dataclasses import dataclass
@@ -494,10 +493,6 @@ def make_policy(method: str, checkpoint: str | Path | None, motion_scale_m: floa
     (from `checkpoint`, or the checkpoint shipped for `task`); 'flow' / 'random-location' the baselines
     built on a learned policy. Raises FileNotFoundError when a learned method has no checkpoint.
     """
-    if method not in METHODS:
-        raise ValueError(f"unknown method {method!r}; expected one of {METHODS}")
-    if checkpoint is not None and not Path(checkpoint).exists():
-        raise FileNotFoundError(f"checkpoint {checkpoint} does not exist")
     return evaluate.make_policy(method, task, checkpoint, seed, motion_scale_m)
 
 
@@ -554,11 +549,7 @@ def main(argv: list[str] | None = None) -> int:
     report = summarise(outcomes, with_log=args.log, distance_m=args.distance, box_size_m=list(args.box), sim=args.sim,
                        fidelity="full", method=method, pose_source=args.pose_source, seed=args.seed,
                        max_steps=args.max_steps, subgoal_step_m=args.subgoal_step)
-    text = json.dumps(report, indent=None if args.json else 2)
-    print(text)
-    if args.out:
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        args.out.write_text(text + "\n")
+    evaluate.emit_json(report, compact=args.json, out=args.out)
     return 0
 
 
