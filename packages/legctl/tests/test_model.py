@@ -133,3 +133,29 @@ def test_robot_state_validation(stand_q):
         RobotState(**{**good, "q": np.zeros(11)})
     with pytest.raises(ValueError, match="non-finite"):
         RobotState(**{**good, "base_pos": np.array([np.nan, 0, 0])})
+
+
+def test_compiled_chain_kinematics_match_pinocchio(model):
+    # The compiled leg chains are the default path; pinocchio's algorithms are the reference.
+    assert model.uses_chain_kinematics
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        q = rng.uniform(model.joint_lower, model.joint_upper)
+        dq = rng.normal(scale=3.0, size=12)
+        gravity = rng.normal(scale=5.0, size=3)
+        fast = model.kinematics(q, dq, gravity_base=gravity)
+        reference = model.kinematics_pinocchio(q, dq, gravity_base=gravity)
+        for name in ("foot_pos", "foot_vel", "jacobians", "com", "gravity_torques"):
+            np.testing.assert_allclose(getattr(fast, name), getattr(reference, name), atol=1e-12, err_msg=name)
+
+
+def test_kinematics_arrays_are_fresh_and_inputs_checked(model, stand_q):
+    first = model.kinematics(stand_q)
+    second = model.kinematics(stand_q + 0.1)
+    assert not np.shares_memory(first.foot_pos, second.foot_pos)
+    assert not np.allclose(first.foot_pos, second.foot_pos)
+    with pytest.raises(ValueError, match="finite"):
+        model.kinematics(np.full(12, np.nan))
+    with pytest.raises(ValueError, match="shape"):
+        model.kinematics(np.zeros(11))
+    np.testing.assert_allclose(model.kinematics(stand_q.tolist()).foot_pos, first.foot_pos)  # lists convert

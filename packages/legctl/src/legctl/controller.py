@@ -9,13 +9,20 @@ swinging leg gets Cartesian impedance control plus gravity compensation.
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections import deque
 
 import numpy as np
 
 from .estimation import make_estimator
 from .gait import GaitConfig, GaitSchedule, bezier_swing, min_jerk, raibert_foothold
-from .impedance import JOINT_LIMIT_BUFFER, ImpedanceGains, clip_torques, impedance_torques, joint_limit_torques
+from .impedance import (
+    ImpedanceGains,
+    clip_torques,
+    impedance_torques,
+    joint_limit_torques,
+    whole_body_torques,
+)
 from .model import RobotModel, UnreachableError
 from .mpc import GRAVITY, ConvexMPC, MPCConfig, MPCError, StandQPConfig, solve_stand_qp
 from .state import RobotState, cross3, quat_to_rpy, wrap_angle, yaw_matrix
@@ -139,16 +146,14 @@ class LocoManipController:
         self._events: deque[ControllerEvent] = deque()
         self._event_log: list[ControllerEvent] = []
         self.solve_times_ms: list[float] = []
-        self._stance_kd = np.asarray(cfg.stance_kd, dtype=np.float64)
+        self._stance_kd = np.broadcast_to(np.asarray(cfg.stance_kd, dtype=np.float64), (3,)).copy()
         self._max_push_force = float(cfg.max_push_force)
         self._manip_gains = (np.asarray(cfg.gains.kp, dtype=np.float64), np.asarray(cfg.gains.kd, dtype=np.float64))
         self._swing_gains = (np.asarray(cfg.swing_gains.kp, dtype=np.float64),
                              np.asarray(cfg.swing_gains.kd, dtype=np.float64))
         self._cos_fall_tilt = float(np.cos(cfg.fall_tilt))
-        # joint_limit_torques acts within 0.05 rad of a limit; outside that band it is exactly zero.
-        self._limit_lo = model.joint_lower + JOINT_LIMIT_BUFFER
-        self._limit_hi = model.joint_upper - JOINT_LIMIT_BUFFER
         self.reset()
+        self._warm_up_kernels()
 
     # --- public API -----------------------------------------------------------------------------------
     def reset(self) -> None:
@@ -187,6 +192,7 @@ class LocoManipController:
         self._event_log.clear()
         self.solve_times_ms.clear()
         self._foot_des_world = np.full((4, 3), np.nan)
+        self._foot_vel_des_world = np.zeros((4, 3))
         self._foot_reaction = None
         self._manipulation_force = np.zeros(3)
         self.estimator.reset()
@@ -325,39 +331,40 @@ class LocoManipController:
         self._update_fsm(est, kin, feet_w, com_w)
         forces = self._stance_forces(est, kin, feet_w, com_w)
         body_vel_ref = self._vel_ref if self._fsm == "walking" else self._com_vel_ref
-        # Stance legs: MPC force feed-forward plus Cartesian damping of the foot relative to the trunk at the
-        # control rate (the forces themselves only change every solve_every steps).
-        foot_force_b = -(forces @ rot) + self._stance_kd * (-(body_vel_ref @ rot) - kin.foot_vel)
-        tau = kin.gravity_torques + (foot_force_b[:, None, :] @ kin.jacobians).reshape(12)
-        self._foot_des_world[:] = np.nan
+        manipulating = self._fsm == "manipulation"
+        foot_des, foot_vel_des = self._foot_des_world, self._foot_vel_des_world
+        foot_des[:] = np.nan
+        foot_vel_des[:] = 0.0
         for leg in range(4):
-            if self._stance[leg]:
-                continue
-            sl = slice(3 * leg, 3 * leg + 3)
-            p_des_w, v_des_w = self._foot_reference(leg, est, feet_w)
-            self._foot_des_world[leg] = p_des_w
-            p_des_b = (p_des_w - est.base_pos) @ rot
-            omega_w = rot @ est.base_ang_vel
-            v_des_b = (v_des_w - est.base_lin_vel - cross3(omega_w, p_des_w - est.base_pos)) @ rot
-            kp, kd = self._manip_gains if self._fsm == "manipulation" else self._swing_gains
-            # impedance_torques() inlined with pre-converted gains (this runs every control step)
-            force = kp * (p_des_b - kin.foot_pos[leg]) + kd * (v_des_b - kin.foot_vel[leg])
-            if self._fsm == "manipulation":
-                # A blocked push grows the force with the overshoot (HACMan); cap it at what three stance legs
-                # can brace against.
-                magnitude = float(np.sqrt(force @ force))
-                if magnitude > self._max_push_force:
-                    force = force * (self._max_push_force / magnitude)
-            tau[sl] = kin.jacobians[leg].T @ force + kin.gravity_torques[sl]
-            if self._fsm == "manipulation":
-                self._manipulation_force = rot @ force
+            if not self._stance[leg]:
+                foot_des[leg], foot_vel_des[leg] = self._foot_reference(leg, est, feet_w)
+        kp, kd = self._manip_gains if manipulating else self._swing_gains
+        # Stance legs: MPC force feed-forward plus Cartesian damping of the foot relative to the trunk at the
+        # control rate (the forces themselves only change every solve_every steps). Free legs: impedance. A
+        # blocked push grows the force with the overshoot (HACMan); it is capped at what three stance legs can
+        # brace against.
+        tau, free_forces = whole_body_torques(
+            kin.jacobians, kin.foot_pos, kin.foot_vel, kin.gravity_torques, rot, self._stance, forces, body_vel_ref,
+            self._stance_kd, foot_des, foot_vel_des, est.base_pos, est.base_lin_vel, rot @ est.base_ang_vel, kp, kd,
+            self._max_push_force if manipulating else math.inf, est.q, est.dq, self.model.joint_lower,
+            self.model.joint_upper, self.model.torque_limits)
+        if manipulating and self._manip_leg is not None:
+            leg = self.model.leg_index(self._manip_leg)
+            if not self._stance[leg]:
+                self._manipulation_force = rot @ free_forces[leg]
                 # What the foot pushes on pushes back: -force on the trunk, at the foot (for the next MPC solve).
-                self._foot_reaction = (-(rot @ force), feet_w[leg] - com_w)
-        q = est.q
-        if (q < self._limit_lo).any() or (q > self._limit_hi).any():  # near a joint limit: virtual end stop
-            tau += joint_limit_torques(q, est.dq, self.model.joint_lower, self.model.joint_upper)
+                self._foot_reaction = (-self._manipulation_force, feet_w[leg] - com_w)
         self._steps += 1
-        return clip_torques(tau, self.model.torque_limits)
+        return tau
+
+    def _warm_up_kernels(self) -> None:
+        # The first call loads (or compiles) the compiled torque kernel: pay for it here, not at the first tick.
+        kin = self.model.kinematics(self._stand_q)
+        zeros = np.zeros((4, 3))
+        whole_body_torques(kin.jacobians, kin.foot_pos, kin.foot_vel, kin.gravity_torques, np.eye(3),
+                           np.ones(4, dtype=bool), zeros, np.zeros(3), self._stance_kd, zeros, zeros, np.zeros(3),
+                           np.zeros(3), np.zeros(3), *self._swing_gains, math.inf, self._stand_q, np.zeros(12),
+                           self.model.joint_lower, self.model.joint_upper, self.model.torque_limits)
 
     # --- internals: events and checks -----------------------------------------------------------------
     def _emit(self, kind: str, command: str, detail: str = "") -> None:
@@ -624,15 +631,15 @@ class LocoManipController:
                 self._swing_start = [None] * 4
                 self._plan = None
             return
-        yaw = est.rpy[2]
+        yaw = float(est.rpy[2])
         if self._walk_target is not None:
             tx, ty, tyaw = self._walk_target
-            error = np.array([tx - est.base_pos[0], ty - est.base_pos[1], 0.0])
+            ex, ey = tx - float(est.base_pos[0]), ty - float(est.base_pos[1])
             yaw_error = wrap_angle(tyaw - yaw)
-            dist = np.linalg.norm(error)
+            dist = math.hypot(ex, ey)
             speed = min(cfg.walk_speed, cfg.walk_position_gain * dist)
-            self._vel_ref = error / dist * speed if dist > 1e-6 else np.zeros(3)
-            self._yaw_rate_ref = float(np.clip(cfg.walk_yaw_gain * yaw_error, -cfg.walk_yaw_rate, cfg.walk_yaw_rate))
+            self._vel_ref = np.array([ex / dist * speed, ey / dist * speed, 0.0]) if dist > 1e-6 else np.zeros(3)
+            self._yaw_rate_ref = min(max(cfg.walk_yaw_gain * yaw_error, -cfg.walk_yaw_rate), cfg.walk_yaw_rate)
             if dist < cfg.walk_position_tolerance and abs(yaw_error) < cfg.walk_yaw_tolerance:
                 self._stopping = True
             if t - self._walk_started > cfg.walk_timeout:
@@ -645,8 +652,7 @@ class LocoManipController:
         if self._stopping:
             self._vel_ref = np.zeros(3)
             self._yaw_rate_ref = 0.0
-        contact = self._gait.contact(t)
-        self._swing_progress = self._gait.swing_progress(t)
+        contact, self._swing_progress = self._gait.contact_and_swing_progress(t)
         self._yaw_rot = yaw_matrix(yaw)
         # Stop only at a half-cycle boundary, when all feet are down together.
         half_period = cfg.gait.period / 2.0

@@ -40,6 +40,15 @@ class GaitSchedule:
         """(4,) bool: which legs are in stance at time t."""
         return self._phase(t) < self.config.duty
 
+    def contact_and_swing_progress(self, t: float) -> tuple[np.ndarray, list[float]]:
+        """contact(t) and swing_progress(t) (as a list) together, in scalar arithmetic: the per-tick call."""
+        cfg = self.config
+        elapsed = (float(t) - self.start_time) / cfg.period
+        duty = cfg.duty
+        phases = [(elapsed - offset) % 1.0 for offset in cfg.offsets]
+        progress = [0.0 if phase < duty else (phase - duty) / (1.0 - duty) for phase in phases]
+        return np.array([phase < duty for phase in phases]), progress
+
     def horizon(self, t0: float, n: int, dt: float) -> np.ndarray:
         """(n, 4) bool contact flags at the midpoints of n steps of dt starting at t0."""
         times = t0 + (np.arange(n) + 0.5) * dt
@@ -76,15 +85,15 @@ def raibert_foothold(hip_world: np.ndarray, base_pos: np.ndarray, base_vel: np.n
     rest of the swing; then the Raibert rule p = v T_stance / 2 + k (v - v_des) (motion_imitation's form)
     centres the stance under the hip. base_pos, base_vel, desired_vel: (3,) world, m and m/s; yaw_rate: rad/s.
     """
-    hip_world = np.asarray(hip_world, dtype=np.float64)
-    v = np.asarray(base_vel, dtype=np.float64)
-    v_des = np.asarray(desired_vel, dtype=np.float64)
-    offset = hip_world - np.asarray(base_pos, dtype=np.float64)
-    turning = np.array([-yaw_rate * offset[1], yaw_rate * offset[0], 0.0])  # yaw_rate e_z x offset
-    hip_future = hip_world + (v_des + turning) * swing_time_left
-    foothold = hip_future + (v_des + turning) * stance_duration / 2.0 + gain * (v - v_des)
-    foothold[2] = ground_height
-    return foothold
+    # Scalar arithmetic: called for every swing leg at every control tick.
+    hx, hy, _ = (float(v) for v in hip_world)
+    bx, by, _ = (float(v) for v in base_pos)
+    vx, vy, _ = (float(v) for v in base_vel)
+    dx, dy, _ = (float(v) for v in desired_vel)
+    # Commanded hip velocity: v_des + yaw_rate e_z x (hip - base).
+    cx, cy = dx - yaw_rate * (hy - by), dy + yaw_rate * (hx - bx)
+    lead = swing_time_left + stance_duration / 2.0
+    return np.array([hx + cx * lead + gain * (vx - dx), hy + cy * lead + gain * (vy - dy), float(ground_height)])
 
 
 def bezier_swing(start: np.ndarray, end: np.ndarray, height: float, s: float,
@@ -95,20 +104,19 @@ def bezier_swing(start: np.ndarray, end: np.ndarray, height: float, s: float,
     acceleration vanish at both ends. Vertical: (z0, z0, c, c, z1, z1) with c chosen so that the foot is
     `height` above the higher end point at mid-swing; vertical speed is zero at lift-off and touch-down.
     """
-    start = np.asarray(start, dtype=np.float64)
-    end = np.asarray(end, dtype=np.float64)
+    x0, y0, z0 = (float(v) for v in start)
+    x1, y1, z1 = (float(v) for v in end)
     s = min(max(float(s), 0.0), 1.0)
     r = 1.0 - s
-    z0, z1 = start[2], end[2]
     top = max(z0, z1) + height
     c = (32.0 * top - 6.0 * z0 - 6.0 * z1) / 20.0  # Bernstein weights at s = 1/2: 6/32, 20/32, 6/32
-    shape = 10 * s ** 3 * r ** 2 + 5 * s ** 4 * r + s ** 5
-    shape_rate = 30 * s ** 2 * r ** 2
-    pos = start + (end - start) * shape
-    vel = (end - start) * (shape_rate / duration)
-    b = (r ** 5, 5 * s * r ** 4, 10 * s ** 2 * r ** 3, 10 * s ** 3 * r ** 2, 5 * s ** 4 * r, s ** 5)
-    pos[2] = z0 * (b[0] + b[1]) + c * (b[2] + b[3]) + z1 * (b[4] + b[5])
-    vel[2] = 5.0 * ((c - z0) * 4 * s * r ** 3 + (z1 - c) * 4 * s ** 3 * r) / duration
+    s2, s3, r2 = s * s, s * s * s, r * r
+    shape = 10 * s3 * r2 + 5 * s3 * s * r + s3 * s2
+    rate = 30 * s2 * r2 / duration
+    z = z0 * (r2 * r2 * r + 5 * s * r2 * r2) + c * (10 * s2 * r2 * r + 10 * s3 * r2) + z1 * (5 * s3 * s * r + s3 * s2)
+    vz = 5.0 * ((c - z0) * 4 * s * r2 * r + (z1 - c) * 4 * s3 * r) / duration
+    pos = np.array([x0 + (x1 - x0) * shape, y0 + (y1 - y0) * shape, z])
+    vel = np.array([(x1 - x0) * rate, (y1 - y0) * rate, vz])
     return pos, vel
 
 

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 
 import numpy as np
 import pinocchio as pin
 import placo
 
+from .chain import ChainKinematics
 from .state import RobotState, matrix_to_quat, quat_to_matrix, yaw_matrix
 
 __all__ = [
@@ -24,6 +26,7 @@ __all__ = [
 
 LEG_NAMES = ("FL", "FR", "RL", "RR")
 GRAVITY_WORLD = np.array([0.0, 0.0, -9.81])
+_FLOAT64 = np.dtype(np.float64)
 
 
 class UnreachableError(ValueError):
@@ -122,6 +125,10 @@ class RobotModel:
         # Hip (abduction joint) origins in the base frame, for footholds and reach.
         pin.forwardKinematics(self.model, self.data, self._q_pin)
         self.hip_positions = np.array([self.data.oMi[j].translation for j in joint_ids[0::3]])
+        # Vectorised chain kinematics when the legs have the usual shape; pinocchio's algorithms otherwise.
+        self._chain = ChainKinematics.from_pinocchio(self.model, joint_ids, self._foot_ids)
+        if self._chain is not None:
+            self.kinematics(self._zero12)  # load (or compile) the kernel now, not inside someone's control loop
 
     @classmethod
     def from_urdf(cls, urdf_path: str, leg_names=LEG_NAMES, joint_names=None, foot_frames=None,
@@ -145,8 +152,9 @@ class RobotModel:
 
     # --- kinematics -----------------------------------------------------------------------------------
     def _check_q(self, q: np.ndarray, name: str = "q") -> np.ndarray:
-        q = np.asarray(q, dtype=np.float64)
-        if q.shape != (12,) or not np.isfinite(q @ q):
+        if q.__class__ is not np.ndarray or q.dtype is not _FLOAT64:  # the per-tick call skips the conversion
+            q = np.asarray(q, dtype=np.float64)
+        if q.shape != (12,) or not math.isfinite(q @ q):
             raise ValueError(f"{name} must be a finite (12,) vector, got shape {q.shape}")
         return q
 
@@ -154,6 +162,22 @@ class RobotModel:
                    gravity_base: np.ndarray | None = None) -> LegKinematics:
         """Feet, Jacobians, CoM and gravity torques at joint angles q (12,); dq (12,) for foot velocities;
         gravity_base (3,) gravity in the base frame (default (0, 0, -9.81), a level trunk)."""
+        q = self._check_q(q)
+        dq = self._zero12 if dq is None else self._check_q(dq, "dq")
+        g = GRAVITY_WORLD if gravity_base is None else np.asarray(gravity_base, dtype=np.float64)
+        if self._chain is None:
+            return self.kinematics_pinocchio(q, dq, g)
+        foot_pos, foot_vel, jac, com, gravity = self._chain.compute(q, dq, g)
+        return LegKinematics(foot_pos=foot_pos, foot_vel=foot_vel, jacobians=jac, com=com, gravity_torques=gravity)
+
+    @property
+    def uses_chain_kinematics(self) -> bool:
+        """Whether kinematics() runs the vectorised leg chains (True) or pinocchio's algorithms (False)."""
+        return self._chain is not None
+
+    def kinematics_pinocchio(self, q: np.ndarray, dq: np.ndarray | None = None,
+                             gravity_base: np.ndarray | None = None) -> LegKinematics:
+        """kinematics() computed by pinocchio's own algorithms (the reference the fast path is tested against)."""
         q = self._check_q(q)
         dq = self._zero12 if dq is None else self._check_q(dq, "dq")
         g = GRAVITY_WORLD if gravity_base is None else np.asarray(gravity_base, dtype=np.float64)

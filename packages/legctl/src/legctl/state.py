@@ -26,6 +26,8 @@ _SHAPES = {
     "foot_contact": (4,), "foot_force": (4, 3), "imu_acc": (3,), "imu_gyro": (3,), "imu_quat": (4,),
 }
 _FLOAT_SHAPES = tuple((name, shape) for name, shape in _SHAPES.items() if name != "foot_contact")
+_FLOAT64 = np.dtype(np.float64)
+_BOOL = np.dtype(bool)
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -46,29 +48,34 @@ class RobotState:
     imu_quat: np.ndarray = dataclasses.field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
 
     def __post_init__(self):
-        setter = object.__setattr__
+        # Runs every control tick: identity checks on dtype (float64 is a singleton) and one dot product for
+        # finiteness keep it to a few microseconds; anything unusual takes the slow, converting path.
+        fields = self.__dict__  # frozen dataclass without slots: writing here is how __init__ itself sets fields
         values = []
         for name, shape in _FLOAT_SHAPES:
-            value = getattr(self, name)
-            if type(value) is not np.ndarray or value.dtype != np.float64:
+            value = fields[name]
+            if value.__class__ is not np.ndarray or value.dtype is not _FLOAT64:
                 value = np.asarray(value, dtype=np.float64)
-                setter(self, name, value)
+                fields[name] = value
             if value.shape != shape:
                 raise ValueError(f"RobotState.{name} must have shape {shape}, got {value.shape}")
             values.append(value.ravel())
-        contact = np.asarray(self.foot_contact, dtype=bool)
+        contact = fields["foot_contact"]
+        if contact.__class__ is not np.ndarray or contact.dtype is not _BOOL:
+            contact = np.asarray(contact, dtype=bool)
+            fields["foot_contact"] = contact
         if contact.shape != (4,):
             raise ValueError(f"RobotState.foot_contact must have shape (4,), got {contact.shape}")
-        setter(self, "foot_contact", contact)
         flat = np.concatenate(values)
-        if not np.isfinite(flat @ flat + self.time):
+        if not math.isfinite(float(flat @ flat) + self.time):
             bad = [n for n, _ in _FLOAT_SHAPES if not np.all(np.isfinite(getattr(self, n)))]
             raise ValueError(f"RobotState fields contain non-finite values: {bad or ['time']}")
-        norm = float(np.sqrt(self.base_quat @ self.base_quat))
+        w, x, y, z = self.base_quat.tolist()
+        norm = math.sqrt(w * w + x * x + y * y + z * z)
         if not 0.5 < norm < 1.5:
             raise ValueError(f"RobotState.base_quat is not a unit quaternion (norm {norm:.3f})")
         if abs(norm - 1.0) > 1e-12:
-            setter(self, "base_quat", self.base_quat / norm)
+            fields["base_quat"] = self.base_quat / norm
 
     @functools.cached_property
     def rotation(self) -> np.ndarray:
@@ -151,7 +158,7 @@ def rpy_to_matrix(rpy: np.ndarray) -> np.ndarray:
 
 def yaw_matrix(yaw: float) -> np.ndarray:
     """(3,3) rotation about world z by yaw (rad)."""
-    c, s = np.cos(yaw), np.sin(yaw)
+    c, s = math.cos(yaw), math.sin(yaw)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
@@ -167,4 +174,4 @@ def cross3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def wrap_angle(angle: float) -> float:
     """Wrap an angle to (-pi, pi]."""
-    return float((angle + np.pi) % (2 * np.pi) - np.pi)
+    return float((angle + math.pi) % (2 * math.pi) - math.pi)

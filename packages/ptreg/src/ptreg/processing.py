@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 import open3d as o3d
 from scipy.spatial import cKDTree
@@ -55,10 +56,33 @@ def estimate_normals(
     return normals / np.maximum(length, 1e-12)
 
 
+@numba.njit(cache=True)
+def _farthest_point_kernel(points: np.ndarray, count: int, start: int) -> np.ndarray:
+    total = points.shape[0]
+    chosen = np.empty(count, dtype=np.int64)
+    distance = np.full(total, np.inf)
+    chosen[0] = start
+    last = start
+    for k in range(1, count):
+        # One pass: fold the last pick into the nearest-pick distances and find the farthest point.
+        x, y, z = points[last, 0], points[last, 1], points[last, 2]
+        best, best_distance = 0, -1.0
+        for i in range(total):
+            dx, dy, dz = points[i, 0] - x, points[i, 1] - y, points[i, 2] - z
+            d = min(distance[i], dx * dx + dy * dy + dz * dz)
+            distance[i] = d
+            if d > best_distance:
+                best, best_distance = i, d
+        chosen[k] = best
+        last = best
+    return chosen
+
+
 def farthest_point_sample(points, n: int, seed: int = 0) -> np.ndarray:
     """Return `n` indices (n,) into `points` (N, 3) chosen by farthest-point sampling from a seeded start.
 
-    n must be <= N (use `downsample_to_count` to pad). Deterministic for a given seed.
+    n must be <= N (use `downsample_to_count` to pad). Deterministic for a given seed; ties go to the lowest
+    index.
     """
     points = as_points(points, min_points=1)
     count = int(n)
@@ -66,18 +90,9 @@ def farthest_point_sample(points, n: int, seed: int = 0) -> np.ndarray:
         raise ValueError(f"n must be in [1, {len(points)}] for a cloud of {len(points)} points, got {n}")
     rng = np.random.default_rng(seed)
     start = int(rng.integers(len(points)))
-    # Open3D's C++ sampler is ~20x faster than the numpy loop; it returns points, so map them back.
-    picked = np.asarray(_cloud(points).farthest_point_down_sample(count, start_index=start).points)
-    indices = cKDTree(points).query(picked)[1].astype(np.int64)
-    if len(np.unique(indices)) == count:
-        return indices
-    chosen = np.empty(count, dtype=np.int64)  # duplicate points made the mapping ambiguous
-    chosen[0] = start
-    distance = np.sum((points - points[chosen[0]]) ** 2, axis=1)
-    for i in range(1, count):
-        chosen[i] = int(np.argmax(distance))
-        np.minimum(distance, np.sum((points - points[chosen[i]]) ** 2, axis=1), out=distance)
-    return chosen
+    # A compiled loop that returns indices: Open3D's sampler returns points, and mapping those back through a
+    # k-d tree of the whole cloud cost more than the sampling itself.
+    return _farthest_point_kernel(np.ascontiguousarray(points, dtype=np.float64), count, start)
 
 
 def voxel_downsample(points, voxel: float) -> np.ndarray:
