@@ -112,7 +112,7 @@ def test_short_long_push_walks_and_brings_the_box_much_closer():
     assert outcome.final_y_error_m < 0.05
     walks = [record for record in outcome.log if record.kind == "walk"]
     for walk in walks:  # every walk ended with the box back in front of the FL foot
-        assert walk.detail["event"] in ("done", "stopped_near_target"), walk.detail
+        assert walk.detail["event"] == "done", walk.detail
         assert walk.detail["fsm_state"] == "qp_stand", walk.detail
         assert walk.detail["object_base_xy"] == pytest.approx([0.36, 0.11], abs=0.04), walk.detail
     pushes = [record for record in outcome.log if record.kind == "push"]

@@ -55,9 +55,6 @@ from legmanip.scene import EpisodeScene, build_episode_scene
 from legmanip.tasks import SUCCESS_MEAN_FLOW_M, Episode, TaskConfig, sample_episode, task_config, with_overrides
 
 CONTROL_DT_S = 0.001  # legsim and legctl both run at 1 kHz
-WALK_REISSUE_STEPS = 200  # re-command the walk target this often (control steps) until the walk is done
-WALK_CLOCK_STRETCH = 1.0 + 1e-10  # see LongPushRunner._walk
-WALK_NEAR_M, WALK_NEAR_RAD, WALK_NEAR_S = 0.03, 0.05, 0.6  # this close to the target this long: stop walking
 POLICY_TASK = "box-push-random"  # the close-goal task whose policy is reused for the sub-goals
 
 
@@ -387,13 +384,9 @@ class LongPushRunner:
     def _walk(self, scene: EpisodeScene, controller, target: tuple[float, float, float]) -> dict:
         """Commands walk_to(target) and runs the FSM until the robot stands at it again; returns what happened.
 
-        Two behaviours of legctl's walk are worked around here (measured in 1 m runs; see the report):
-        the trot stops only on an exact half-cycle boundary of the float sim time, which it can miss for many
-        cycles while trotting in place without position feedback (it drifts); and its position converges to
-        about the 2 cm tolerance, so a walk can hover just outside it until the 40 s timeout. So the target is
-        re-commanded every WALK_REISSUE_STEPS (position feedback back on), and once the base has stayed within
-        WALK_NEAR_M / WALK_NEAR_RAD of the target for WALK_NEAR_S the walk is ended with stand(). Either way
-        the loop returns only with the FSM back in QP Stand (or fallen).
+        legctl ends the walk itself: at the target's tolerance, or stalled within a few centimetres of it (the
+        event's detail says how far), or at its timeout, after which the trot is stopped with stand(). The
+        loop returns only with the FSM back in QP Stand (or fallen).
         """
         sim = scene.sim
         t0 = sim.time
@@ -401,15 +394,9 @@ class LongPushRunner:
             pass
         controller.walk_to(*target)
         limit = int(round((controller.config.walk_timeout + 5.0) / CONTROL_DT_S))
-        kind, near_since, stop_requested = "timeout", None, False
-        for k in range(limit):
-            state = to_controller_state(sim.state())
-            # legctl stops the trot when (t - gait start) % half period < dt/2; float round-off puts about
-            # half of the exact boundaries just below a multiple (measured: 348 of 1200 missed in a row
-            # test), so a stop can wait many cycles. A clock stretched by 1e-10 (0.1 ns per second, nothing
-            # physical) lands every boundary on the hitting side (0 of 1200 missed).
-            controller_state = dataclasses.replace(state, time=state.time * WALK_CLOCK_STRETCH)
-            sim.step(controller.step(controller_state))
+        kind, stop_requested = "timeout", False
+        for _ in range(limit):
+            sim.step(controller.step(to_controller_state(sim.state())))
             event = controller.poll_event()
             if event is not None and event.kind == "fell":
                 kind = "fell"
@@ -420,21 +407,8 @@ class LongPushRunner:
                     break
                 stop_requested = True  # a walk timeout leaves the trot running: stop it
                 controller.stand()
-            if stop_requested:
-                if controller.fsm_state == "qp_stand":
-                    break
-                continue
-            if k % 20 == 0:
-                base = scene.base_pose()
-                near = (np.linalg.norm(base[:2, 3] - np.array(target[:2])) < WALK_NEAR_M
-                        and abs(_wrap(target[2] - yaw_of(base[:3, :3]))) < WALK_NEAR_RAD)
-                near_since = (near_since if near_since is not None else sim.time) if near else None
-                if near_since is not None and sim.time - near_since >= WALK_NEAR_S:
-                    kind, stop_requested = "stopped_near_target", True
-                    controller.stand()
-                    continue
-            if k % WALK_REISSUE_STEPS == WALK_REISSUE_STEPS - 1:
-                controller.walk_to(*target)
+            if stop_requested and controller.fsm_state == "qp_stand":
+                break
         if kind != "fell":
             for _ in range(int(round(self.config.walk_settle_s / CONTROL_DT_S))):
                 sim.step(controller.step(to_controller_state(sim.state())))

@@ -191,6 +191,46 @@ def test_walk_to_commands_velocity_and_stops(model, fast_controller):
     assert abs(plant.yaw - 0.3) < 0.04
 
 
+class StuckPlant(KinematicPlant):
+    """Walks as commanded until 3 cm from x = 0.2, then no longer moves: a trot that cannot track small speeds."""
+
+    def step(self, controller) -> np.ndarray:
+        before = self.base_pos.copy()
+        tau = super().step(controller)
+        if self.base_pos[0] > 0.17:
+            self.base_pos[:2] = before[:2]
+        return tau
+
+
+def test_walk_that_stalls_near_the_target_stops_and_says_how_far(model, fast_controller):
+    ctl = fast_controller
+    plant = StuckPlant(model)
+    plant.track_feet = False
+    _run(plant, ctl, 0.05)
+    ctl.walk_to(0.2, 0.0, 0.0)
+    _run(plant, ctl, 10.0, until=lambda c: not c.busy)
+    assert ctl.fsm_state == "qp_stand"  # long before the 40 s timeout
+    done = [e for e in ctl.events if e.command == "walk_to"]
+    assert [e.kind for e in done] == ["done"]
+    assert "0.03" in done[0].detail and "no closer" in done[0].detail
+    assert done[0].time < 6.0
+
+
+def test_reissued_walk_restarts_the_timeout(model):
+    ctl = LocoManipController(model, dataclasses.replace(default_config(), walk_timeout=1.0, **FAST))
+    plant = KinematicPlant(model)
+    plant.track_feet = False
+    _run(plant, ctl, 0.05)
+    ctl.walk_to(3.0, 0.0, 0.0)  # too far for 1 s
+    for _ in range(3):
+        _run(plant, ctl, 0.8)
+        ctl.walk_to(3.0, 0.0, 0.0)  # re-commanded before each timeout
+    assert ctl.fsm_state == "walking"
+    assert "timeout" not in [e.kind for e in ctl.events]
+    _run(plant, ctl, 1.5)
+    assert "timeout" in [e.kind for e in ctl.events]
+
+
 def test_fall_goes_limp(model, fast_controller):
     ctl = fast_controller
     plant = KinematicPlant(model)

@@ -72,6 +72,12 @@ class ControllerConfig:
     walk_position_tolerance: float = 0.02  # m
     walk_yaw_tolerance: float = 0.03  # rad
     walk_timeout: float = 40.0  # s
+    # A trot's small-velocity tracking leaves the base a centimetre or two from the target: within this distance
+    # (and twice the yaw tolerance), a walk that has not got closer by walk_stall_progress for walk_stall_time
+    # stops there and reports how far off it is, rather than trotting in place until the timeout.
+    walk_stall_distance: float = 0.04  # m
+    walk_stall_progress: float = 0.002  # m
+    walk_stall_time: float = 1.0  # s
     settle_time: float = 0.5  # s in post-act COM shift / after walking before "done"
     fall_tilt: float = float(np.radians(45.0))
     fall_height: float = 0.12  # m
@@ -301,8 +307,12 @@ class LocoManipController:
         if self._fsm == "qp_stand":
             self._begin_walk(target)
         elif self._fsm == "walking":
+            # A new target while trotting: the gait goes on; the timeout and the progress watch start again.
             self._walk_target = target
             self._stopping = False
+            self._walk_started = self._time
+            self._walk_best = (math.inf, self._time)
+            self._walk_stop_detail = ""
         else:
             self._pending.append(("walk_to", *target))
 
@@ -558,6 +568,8 @@ class LocoManipController:
         self._set_state("walking", "start")
         self._command = "walk_to"
         self._walk_started = self._time
+        self._walk_best = (math.inf, self._time)  # closest distance so far and when it was reached
+        self._walk_stop_detail = ""
 
     def _update_fsm(self, est: RobotState, kin, feet_w, com_w) -> None:
         cfg = self.config
@@ -640,8 +652,17 @@ class LocoManipController:
             speed = min(cfg.walk_speed, cfg.walk_position_gain * dist)
             self._vel_ref = np.array([ex / dist * speed, ey / dist * speed, 0.0]) if dist > 1e-6 else np.zeros(3)
             self._yaw_rate_ref = min(max(cfg.walk_yaw_gain * yaw_error, -cfg.walk_yaw_rate), cfg.walk_yaw_rate)
-            if dist < cfg.walk_position_tolerance and abs(yaw_error) < cfg.walk_yaw_tolerance:
-                self._stopping = True
+            if dist < self._walk_best[0] - cfg.walk_stall_progress:
+                self._walk_best = (dist, t)
+            if not self._stopping:
+                if dist < cfg.walk_position_tolerance and abs(yaw_error) < cfg.walk_yaw_tolerance:
+                    self._stopping = True
+                    self._walk_stop_detail = "reached the walk target"
+                elif (dist < cfg.walk_stall_distance and abs(yaw_error) < 2.0 * cfg.walk_yaw_tolerance
+                      and t - self._walk_best[1] > cfg.walk_stall_time):
+                    self._stopping = True
+                    self._walk_stop_detail = (f"stopped {dist:.3f} m / {abs(yaw_error):.3f} rad from the walk "
+                                              f"target (no closer in {cfg.walk_stall_time:.1f} s)")
             if t - self._walk_started > cfg.walk_timeout:
                 self._emit("timeout", "walk_to", f"target not reached after {cfg.walk_timeout} s")
                 self._stopping = True
@@ -672,7 +693,7 @@ class LocoManipController:
             self._vel_ref = np.zeros(3)
             self._yaw_rate_ref = 0.0
             if self._walk_target is not None:
-                self._emit("done", "walk_to", "reached the walk target")
+                self._emit("done", "walk_to", self._walk_stop_detail or "reached the walk target")
             self._walk_target = None
             self._command = "stand"
             return
