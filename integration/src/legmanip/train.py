@@ -135,6 +135,9 @@ def main(argv: list[str] | None = None) -> int:
                         help="proxy fidelity's simulator/controller period, s (halves the cost at 0.002; the "
                              "proxy-to-full gap is measured, not assumed)")
     parser.add_argument("--learning-starts", type=int, default=None, help="default: min(10000, steps / 5)")
+    parser.add_argument("--buffer-size", type=int, default=None,
+                        help="replay capacity in transitions (default: --steps, every transition of the run); a "
+                             "resumed run keeps its first run's capacity")
     parser.add_argument("--checkpoint-every", type=int, default=200)
     parser.add_argument("--eval-every", type=int, default=0)
     parser.add_argument("--eval-episodes", type=int, default=10)
@@ -155,6 +158,9 @@ def main(argv: list[str] | None = None) -> int:
         model = pcpolicy.HybridTD3.load_training_state(checkpoint, env)
         model.set_logger(_logger(args.out))
         print(f"resumed from {checkpoint} at {model.num_timesteps} env steps", file=sys.stderr)
+        if args.steps > model.replay_buffer.buffer_size:
+            print(f"note: the replay buffer holds {model.replay_buffer.buffer_size} transitions; beyond that the "
+                  f"oldest are replaced", file=sys.stderr)
     else:
         if args.resume:
             print(f"no checkpoint in {checkpoint}: starting fresh", file=sys.stderr)
@@ -162,7 +168,7 @@ def main(argv: list[str] | None = None) -> int:
         # The replay buffer holds every transition of the run (800 points x 3 per observation, twice): size it
         # to the run rather than to SB3's 1M default, which would not fit in memory.
         agent_config = pcpolicy.default_config(legs=legs, scale=args.network, learning_starts=learning_starts,
-                                               buffer_size=max(args.steps, 1),
+                                               buffer_size=max(args.buffer_size or args.steps, 1),
                                                **method_overrides(args.method, env_config.executor.motion_scale_m))
         model = pcpolicy.HybridTD3("PointCloudPolicy", env, agent_config, seed=args.seed)
         model.set_logger(_logger(args.out))
@@ -192,6 +198,13 @@ def main(argv: list[str] | None = None) -> int:
 def _logger(out: Path):
     from stable_baselines3.common.logger import configure
 
+    # SB3's CSV writer truncates progress.csv: keep the rows of earlier (interrupted) runs beside it.
+    progress = out / "tb" / "progress.csv"
+    if progress.exists() and progress.stat().st_size > 0:
+        part = 1
+        while (progress.parent / f"progress.{part}.csv").exists():
+            part += 1
+        progress.rename(progress.parent / f"progress.{part}.csv")
     return configure(str(out / "tb"), ["tensorboard", "csv"])
 
 

@@ -2,9 +2,10 @@
 
 import dataclasses
 
-import legsim
 import numpy as np
 import pytest
+
+import legsim
 from legsim import GO1, DepthNoise
 from legsim.robot import quat_to_matrix
 

@@ -6,6 +6,7 @@ import sys
 
 import numpy as np
 import pytest
+
 from legsim import crosscheck as cc
 
 

@@ -1,8 +1,9 @@
 """Object sets and scenes."""
 
-import legsim
 import numpy as np
 import pytest
+
+import legsim
 from legsim.objects import MULTI_MESH_IDS, multi_test_names, multi_train_names, with_pose
 from legsim.scene import convex_hull_mesh, polyhedron_inertia
 

@@ -1,8 +1,9 @@
 """The one Go1 description and its two generated files."""
 
-import legsim
 import numpy as np
 import pytest
+
+import legsim
 from legsim import FOOT_NAMES, GO1, JOINT_NAMES, LEG_NAMES
 from legsim.generate import generate_mjcf, generate_urdf
 

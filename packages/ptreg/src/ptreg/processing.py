@@ -11,7 +11,6 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 import open3d as o3d
-from scipy.spatial import cKDTree
 
 from ._checks import as_points, as_vector3, positive
 

@@ -1,0 +1,50 @@
+"""`legmanip train` on a tiny budget: it learns from the environment, checkpoints, and resumes without loss."""
+
+import json
+
+import pytest
+import torch
+
+import pcpolicy
+from legmanip import train
+
+
+def _train(out, steps, *extra):
+    args = ["--task", "box-push-fixed", "--method", "ours-left-leg", "--steps", str(steps), "--learning-starts", "3",
+            "--n-envs", "1", "--seed", "0", "--out", str(out), "--checkpoint-every", "2", "--buffer-size", "8",
+            "--no-progress", *extra]
+    assert train.main(args) == 0
+
+
+def test_training_checkpoints_and_resumes_without_loss(tmp_path, capsys):
+    out = tmp_path / "run"
+    _train(out, 4)
+    first = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert first["env_steps"] == 4
+    config = json.loads((out / "train_config.json").read_text())
+    assert config["task"] == "box-push-fixed" and config["seed"] == 0 and "legctl" in config["legmanip"]
+    checkpoint = out / "checkpoint"
+    saved = pcpolicy.HybridTD3.load_training_state(checkpoint, env=None)
+    assert saved.num_timesteps == 4 and saved.replay_buffer.size() == 4
+    critic_before = {k: v.clone() for k, v in saved.policy.critic.state_dict().items()}
+
+    progress = out / "tb" / "progress.csv"
+    progress.write_text(progress.read_text() + "rows,of,the,first,run\n")
+
+    # Resume to 6 steps: counters continue, the buffer keeps the first four transitions, updates change the critic.
+    _train(out, 6, "--resume")
+    second = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert second["env_steps"] == 6
+    resumed = pcpolicy.HybridTD3.load_training_state(checkpoint, env=None)
+    assert resumed.num_timesteps == 6 and resumed.replay_buffer.size() == 6
+    assert any(not torch.equal(critic_before[k], v) for k, v in resumed.policy.critic.state_dict().items())
+    # Both runs' logs are kept: the resumed run does not truncate the first one's rows.
+    assert "rows,of,the,first,run" in (out / "tb" / "progress.1.csv").read_text()
+    # The exported policy is what eval loads.
+    policy = pcpolicy.Policy.from_checkpoint(out / "policy.pt")
+    assert policy.legs == ("FL",)
+
+
+def test_unknown_method_is_refused(tmp_path):
+    with pytest.raises(SystemExit):
+        train.main(["--task", "box-push-fixed", "--method", "magic", "--steps", "2", "--out", str(tmp_path)])
