@@ -41,14 +41,18 @@ def critic_map_figure(observation: pcpolicy.Observation, action: pcpolicy.Action
         label = "goal flow (m) — no critic: planning baseline"
     contact = points[action.point_index]
     motion = np.asarray(action.motion) * motion_scale_m
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.6), layout="constrained")
     for ax, (i, j, name) in zip(axes, ((0, 1, "top view (x, y)"), (0, 2, "side view (x, z)")), strict=True):
         ax.scatter(goal[:, i], goal[:, j], s=4, c="tab:blue", alpha=0.35, label="goal cloud")
         sc = ax.scatter(points[:, i], points[:, j], s=6, c=colour, cmap="viridis", label="observed object")
         ax.scatter([contact[i]], [contact[j]], s=80, c="red", marker="*", label="chosen contact")
-        ax.annotate("", xy=(contact[i] + motion[i], contact[j] + motion[j]), xytext=(contact[i], contact[j]),
+        end = (contact[i] + motion[i], contact[j] + motion[j])
+        # The arrow's head may lie beyond the clouds: widen the limits to it, or matplotlib clips the arrow away.
+        ax.update_datalim([end])
+        ax.autoscale_view()
+        ax.annotate("", xy=end, xytext=(contact[i], contact[j]), annotation_clip=False,
                     arrowprops=dict(arrowstyle="->", color="red", lw=2))
-        ax.set_aspect("equal")
+        ax.set_aspect("equal", adjustable="datalim")
         ax.set_title(name)
         ax.set_xlabel("x (m, base frame)")
         ax.set_ylabel(("y" if j == 1 else "z") + " (m, base frame)")
@@ -88,7 +92,7 @@ def main(argv: list[str] | None = None) -> int:
     # The policy: the bundled learned one, else the planning baseline (said plainly)
     checkpoint = args.checkpoint or bundled_checkpoint(args.task, "ours")
     method = "ours" if checkpoint else "planning"
-    note = ("bundled learned policy" if checkpoint else
+    note = (f"learned policy {checkpoint}" if args.checkpoint else "bundled learned policy" if checkpoint else
             "no learned policy is bundled for this task yet: running the planning baseline through the same "
             "camera, perception and controller loop")
     config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(method))
