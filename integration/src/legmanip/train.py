@@ -142,8 +142,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--eval-every", type=int, default=0)
     parser.add_argument("--eval-episodes", type=int, default=10)
     parser.add_argument("--no-progress", action="store_true")
+    parser.add_argument("--learner-threads", type=int, default=None,
+                        help="torch threads for the gradient updates (default: every core; SB3 alternates "
+                             "collecting and updating, so the env workers, one thread each, are idle then)")
     args = parser.parse_args(argv)
-    torch.set_num_threads(max(1, (os.cpu_count() or 2) // max(1, args.n_envs)))
+    # 2 threads instead of 1 cut a critic update from 133 to 85 ms on this machine (pcpolicy bench).
+    torch.set_num_threads(max(1, args.learner_threads or os.cpu_count() or 1))
 
     # Environments
     legs = method_legs(args.method)
