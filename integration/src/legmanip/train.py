@@ -162,9 +162,10 @@ def main(argv: list[str] | None = None) -> int:
         model = pcpolicy.HybridTD3.load_training_state(checkpoint, env)
         model.set_logger(_logger(args.out))
         print(f"resumed from {checkpoint} at {model.num_timesteps} env steps", file=sys.stderr)
-        if args.steps > model.replay_buffer.buffer_size:
-            print(f"note: the replay buffer holds {model.replay_buffer.buffer_size} transitions; beyond that the "
-                  f"oldest are replaced", file=sys.stderr)
+        capacity = model.replay_buffer.buffer_size * model.replay_buffer.n_envs  # SB3 stores per env
+        if args.steps > capacity:
+            print(f"note: the replay buffer holds {capacity} transitions; beyond that the oldest are replaced",
+                  file=sys.stderr)
     else:
         if args.resume:
             print(f"no checkpoint in {checkpoint}: starting fresh", file=sys.stderr)
