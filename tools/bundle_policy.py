@@ -1,0 +1,67 @@
+"""Copies a training run's policy into legmanip's package data, with how it was made recorded beside it.
+
+    python tools/bundle_policy.py RUN_DIR NAME [--note TEXT]
+
+RUN_DIR is a `legmanip train --out` directory (policy.pt, train_config.json, evals.jsonl, tb/progress*.csv);
+NAME is the file stem under integration/src/legmanip/checkpoints, e.g. `box-push-random__ours` (eval and the
+demo look up `{task}__{method}.pt`, then `any__{method}.pt`). Writes NAME.pt and NAME.json.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import hashlib
+import json
+import shutil
+from pathlib import Path
+
+CHECKPOINTS = Path(__file__).resolve().parents[1] / "integration" / "src" / "legmanip" / "checkpoints"
+
+
+def _last_progress_row(run: Path) -> dict:
+    rows = []
+    for path in sorted((run / "tb").glob("progress*.csv")):
+        with open(path) as handle:
+            rows.extend(csv.DictReader(handle))
+    rows = [r for r in rows if r.get("time/total_timesteps")]
+    return max(rows, key=lambda r: int(r["time/total_timesteps"])) if rows else {}
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("run", type=Path)
+    parser.add_argument("name")
+    parser.add_argument("--note", default="")
+    args = parser.parse_args()
+
+    policy = args.run / "policy.pt"
+    config = json.loads((args.run / "train_config.json").read_text())
+    evals_path = args.run / "evals.jsonl"
+    evals = [json.loads(line) for line in evals_path.read_text().splitlines() if line] if evals_path.exists() else []
+    last = _last_progress_row(args.run)
+
+    CHECKPOINTS.mkdir(parents=True, exist_ok=True)
+    target = CHECKPOINTS / f"{args.name}.pt"
+    shutil.copyfile(policy, target)
+    record = {
+        "checkpoint": target.name,
+        "sha256": hashlib.sha256(target.read_bytes()).hexdigest(),
+        "command": config["command"],
+        "resume": "the same command with --resume continues from RUN/checkpoint (model, optimisers, replay "
+                  "buffer, counters)",
+        "task": config["task"], "method": config["method"], "fidelity": config["fidelity"], "sim": config["sim"],
+        "seed": config["seed"], "env_steps": int(last.get("time/total_timesteps", config["steps"])),
+        "n_envs": config["n_envs"], "network": config["network"], "proxy_dt": config["proxy_dt"],
+        "learning_starts": config["learning_starts"], "versions": config["legmanip"],
+        "training_evals": evals,
+        "last_rollout": {k: last[k] for k in ("rollout/success_rate", "rollout/ep_rew_mean") if k in last},
+        "note": args.note,
+    }
+    (CHECKPOINTS / f"{args.name}.json").write_text(json.dumps(record, indent=2) + "\n")
+    print(json.dumps({"wrote": [str(target), str(CHECKPOINTS / f"{args.name}.json")]}))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
