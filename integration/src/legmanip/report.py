@@ -67,7 +67,9 @@ def bar_plot(results: list[dict], path: Path) -> Path:
 
     by_task: dict[str, dict[str, dict]] = defaultdict(dict)
     for r in results:
-        label = r["method"] if r.get("sim", "mujoco") == "mujoco" else f"{r['method']} ({r['sim']})"
+        # One bar per method, simulator and fidelity: MuJoCo at full fidelity is the plain method name.
+        where = [w for w in (r.get("sim", "mujoco"), r.get("fidelity", "full")) if w not in ("mujoco", "full")]
+        label = r["method"] + (f" ({', '.join(where)})" if where else "")
         by_task[r["task"]][label] = r
     tasks = sorted(by_task)
     methods = sorted({m for t in by_task.values() for m in t}, key=lambda m: (_method_rank(m.split(" ")[0]), m))
