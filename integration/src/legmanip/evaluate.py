@@ -30,11 +30,17 @@ def method_legs(method: str) -> tuple[str, ...]:
 
 
 def bundled_checkpoint(task: str, method: str) -> Path | None:
-    """Returns the shipped checkpoint of a learned method on a task, or None where none ships."""
-    for name in (f"{task}__{method}.pt", f"any__{method}.pt"):
-        path = CHECKPOINT_DIR / name
-        if path.exists():
-            return path
+    """Returns the shipped checkpoint of a learned method on a task, or None where none ships.
+
+    Looks for `{task}__{method}.pt`, then for that name in `aliases.json` (a policy trained on one task that
+    also serves another, e.g. box-push-fixed's goals lie inside box-push-random's), then `any__{method}.pt`.
+    """
+    name = f"{task}__{method}"
+    aliases_path = CHECKPOINT_DIR / "aliases.json"
+    aliases = json.loads(aliases_path.read_text()) if aliases_path.exists() else {}
+    for stem in (name, aliases.get(name), f"any__{method}"):
+        if stem is not None and (CHECKPOINT_DIR / f"{stem}.pt").exists():
+            return CHECKPOINT_DIR / f"{stem}.pt"
     return None
 
 
