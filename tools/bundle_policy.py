@@ -33,6 +33,8 @@ def main() -> int:
     parser.add_argument("run", type=Path)
     parser.add_argument("name")
     parser.add_argument("--note", default="")
+    parser.add_argument("--env-steps", type=int, default=None,
+                        help="env steps of the policy (default: the last logged row, which can lag a few steps)")
     args = parser.parse_args()
 
     policy = args.run / "policy.pt"
@@ -51,7 +53,7 @@ def main() -> int:
         "resume": "the same command with --resume continues from RUN/checkpoint (model, optimisers, replay "
                   "buffer, counters)",
         "task": config["task"], "method": config["method"], "fidelity": config["fidelity"], "sim": config["sim"],
-        "seed": config["seed"], "env_steps": int(last.get("time/total_timesteps", config["steps"])),
+        "seed": config["seed"], "env_steps": args.env_steps or int(last.get("time/total_timesteps", config["steps"])),
         "n_envs": config["n_envs"], "network": config["network"], "proxy_dt": config["proxy_dt"],
         "learning_starts": config["learning_starts"], "versions": config["legmanip"],
         "training_evals": evals,

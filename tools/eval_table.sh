@@ -21,6 +21,7 @@ cell() {  # task method sim fidelity [extra args...]
   echo "wrote $file"
 }
 
+# Two cells at a time, the ones the targets need first.
 cell box-push-random ours mujoco full &
 cell box-push-random ours pybullet full &
 wait
