@@ -123,6 +123,6 @@ def test_report_writes_table_and_plot(tmp_path):
     out = tmp_path / "out"
     assert report.main([str(tmp_path), "--out", str(out)]) == 0
     table = (out / "report.md").read_text()
-    assert "| box-push-random | mujoco | full | ours | 40 | 90 %" in table
+    assert "| box-push-random | mujoco | full | ours | 40 | 90.0 %" in table
     assert table.index("| ours |") < table.index("| flow |")
     assert (out / "success_rates.png").stat().st_size > 1000

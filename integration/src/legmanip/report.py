@@ -49,7 +49,7 @@ def markdown_table(results: list[dict]) -> str:
         lo, hi = r.get("ci95", (float("nan"), float("nan")))
         lines.append(
             f"| {r['task']} | {r.get('sim', '')} | {r.get('fidelity', '')} | {r['method']} | {r['episodes']} | "
-            f"{100 * r['success_rate']:.0f} % | {100 * lo:.0f}–{100 * hi:.0f} % | "
+            f"{100 * r['success_rate']:.1f} % | {100 * lo:.0f}–{100 * hi:.0f} % | "
             f"{r.get('mean_final_flow_m', float('nan')):.3f} | {r.get('falls', 0)} | {r.get('unreachable', 0)} |")
     return "\n".join(lines) + "\n"
 
