@@ -355,7 +355,7 @@ class LocoManipController:
         # brace against.
         tau, free_forces = whole_body_torques(
             kin.jacobians, kin.foot_pos, kin.foot_vel, kin.gravity_torques, rot, self._stance, forces, body_vel_ref,
-            self._stance_kd, foot_des, foot_vel_des, est.base_pos, est.base_lin_vel, rot @ est.base_ang_vel, kp, kd,
+            self._stance_kd, foot_des, foot_vel_des, est.base_pos, est.base_lin_vel, est.base_ang_vel_world, kp, kd,
             self._max_push_force if manipulating else math.inf, est.q, est.dq, self.model.joint_lower,
             self.model.joint_upper, self.model.torque_limits)
         if manipulating and self._manip_leg is not None:

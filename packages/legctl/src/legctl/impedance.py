@@ -12,6 +12,8 @@ __all__ = ["ImpedanceGains", "impedance_torques", "joint_limit_torques", "clip_t
            "JOINT_LIMIT_BUFFER"]
 
 JOINT_LIMIT_BUFFER = 0.05  # rad inside each joint limit where the virtual end stop acts
+JOINT_LIMIT_STIFFNESS = 200.0  # N m / rad of the virtual end stop
+JOINT_LIMIT_DAMPING = 2.0  # N m s / rad while inside the end-stop band
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -45,8 +47,8 @@ def impedance_torques(jacobian: np.ndarray, foot_pos: np.ndarray, foot_vel: np.n
 
 
 def joint_limit_torques(q: np.ndarray, dq: np.ndarray, lower: np.ndarray, upper: np.ndarray,
-                        buffer: float = JOINT_LIMIT_BUFFER, stiffness: float = 200.0,
-                        damping: float = 2.0) -> np.ndarray:
+                        buffer: float = JOINT_LIMIT_BUFFER, stiffness: float = JOINT_LIMIT_STIFFNESS,
+                        damping: float = JOINT_LIMIT_DAMPING) -> np.ndarray:
     """Restoring torques (N m) that act only within `buffer` rad of a joint limit (a virtual end stop)."""
     below = np.maximum(lower + buffer - q, 0.0)
     above = np.maximum(q - (upper - buffer), 0.0)
@@ -130,8 +132,8 @@ def whole_body_torques(jacobians: np.ndarray, foot_pos: np.ndarray, foot_vel: np
     """
     out = _whole_body_kernel(jacobians, foot_pos, foot_vel, gravity_torques, rotation, stance, stance_forces_world,
                              body_vel_world, stance_kd, foot_des_world, foot_vel_des_world, base_pos, base_lin_vel,
-                             omega_world, kp, kd, float(max_force), q, dq, lower, upper, JOINT_LIMIT_BUFFER, 200.0,
-                             2.0, torque_limits)
+                             omega_world, kp, kd, float(max_force), q, dq, lower, upper, JOINT_LIMIT_BUFFER,
+                             JOINT_LIMIT_STIFFNESS, JOINT_LIMIT_DAMPING, torque_limits)
     if not math.isfinite(out @ out):
         raise FloatingPointError(f"non-finite joint torques: {out[:12]}")
     return out[:12], out[12:].reshape(4, 3)

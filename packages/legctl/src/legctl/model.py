@@ -11,7 +11,7 @@ import pinocchio as pin
 import placo
 
 from .chain import ChainKinematics
-from .state import RobotState, matrix_to_quat, quat_to_matrix, yaw_matrix
+from .state import _FLOAT64, RobotState, matrix_to_quat, quat_to_matrix, yaw_matrix
 
 __all__ = [
     "LEG_NAMES",
@@ -26,7 +26,6 @@ __all__ = [
 
 LEG_NAMES = ("FL", "FR", "RL", "RR")
 GRAVITY_WORLD = np.array([0.0, 0.0, -9.81])
-_FLOAT64 = np.dtype(np.float64)
 
 
 class UnreachableError(ValueError):
