@@ -40,9 +40,18 @@ def test_training_checkpoints_and_resumes_without_loss(tmp_path, capsys):
     assert any(not torch.equal(critic_before[k], v) for k, v in resumed.policy.critic.state_dict().items())
     # Both runs' logs are kept: the resumed run does not truncate the first one's rows.
     assert "rows,of,the,first,run" in (out / "tb" / "progress.1.csv").read_text()
+    assert json.loads((out / "resumes.jsonl").read_text())["at_steps"] == 4
     # The exported policy is what eval loads.
     policy = pcpolicy.Policy.from_checkpoint(out / "policy.pt")
     assert policy.legs == ("FL",)
+
+
+def test_reach_filter_trains_and_refuses_the_random_location_baseline(tmp_path, capsys):
+    _train(tmp_path / "filtered", 5, "--reach-filter")
+    assert json.loads(capsys.readouterr().out.strip().splitlines()[-1])["env_steps"] == 5
+    with pytest.raises(SystemExit, match="ranks locations"):
+        train.main(["--task", "box-push-fixed", "--method", "random-location", "--steps", "2", "--n-envs", "1",
+                    "--out", str(tmp_path / "random"), "--reach-filter", "--no-progress"])
 
 
 def test_unknown_method_is_refused(tmp_path):

@@ -17,7 +17,7 @@ import numpy as np
 
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
-from legmanip.evaluate import bundled_checkpoint, make_policy, method_legs
+from legmanip.evaluate import bundled_checkpoint, make_policy, method_legs, with_reach_filter
 
 
 def critic_map_figure(observation: pcpolicy.Observation, action: pcpolicy.Action, path: Path,
@@ -85,6 +85,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--checkpoint", default=None)
     parser.add_argument("--out", type=Path, default=Path("out"))
+    parser.add_argument("--no-reach-filter", action="store_true",
+                        help="act on the critic map's top pair even where the leg cannot reach it")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args(argv)
     started = time.perf_counter()
@@ -96,10 +98,11 @@ def main(argv: list[str] | None = None) -> int:
             "no learned policy is bundled for this task yet: running the planning baseline through the same "
             "camera, perception and controller loop")
     config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(method))
-    policy = make_policy(method, args.task, checkpoint, args.seed, config.executor.motion_scale_m)
+    learned = make_policy(method, args.task, checkpoint, args.seed, config.executor.motion_scale_m)
 
     # One episode, recording frames during every primitive
     env = LegManipEnv(config, render_mode="rgb_array")
+    policy = with_reach_filter(learned, method, env, enabled=not args.no_reach_filter)
     obs, info = env.reset(seed=args.seed)
     frames = [env.sim.render(320, 240)]
     figure = None
@@ -109,7 +112,7 @@ def main(argv: list[str] | None = None) -> int:
         observation = pcpolicy.Observation.from_dict(obs)
         action = policy.act(observation)
         if figure is None:
-            q_map = policy.critic_map(observation) if hasattr(policy, "critic_map") else None
+            q_map = learned.critic_map(observation) if hasattr(learned, "critic_map") else None
             figure = critic_map_figure(observation, action, args.out / "critic_map.png", q_map,
                                        config.executor.motion_scale_m,
                                        f"{args.task}, step 1: {method} ({args.sim}, {args.fidelity})")
@@ -124,6 +127,7 @@ def main(argv: list[str] | None = None) -> int:
 
     summary = {
         "task": args.task, "sim": args.sim, "fidelity": args.fidelity, "method": method, "policy": note,
+        "reach_filter": policy is not learned,
         "success": bool(info["is_success"]), "final_flow_m": round(float(info["mean_flow_m"]), 4),
         "flow_per_step_m": [round(float(f), 4) for f in flows], "steps": steps,
         "artifacts": [str(video)] + ([str(figure)] if figure else []),

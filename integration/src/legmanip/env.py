@@ -91,6 +91,17 @@ class LegManipEnv(gym.Env):
         self._require_episode()
         return self._observation
 
+    def reachable_actions(self, leg: str, point_indices: np.ndarray, motions: np.ndarray) -> np.ndarray:
+        """Returns (K,) bool: whether touching object points `point_indices` (K,) of the last observation with
+        `leg` and pushing by `motions` (K, 3) in [-1, 1] would pass the controller's reachability test."""
+        self._require_episode()
+        if leg not in self.config.legs:
+            raise ValueError(f"leg {leg!r} is not one of this env's legs {self.config.legs}")
+        indices = np.asarray(point_indices, dtype=np.int64)
+        contacts = self._observation.object_points[indices].astype(np.float64)
+        pushes = np.asarray(motions, dtype=np.float64) * self.config.executor.motion_scale_m
+        return self.executor.reachable(self.scene, leg, contacts, pushes)
+
     def mean_flow(self) -> float:
         """Returns the object's current mean flow to its goal (m), from the simulator's ground truth."""
         self._require_episode()

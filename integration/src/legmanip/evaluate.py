@@ -17,10 +17,13 @@ import numpy as np
 
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
+from legmanip.reach_filter import ReachabilityFilter
 from legmanip.report import wilson_interval
 from legmanip.tasks import episodes
 
 METHODS = ("ours", "ours-left-leg", "random-location", "flow", "planning")
+#: Methods whose location comes from a critic-map ranking, which the reachability filter can walk down.
+RANKED_METHODS = ("ours", "ours-left-leg", "flow")
 CHECKPOINT_DIR = Path(__file__).parent / "checkpoints"
 
 
@@ -66,6 +69,11 @@ def make_policy(method: str, task: str, checkpoint: str | Path | None, seed: int
     if method == "flow":
         return pcpolicy.FlowPolicy(policy, motion_scale=motion_scale_m)
     return policy
+
+
+def with_reach_filter(policy, method: str, env: LegManipEnv, enabled: bool):
+    """Returns the policy behind the reachability filter where `enabled` and the method ranks locations."""
+    return ReachabilityFilter(policy, env) if enabled and method in RANKED_METHODS else policy
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -140,6 +148,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--checkpoint", default=None)
     parser.add_argument("--pose-source", default="ground_truth",
                         help="'ground_truth' or 'registration[:<ptreg method>]' (goal flow from the camera alone)")
+    parser.add_argument("--no-reach-filter", action="store_true",
+                        help="act on the critic map's top pair even when the leg cannot reach it "
+                             "(default for ours/ours-left-leg/flow: the best reachable pair)")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
     parser.add_argument("--progress", action="store_true")
@@ -154,11 +165,14 @@ def main(argv: list[str] | None = None) -> int:
                        task_overrides=tuple(overrides.items()), pose_source=args.pose_source)
     env = LegManipEnv(config)
     policy = make_policy(args.method, args.task, args.checkpoint, args.seed, config.executor.motion_scale_m)
+    policy = with_reach_filter(policy, args.method, env, enabled=not args.no_reach_filter)
     outcomes = run_episodes(env, policy, args.episodes, args.seed, progress=args.progress)
     env.close()
+    filtered = isinstance(policy, ReachabilityFilter)
     result = summarise(outcomes, task=args.task, method=args.method, sim=args.sim, fidelity=args.fidelity,
                        seed=args.seed, split=args.split if "multi" in args.task else None,
-                       pose_source=args.pose_source)
+                       pose_source=args.pose_source, checkpoint=str(args.checkpoint) if args.checkpoint else None,
+                       reach_filter=filtered, reach_filter_stats=policy.stats() if filtered else None)
     emit_json(result, compact=args.json, out=args.out)
     return 0
 

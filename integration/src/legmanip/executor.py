@@ -96,7 +96,17 @@ def _settle_object(scene, hold_step, max_s: float, speed: float) -> None:
                 break
 
 
-class ProxyExecutor:
+class _ReachabilityMixin:
+    """The controller's reachability test, shared by both fidelities."""
+
+    def reachable(self, scene, leg: str, contacts_base: np.ndarray, pushes_base: np.ndarray) -> np.ndarray:
+        """Returns (K,) bool: which contacts (K, 3) with push vectors (K, 3) (m, base frame now) the leg can
+        reach from the current stand, by the test the controller runs before a primitive."""
+        return legctl.reachable_contacts(self.model, self.controller_config, to_controller_state(scene.sim.state()),
+                                         leg, contacts_base, pushes_base)
+
+
+class ProxyExecutor(_ReachabilityMixin):
     """Trunk held at the COM-shifted pose; the manipulating leg under legctl's impedance executor."""
 
     fidelity = "proxy"
@@ -202,7 +212,7 @@ class ProxyExecutor:
                        self.config.settle_speed_mps)
 
 
-class FullExecutor:
+class FullExecutor(_ReachabilityMixin):
     """The whole robot on the ground under legctl's loco-manipulation FSM."""
 
     fidelity = "full"

@@ -23,8 +23,9 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
-from legmanip.evaluate import method_legs, run_episodes, summarise
+from legmanip.evaluate import RANKED_METHODS, method_legs, run_episodes, summarise
 from legmanip.executor import ExecutorConfig
+from pcpolicy import spaces as pc_spaces
 
 TRAINABLE_METHODS = ("ours", "ours-left-leg", "random-location", "flow")
 
@@ -75,6 +76,74 @@ def save_atomically(model: pcpolicy.HybridTD3, directory: Path) -> None:
         staging.rename(directory)
 
 
+class RolloutReachFilter:
+    """HybridTD3 action filter: a rollout's sampled (point, leg) that the leg cannot reach is replaced by a
+    reachable one, so that training steps are not spent on contacts the controller refuses (evaluation and the
+    demo act through `ReachabilityFilter` the same way).
+
+    The replacement is drawn from the same softmax(Q / β) location distribution, restricted to reachable pairs:
+    `draws` samples without replacement are tested in one call, the first reachable wins; failing that, the best
+    reachable pair of the top `max_candidates`; failing that, the original action stays (and earns its penalty).
+    The new pair's motion is the actor map's there plus the rollout's motion noise.
+    """
+
+    def __init__(self, venv, legs: tuple[str, ...], beta: float, motion_noise: float, seed: int, *,
+                 draws: int = 8, max_candidates: int = 32):
+        self.venv = venv
+        self.legs = legs
+        self.beta = beta
+        self.motion_noise = motion_noise
+        self.rng = np.random.default_rng(seed)
+        self.draws = draws
+        self.max_candidates = max_candidates
+        self.replaced = self.kept_unreachable = 0
+
+    def _reachable(self, env_index: int, leg: int, points: np.ndarray, motions: np.ndarray) -> np.ndarray:
+        return np.asarray(self.venv.env_method("reachable_actions", self.legs[leg], points, motions,
+                                               indices=[env_index])[0])
+
+    def _first_reachable(self, env_index: int, pairs: np.ndarray, motion_map: np.ndarray) -> int | None:
+        """Index into `pairs` (K, 2) of (point, leg) of the first reachable one, or None."""
+        ok = np.zeros(len(pairs), dtype=bool)
+        for leg in np.unique(pairs[:, 1]):
+            rows = pairs[:, 1] == leg
+            ok[rows] = self._reachable(env_index, int(leg), pairs[rows, 0], motion_map[pairs[rows, 0], leg])
+        return int(np.argmax(ok)) if ok.any() else None
+
+    def __call__(self, vectors: np.ndarray, choice) -> np.ndarray:
+        vectors = vectors.copy()
+        n_legs = choice.q_map.shape[2]
+        for i, vector in enumerate(vectors):
+            point, leg = int(vector[pc_spaces.POINT_INDEX_SLOT]), int(vector[pc_spaces.LEG_INDEX_SLOT])
+            motion_map = choice.motion_map[i]
+            if self._reachable(i, leg, np.array([point]), vector[None, pc_spaces.MOTION_SLOTS])[0]:
+                continue
+            flat_q = choice.q_map[i].reshape(-1).astype(np.float64)
+            weights = np.exp((flat_q - flat_q.max()) / self.beta)
+            weights[point * n_legs + leg] = 0.0
+            n_draws = min(self.draws, int(np.count_nonzero(weights)))
+            drawn = self.rng.choice(len(flat_q), size=n_draws, replace=False, p=weights / weights.sum())
+            ranked = np.argsort(-flat_q, kind="stable")[: self.max_candidates]
+            found = None
+            for candidates in (drawn, ranked):
+                pairs = np.stack(np.divmod(candidates, n_legs), axis=1)
+                k = self._first_reachable(i, pairs, motion_map)
+                if k is not None:
+                    found = pairs[k]
+                    break
+            if found is None:
+                self.kept_unreachable += 1
+                continue
+            motion = motion_map[found[0], found[1]]
+            if self.motion_noise > 0:
+                motion = np.clip(motion + self.rng.normal(0.0, self.motion_noise, size=3), -1.0, 1.0)
+            vectors[i, pc_spaces.POINT_INDEX_SLOT] = found[0]
+            vectors[i, pc_spaces.LEG_INDEX_SLOT] = found[1]
+            vectors[i, pc_spaces.MOTION_SLOTS] = motion
+            self.replaced += 1
+        return vectors
+
+
 class TrainingCallback(BaseCallback):
     """Checkpoints and evaluates every so many env steps; logs success to TensorBoard."""
 
@@ -97,6 +166,10 @@ class TrainingCallback(BaseCallback):
         for info in self.locals.get("infos", []):
             if "episode" in info:
                 self.logger.record_mean("rollout/success_rate", float(info.get("is_success", False)))
+        reach_filter = getattr(self.model, "action_filter", None)
+        if isinstance(reach_filter, RolloutReachFilter):
+            self.logger.record("rollout/reach_replaced", reach_filter.replaced)
+            self.logger.record("rollout/reach_kept_unreachable", reach_filter.kept_unreachable)
         if self.checkpoint_every and self.num_timesteps - self._last_checkpoint >= self.checkpoint_every:
             self._last_checkpoint = self.num_timesteps
             save_atomically(self.model, self.out / "checkpoint")
@@ -142,6 +215,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--eval-every", type=int, default=0)
     parser.add_argument("--eval-episodes", type=int, default=10)
     parser.add_argument("--no-progress", action="store_true")
+    parser.add_argument("--reach-filter", action="store_true",
+                        help="replace rollout actions the leg cannot reach by reachable draws from the same "
+                             "location distribution (RolloutReachFilter)")
     parser.add_argument("--learner-threads", type=int, default=None,
                         help="torch threads for the gradient updates (default: every core; SB3 alternates "
                              "collecting and updating, so the env workers, one thread each, are idle then)")
@@ -162,6 +238,9 @@ def main(argv: list[str] | None = None) -> int:
         model = pcpolicy.HybridTD3.load_training_state(checkpoint, env)
         model.set_logger(_logger(args.out))
         print(f"resumed from {checkpoint} at {model.num_timesteps} env steps", file=sys.stderr)
+        with open(args.out / "resumes.jsonl", "a") as log:  # what each continuation ran with
+            log.write(json.dumps({"at_steps": int(model.num_timesteps), "command": "legmanip train " + " ".join(
+                argv if argv is not None else sys.argv[1:]), "legmanip": _versions()}) + "\n")
         capacity = model.replay_buffer.buffer_size * model.replay_buffer.n_envs  # SB3 stores per env
         if args.steps > capacity:
             print(f"note: the replay buffer holds {capacity} transitions; beyond that the oldest are replaced",
@@ -186,6 +265,12 @@ def main(argv: list[str] | None = None) -> int:
         }, indent=2))
 
     # Learn
+    if args.reach_filter:
+        if args.method not in RANKED_METHODS:
+            raise SystemExit(f"--reach-filter needs a method that ranks locations ({', '.join(RANKED_METHODS)}); "
+                             f"{args.method} would stop being itself")
+        model.action_filter = RolloutReachFilter(env, legs, model.beta, model.config.exploration_noise,
+                                                 seed=args.seed + int(model.num_timesteps))
     remaining = args.steps - int(model.num_timesteps)
     callback = TrainingCallback(args.out, args.checkpoint_every, args.eval_every, env_config, args.eval_episodes,
                                 args.seed)

@@ -5,7 +5,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from legctl import LocoManipController, MPCError, RobotState, default_config
+from legctl import LocoManipController, MPCError, RobotState, default_config, reachable_contacts
 from legctl.state import matrix_to_quat, rpy_to_matrix, yaw_matrix
 
 FAST = dict(com_shift_time=0.3, lift_time=0.15, touch_time=0.1, push_speed=0.4, push_hold_time=0.05,
@@ -123,6 +123,43 @@ def test_unreachable_contact_is_reported_not_executed(model, fast_controller):
     assert ctl.fsm_state == "qp_stand"
     event = ctl.poll_event()
     assert event.kind == "unreachable" and "cannot reach" in event.detail
+
+
+def test_reachable_contacts_agrees_with_what_the_fsm_accepts(model, fast_controller):
+    plant = KinematicPlant(model)
+    _run(plant, fast_controller, 0.05)
+    state = plant.state()
+    hip = model.hip_positions[0]
+    # in reach; far ahead; reachable contact whose pre-contact point (4 cm back along the push) is not;
+    # one the right-front foot would need to cross the body for
+    contacts = np.array([[hip[0] + 0.1, 0.13, -0.2], [0.8, 0.1, -0.1], [hip[0] + 0.1, 0.13, -0.2],
+                         [hip[0] + 0.1, 0.13, -0.2]])
+    motions = np.array([[0.06, 0.0, 0.0], [0.1, 0.0, 0.0], [0.0, 0.0, -0.05], [0.06, 0.0, 0.0]])
+    legs = ["FL", "FL", "FL", "FR"]
+    answers = [bool(reachable_contacts(model, fast_controller.config, state, leg, c[None], m[None])[0])
+               for leg, c, m in zip(legs, contacts, motions, strict=True)]
+    assert answers[0] and not answers[1]
+    for leg, c, m, expected in zip(legs, contacts, motions, answers, strict=True):
+        ctl = LocoManipController(model, fast_controller.config)
+        fresh = KinematicPlant(model)
+        _run(fresh, ctl, 0.05)
+        assert ctl.manipulate(leg, c, m) == expected, (leg, c, m)
+    # batched call gives the per-row answers; the test has no side effects on a controller
+    batch = reachable_contacts(model, fast_controller.config, state, "FL", contacts[:3], motions[:3])
+    assert batch.tolist() == answers[:3]
+
+
+def test_reachable_contacts_rejects_bad_input(model):
+    state = KinematicPlant(model).state()
+    config = default_config()
+    with pytest.raises(ValueError, match=r"\(K, 3\)"):
+        reachable_contacts(model, config, state, "FL", np.zeros(3), np.ones(3))
+    with pytest.raises(ValueError, match="finite"):
+        reachable_contacts(model, config, state, "FL", np.full((1, 3), np.nan), np.ones((1, 3)))
+    with pytest.raises(ValueError, match="non-zero"):
+        reachable_contacts(model, config, state, "FL", np.zeros((1, 3)), np.zeros((1, 3)))
+    with pytest.raises(ValueError, match="manipulation leg"):
+        reachable_contacts(model, config, state, "RL", np.zeros((1, 3)), np.ones((1, 3)))
 
 
 def test_bad_commands_raise(model, fast_controller):

@@ -1,6 +1,6 @@
 """Loco-manipulation controller: kinematics, convex MPC, impedance control, gait, FSM, state estimation."""
 
-__version__ = "0.1.1"
+__version__ = "0.1.2"
 
 from . import state  # noqa: E402,F401
 from .controller import (  # noqa: E402
@@ -10,6 +10,7 @@ from .controller import (  # noqa: E402
     LegImpedanceExecutor,
     LocoManipController,
     default_config,
+    reachable_contacts,
 )
 from .estimation import GroundTruthEstimator, KalmanConfig, KalmanEstimator  # noqa: E402
 from .gait import GaitConfig, GaitSchedule, bezier_swing, raibert_foothold  # noqa: E402
@@ -65,6 +66,7 @@ __all__ = [
     "StandQPConfig",
     "StandQPSolution",
     "UnreachableError",
+    "reachable_contacts",
     "default_foot_frames",
     "default_joint_names",
     "solve_stand_qp",

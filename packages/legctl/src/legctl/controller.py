@@ -34,6 +34,7 @@ __all__ = [
     "LocoManipController",
     "LegImpedanceExecutor",
     "default_config",
+    "reachable_contacts",
     "FSM_STATES",
 ]
 
@@ -135,6 +136,51 @@ class _Plan:
     def __post_init__(self):
         # Byte keys make the per-step "does the plan still match the contact set" check cheap.
         self.schedule_keys = [row.tobytes() for row in np.asarray(self.schedule, dtype=bool)]
+
+
+def _approach_points_world(state: RobotState, contact_b: np.ndarray, motion_b: np.ndarray | None,
+                           precontact_offset: float) -> list[np.ndarray]:
+    """World points the foot must reach for a contact (3,) and motion (3,) given in the base frame of `state`:
+    the pre-contact point (precontact_offset m back along the motion) and the contact; the contact alone
+    when motion_b is None (lift_leg)."""
+    contact_w = state.base_pos + state.rotation @ contact_b
+    if motion_b is None:
+        return [contact_w]
+    motion_w = state.rotation @ motion_b
+    precontact_w = contact_w - precontact_offset * motion_w / np.linalg.norm(motion_w)
+    return [precontact_w, contact_w]
+
+
+def reachable_contacts(model: RobotModel, config: ControllerConfig, state: RobotState, leg: str,
+                       contacts_base: np.ndarray, motions_base: np.ndarray) -> np.ndarray:
+    """Returns (K,) bool: whether `manipulate(leg, contacts_base[k], motions_base[k])` from the four-leg stand
+    `state` would pass its reachability check (the COM shift is feasible, and the leg reaches the pre-contact
+    and contact points from the COM-shifted trunk pose). The same test the FSM runs, without side effects.
+
+    contacts_base, motions_base: (K, 3) m, base frame of `state`; motions must be non-zero.
+    """
+    contacts = np.asarray(contacts_base, dtype=np.float64)
+    motions = np.asarray(motions_base, dtype=np.float64)
+    if contacts.ndim != 2 or contacts.shape[1] != 3 or motions.shape != contacts.shape:
+        raise ValueError(f"contacts_base and motions_base must both be (K, 3), got {contacts.shape} and "
+                         f"{motions.shape}")
+    if not (np.all(np.isfinite(contacts)) and np.all(np.isfinite(motions))):
+        raise ValueError("contacts_base and motions_base must be finite")
+    if np.any(np.linalg.norm(motions, axis=1) < 1e-6):
+        raise ValueError("every motion must be non-zero")
+    if leg not in MANIPULATION_LEGS:
+        raise ValueError(f"manipulation leg must be one of {MANIPULATION_LEGS}, got {leg!r}")
+    reachable = np.zeros(len(contacts), dtype=bool)
+    try:
+        pose = model.com_shift_pose(leg, state.base_pos, state.base_quat, state.q, margin=config.com_shift_margin)
+    except UnreachableError:
+        return reachable
+    rot_s = yaw_matrix(quat_to_rpy(pose.base_quat)[2])
+    for k, (contact, motion) in enumerate(zip(contacts, motions, strict=True)):
+        reachable[k] = all(
+            model.inverse_kinematics(leg, rot_s.T @ (p - pose.base_pos), q_init=pose.q).success
+            for p in _approach_points_world(state, contact, motion, config.precontact_offset))
+    return reachable
 
 
 class LocoManipController:
@@ -470,14 +516,8 @@ class LocoManipController:
         to_shift_base = lambda p: rot_s.T @ (p - pose.base_pos)  # noqa: E731
         from_shift_base = lambda p: pose.base_pos + rot_s @ p  # noqa: E731
         contact_w = to_world(contact_b)
-        if motion_b is None:
-            points = [contact_w]
-        else:
-            motion_w = rot0 @ motion_b
-            direction = motion_w / np.linalg.norm(motion_w)
-            precontact_w = contact_w - cfg.precontact_offset * direction
-            points = [precontact_w, contact_w]
-        for p in points:
+        approach = _approach_points_world(state, contact_b, motion_b, cfg.precontact_offset)
+        for p in approach:
             res = self.model.inverse_kinematics(leg, to_shift_base(p), q_init=pose.q)
             if not res.success:
                 self._emit("unreachable", command,
@@ -499,6 +539,7 @@ class LocoManipController:
                                     label="place"))
             self._holding = True
         else:
+            precontact_w, motion_w = approach[0], rot0 @ motion_b
             segments.append(Segment(start=lift_w, end=precontact_w,
                                     duration=self._move_time(lift_w, precontact_w), label="approach"))
             segments.append(Segment(start=precontact_w, end=contact_w, duration=cfg.touch_time, label="touch"))

@@ -20,6 +20,7 @@ everywhere) and ``motion_policy="flow"`` (motion = goal flow / ``flow_motion_sca
 from __future__ import annotations
 
 import pathlib
+from collections.abc import Callable
 from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
@@ -350,6 +351,9 @@ class HybridTD3(TD3):
         self._n_actor_updates = 0
         self._n_target_updates = 0
         self._last_obs_indices: IndexArrays | None = None
+        #: Optional hook ``(vectors (B, 5), choice: LocationChoice) -> vectors (B, 5)`` applied to the exploring
+        #: rollout actions after the location choice (e.g. to replace pairs the robot cannot execute). Not saved.
+        self.action_filter: Callable[[np.ndarray, LocationChoice], np.ndarray] | None = None
         if _init_setup_model:  # (SB3's load() passes False and checks the saved spaces itself)
             if env is not None:
                 self._check_spaces()
@@ -466,6 +470,8 @@ class HybridTD3(TD3):
         else:
             choice = self.choose(observations, self._last_obs_indices, deterministic=False, explore=True)  # type: ignore[arg-type]
             vectors = encode_choice(choice)
+            if self.action_filter is not None:
+                vectors = np.asarray(self.action_filter(vectors, choice), dtype=np.float32)
         return vectors, vectors.copy()
 
     def _store_transition(
@@ -631,7 +637,7 @@ class HybridTD3(TD3):
     # -- persistence ----------------------------------------------------------------------------------------
 
     def _excluded_save_params(self) -> list[str]:
-        return [*super()._excluded_save_params(), "_last_obs_indices"]
+        return [*super()._excluded_save_params(), "_last_obs_indices", "action_filter"]
 
     def to_policy(self) -> Any:
         """Inference :class:`pcpolicy.Policy` with a copy of the current actor and critic."""

@@ -14,11 +14,12 @@ def _train(args: argparse.Namespace) -> int:
 
     config = TrainConfig(
         steps=args.steps, batch_size=args.batch_size, lr=args.lr, max_angle_deg=args.max_angle_deg,
+        task_fraction=args.task_fraction,
         seed=args.seed, max_minutes=args.max_minutes, val_every=args.val_every, save_every=args.save_every,
     )
     command = "python -m ptreg " + " ".join(shlex.quote(a) for a in sys.argv[1:])
     summary = train(config, default_config(), workdir=args.workdir, ship_dir=args.ship_dir, command=command,
-                    threads=args.threads)
+                    threads=args.threads, init_from=args.init_from)
     print(json.dumps(summary))
     return 0
 
@@ -71,6 +72,9 @@ def main(argv: list[str] | None = None) -> int:
     tr.add_argument("--batch-size", type=int, default=16)
     tr.add_argument("--lr", type=float, default=1e-3)
     tr.add_argument("--max-angle-deg", type=float, default=70.0)
+    tr.add_argument("--task-fraction", type=float, default=0.0,
+                    help="share of pairs (and validation cases) with the tasks' goal transforms (yaw +-180, flips)")
+    tr.add_argument("--init-from", default=None, help="start a new run from these RPM-Net weights (fine-tune)")
     tr.add_argument("--max-minutes", type=float, default=75.0, help="stop (and save) after this much training time")
     tr.add_argument("--val-every", type=int, default=250)
     tr.add_argument("--save-every", type=int, default=100)

@@ -43,6 +43,7 @@ class TrainConfig:
     inlier_weight: float = 0.01
     discount: float = 0.5
     max_angle_deg: float = 70.0
+    task_fraction: float = 0.0  # share of pairs whose transform comes from the tasks' distribution (views.task_transform)
     urdf_first: int = 100
     urdf_last: int = 899
     n_primitives: int = 300
@@ -88,11 +89,12 @@ class PairSampler:
         c = self.config
         pool = self.primitives if rng.random() < c.primitive_fraction else self.urdf
         shape = _scaled(pool[rng.integers(len(pool))], rng.uniform(*c.size_range))
+        relative = "task" if rng.random() < c.task_fraction else "bounded"
         while True:
             case = make_case(
                 shape,
                 rng,
-                relative="bounded",
+                relative=relative,
                 max_angle=np.radians(c.max_angle_deg),
                 n_source=c.n_view_points,
                 n_target=c.n_target_points,
@@ -151,7 +153,8 @@ def validation_set(config: TrainConfig, net: RPMNetConfig) -> list[tuple[RPMInpu
     indices = list(HELDOUT_URDF_INDICES)
     for k in range(config.val_cases):
         shape = random_urdf_shape(indices[k % len(indices)], n_points=config.shape_points, seed=k)
-        case = make_case(shape, rng, relative="bounded", max_angle=np.radians(config.max_angle_deg),
+        relative = "task" if k < round(config.task_fraction * config.val_cases) else "bounded"
+        case = make_case(shape, rng, relative=relative, max_angle=np.radians(config.max_angle_deg),
                          n_source=config.n_view_points, n_target=config.n_target_points, depth_noise=0.001)
         inputs = prepare_inputs(case.source, case.target, n_source=net.n_source, n_target=net.n_target,
                                 camera_position=case.camera_position, seed=k)
@@ -184,8 +187,13 @@ def train(
     ship_dir: str | None = None,
     command: str = "",
     threads: int = 1,
+    init_from: str | None = None,
 ) -> dict:
-    """Train (or resume from workdir/last.pt) and return the final summary."""
+    """Train (or resume from workdir/last.pt) and return the final summary.
+
+    init_from: an RPM-Net checkpoint whose weights start a new run (fine-tuning, e.g. to a wider rotation
+    range); ignored when workdir already holds a run to resume.
+    """
     torch.set_num_threads(threads)
     os.makedirs(workdir, exist_ok=True)
     state_path = os.path.join(workdir, "last.pt")
@@ -208,6 +216,12 @@ def train(
         torch.set_rng_state(state["torch_rng"])
         step, elapsed, history = state["step"], state["elapsed_s"], state["history"]
         print(f"resumed from {state_path} at step {step} ({elapsed / 60:.1f} min trained)", file=sys.stderr)
+    elif init_from is not None:
+        payload = torch.load(init_from, map_location="cpu", weights_only=False)
+        if payload["config"] != asdict(net):
+            raise ValueError(f"--init-from {init_from!r} was trained with net config {payload['config']}, not {asdict(net)}")
+        model.load_state_dict(payload["state_dict"])
+        print(f"initialised from {init_from} (its step {payload.get('extra', {}).get('step')})", file=sys.stderr)
     sampler = PairSampler(config, rng)
     val_items = validation_set(config, net)
 
@@ -225,6 +239,7 @@ def train(
             "finished": final,
             "machine": f"2-core CPU dev machine, torch threads={threads}, nice 10",
             "train_config": asdict(config),
+            "init_from": init_from,
             "net_config": asdict(net),
             "data": {
                 "random_urdfs_indices": f"{config.urdf_first:03d}-{config.urdf_last:03d} (000-099 reserved for legsim, "

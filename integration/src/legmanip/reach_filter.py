@@ -1,0 +1,80 @@
+"""Acting only where the leg can reach: the critic map's best (point, leg) that passes the controller's test.
+
+A critic-map policy ranks every (object point, leg) pair; the controller then refuses contacts its leg
+cannot reach after the COM shift, and the step is wasted. `ReachabilityFilter` walks the ranking from the
+top and returns the first pair the controller would accept (the same test, `legctl.reachable_contacts`,
+run on the env's current robot state), so a wasted step happens only when none of the top candidates is
+reachable. Used at evaluation and in the demo; `--no-reach-filter` turns it off.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+import pcpolicy
+from pcpolicy.policy import as_observation
+
+
+def scored_maps(policy, observation: pcpolicy.Observation) -> tuple[np.ndarray, np.ndarray]:
+    """Returns a policy's scores (N_o, L) and motions (N_o, L, 3) per object point and leg.
+
+    Supports pcpolicy.Policy (critic map at the actor map) and pcpolicy.FlowPolicy (critic map at the goal
+    flow); other policies have no ranking to filter and raise TypeError.
+    """
+    if isinstance(policy, pcpolicy.FlowPolicy):
+        motions = policy.flow_motions(observation)
+        return policy.policy.critic_map_at(observation, motions), motions
+    if isinstance(policy, pcpolicy.Policy) and policy.config.location_policy != "random":
+        return policy.maps(observation)
+    raise TypeError(f"{type(policy).__name__} does not rank (point, leg) pairs; nothing to filter")
+
+
+class ReachabilityFilter(pcpolicy.PointCloudPolicy):
+    """The wrapped policy's highest-scoring (point, leg) pair that the env's controller can reach.
+
+    policy: a pcpolicy.Policy or FlowPolicy; env: the LegManipEnv it acts in (queried for reachability at
+    the current robot state); max_candidates: how many top pairs to test before giving up and returning the
+    top pair anyway (the controller then reports it unreachable); chunk: pairs tested per call.
+    """
+
+    def __init__(self, policy, env, *, max_candidates: int = 64, chunk: int = 8):
+        if max_candidates < 1 or chunk < 1:
+            raise ValueError(f"max_candidates and chunk must be >= 1, got {max_candidates}, {chunk}")
+        self.policy = policy
+        self.env = env
+        self.legs = policy.legs
+        self.max_candidates = int(max_candidates)
+        self.chunk = int(chunk)
+        self.tested = 0  # pairs tested so far
+        self.skipped = 0  # acts whose top pair was unreachable and a lower-ranked one was chosen
+        self.exhausted = 0  # acts where none of the top max_candidates was reachable
+
+    def act(self, observation: pcpolicy.Observation) -> pcpolicy.Action:
+        """The best-scoring reachable (point, leg) and its motion; the top pair if none of the tested is."""
+        obs = as_observation(observation)
+        scores, motions = scored_maps(self.policy, obs)
+        if not np.all(np.isfinite(scores)):
+            raise ValueError("the policy's score map contains NaN or infinite values")
+        order = np.argsort(-scores, axis=None, kind="stable")[: self.max_candidates]
+        points, legs = np.unravel_index(order, scores.shape)
+        for start in range(0, len(order), self.chunk):
+            sl = slice(start, start + self.chunk)
+            ok = np.zeros(len(order[sl]), dtype=bool)
+            for leg_index in np.unique(legs[sl]):
+                mask = legs[sl] == leg_index
+                ok[mask] = self.env.reachable_actions(self.legs[leg_index], points[sl][mask],
+                                                      motions[points[sl][mask], leg_index])
+            self.tested += len(ok)
+            if ok.any():
+                k = start + int(np.argmax(ok))
+                self.skipped += int(k > 0)
+                return self._action(points[k], legs[k], motions)
+        self.exhausted += 1
+        return self._action(points[0], legs[0], motions)
+
+    def stats(self) -> dict:
+        """Returns the counters: pairs tested, acts that skipped their top pair, acts with none reachable."""
+        return {"tested": self.tested, "skipped_top": self.skipped, "none_reachable": self.exhausted}
+
+    def _action(self, point: int, leg: int, motions: np.ndarray) -> pcpolicy.Action:
+        return pcpolicy.Action(leg=self.legs[int(leg)], point_index=int(point), motion=motions[point, leg])
