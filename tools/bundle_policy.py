@@ -1,6 +1,6 @@
 """Copies a training run's policy into legmanip's package data, with how it was made recorded beside it.
 
-    python tools/bundle_policy.py RUN_DIR NAME [--note TEXT]
+    python tools/bundle_policy.py RUN_DIR NAME [--policy PATH] [--env-steps N] [--eval JSON ...] [--note TEXT]
 
 RUN_DIR is a `legmanip train --out` directory (policy.pt, train_config.json, evals.jsonl, tb/progress*.csv);
 NAME is the file stem under integration/src/legmanip/checkpoints, e.g. `box-push-random__ours` (eval and the
@@ -33,11 +33,16 @@ def main() -> int:
     parser.add_argument("run", type=Path)
     parser.add_argument("name")
     parser.add_argument("--note", default="")
+    parser.add_argument("--policy", type=Path, default=None,
+                        help="the policy file to ship (default RUN/policy.pt; e.g. RUN/checkpoint/policy.pt for a "
+                             "run stopped at a checkpoint)")
+    parser.add_argument("--eval", type=Path, nargs="*", default=[],
+                        help="`legmanip eval --out` JSON files of this policy, recorded beside it")
     parser.add_argument("--env-steps", type=int, default=None,
                         help="env steps of the policy (default: the last logged row, which can lag a few steps)")
     args = parser.parse_args()
 
-    policy = args.run / "policy.pt"
+    policy = args.policy or args.run / "policy.pt"
     config = json.loads((args.run / "train_config.json").read_text())
     evals_path = args.run / "evals.jsonl"
     evals = [json.loads(line) for line in evals_path.read_text().splitlines() if line] if evals_path.exists() else []
@@ -57,6 +62,9 @@ def main() -> int:
         "n_envs": config["n_envs"], "network": config["network"], "proxy_dt": config["proxy_dt"],
         "learning_starts": config["learning_starts"], "versions": config["legmanip"],
         "training_evals": evals,
+        "continuations": [json.loads(line) for line in (args.run / "resumes.jsonl").read_text().splitlines()
+                          if line] if (args.run / "resumes.jsonl").exists() else [],
+        "evaluations": [json.loads(path.read_text()) for path in args.eval],
         "last_rollout": {k: last[k] for k in ("rollout/success_rate", "rollout/ep_rew_mean") if k in last},
         "note": args.note,
     }

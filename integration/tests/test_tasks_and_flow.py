@@ -114,15 +114,17 @@ def test_wilson_interval_brackets_the_rate():
 
 
 def test_report_writes_table_and_plot(tmp_path):
-    for method, rate in (("ours", 0.9), ("flow", 0.3)):
+    for name, method, rate, filtered in (("ours", "ours", 0.9, True), ("flow", "flow", 0.3, True),
+                                         ("ours_raw", "ours", 0.6, False)):
         lo, hi = report.wilson_interval(int(rate * 40), 40)
-        (tmp_path / f"{method}.json").write_text(json.dumps({
+        (tmp_path / f"{name}.json").write_text(json.dumps({
             "task": "box-push-random", "method": method, "sim": "mujoco", "fidelity": "full", "episodes": 40,
             "success_rate": rate, "ci95": [lo, hi], "mean_final_flow_m": 0.02, "mean_steps": 4.0,
-            "falls": 0, "unreachable": 1}))
+            "falls": 0, "unreachable": 1, "reach_filter": filtered}))
     out = tmp_path / "out"
     assert report.main([str(tmp_path), "--out", str(out)]) == 0
     table = (out / "report.md").read_text()
     assert "| box-push-random | mujoco | full | ours | 40 | 90.0 %" in table
-    assert table.index("| ours |") < table.index("| flow |")
+    assert "| ours (no reach filter) | 40 | 60.0 %" in table
+    assert table.index("| ours |") < table.index("| ours (no reach filter) |") < table.index("| flow |")
     assert (out / "success_rates.png").stat().st_size > 1000

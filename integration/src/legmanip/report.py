@@ -37,10 +37,20 @@ def load_results(paths: list[Path]) -> list[dict]:
     return results
 
 
+def method_label(result: dict) -> str:
+    """Returns the method name, marked where the policy acted without the reachability filter it defaults to
+    (results written before the filter existed carry no `reach_filter` key and are marked too)."""
+    from legmanip.evaluate import RANKED_METHODS
+
+    if result["method"] in RANKED_METHODS and not result.get("reach_filter", False):
+        return f"{result['method']} (no reach filter)"
+    return result["method"]
+
+
 def markdown_table(results: list[dict]) -> str:
     """Returns a Markdown table: one row per (task, sim, fidelity, method) with success and 95 % interval."""
     rows = sorted(results, key=lambda r: (r["task"], r.get("sim", ""), r.get("fidelity", ""),
-                                          _method_rank(r["method"])))
+                                          _method_rank(r["method"]), method_label(r)))
     lines = [
         "| task | sim | fidelity | method | episodes | success | 95 % CI | mean final flow (m) | falls | unreachable |",
         "|---|---|---|---|---|---|---|---|---|---|",
@@ -48,7 +58,7 @@ def markdown_table(results: list[dict]) -> str:
     for r in rows:
         lo, hi = r.get("ci95", (float("nan"), float("nan")))
         lines.append(
-            f"| {r['task']} | {r.get('sim', '')} | {r.get('fidelity', '')} | {r['method']} | {r['episodes']} | "
+            f"| {r['task']} | {r.get('sim', '')} | {r.get('fidelity', '')} | {method_label(r)} | {r['episodes']} | "
             f"{100 * r['success_rate']:.1f} % | {100 * lo:.0f}–{100 * hi:.0f} % | "
             f"{r.get('mean_final_flow_m', float('nan')):.3f} | {r.get('falls', 0)} | {r.get('unreachable', 0)} |")
     return "\n".join(lines) + "\n"
@@ -69,7 +79,7 @@ def bar_plot(results: list[dict], path: Path) -> Path:
     for r in results:
         # One bar per method, simulator and fidelity: MuJoCo at full fidelity is the plain method name.
         where = [w for w in (r.get("sim", "mujoco"), r.get("fidelity", "full")) if w not in ("mujoco", "full")]
-        label = r["method"] + (f" ({', '.join(where)})" if where else "")
+        label = method_label(r) + (f" ({', '.join(where)})" if where else "")
         by_task[r["task"]][label] = r
     tasks = sorted(by_task)
     methods = sorted({m for t in by_task.values() for m in t}, key=lambda m: (_method_rank(m.split(" ")[0]), m))
