@@ -43,7 +43,7 @@ class TrainConfig:
     inlier_weight: float = 0.01
     discount: float = 0.5
     max_angle_deg: float = 70.0
-    task_fraction: float = 0.0  # share of pairs whose transform comes from the tasks' distribution (views.task_transform)
+    task_fraction: float = 0.0  # share of pairs with the tasks' goal transforms (views.task_transform)
     urdf_first: int = 100
     urdf_last: int = 899
     n_primitives: int = 300
@@ -206,7 +206,7 @@ def train(
     )
     rng = np.random.default_rng(config.seed)
     torch.manual_seed(config.seed)
-    step, elapsed, history = 0, 0.0, []
+    step, elapsed, history, commands = 0, 0.0, [], []
     if os.path.exists(state_path):
         state = torch.load(state_path, map_location="cpu", weights_only=False)
         model.load_state_dict(state["model"])
@@ -215,24 +215,29 @@ def train(
         rng.bit_generator.state = state["numpy_rng"]
         torch.set_rng_state(state["torch_rng"])
         step, elapsed, history = state["step"], state["elapsed_s"], state["history"]
+        commands = state.get("commands", [])
         print(f"resumed from {state_path} at step {step} ({elapsed / 60:.1f} min trained)", file=sys.stderr)
     elif init_from is not None:
         payload = torch.load(init_from, map_location="cpu", weights_only=False)
         if payload["config"] != asdict(net):
-            raise ValueError(f"--init-from {init_from!r} was trained with net config {payload['config']}, not {asdict(net)}")
+            raise ValueError(f"--init-from {init_from!r} was trained with net config {payload['config']}, "
+                             f"not {asdict(net)}")
         model.load_state_dict(payload["state_dict"])
         print(f"initialised from {init_from} (its step {payload.get('extra', {}).get('step')})", file=sys.stderr)
+    commands = [*commands, {"from_step": step, "command": command}]  # every invocation that trained this run
     sampler = PairSampler(config, rng)
     val_items = validation_set(config, net)
 
     def save(final: bool = False):
         torch.save({"model": model.state_dict(), "optimiser": optimiser.state_dict(), "schedule": schedule.state_dict(),
                     "numpy_rng": rng.bit_generator.state, "torch_rng": torch.get_rng_state(), "step": step,
-                    "elapsed_s": elapsed, "history": history, "config": asdict(config), "net": asdict(net)},
+                    "elapsed_s": elapsed, "history": history, "config": asdict(config), "net": asdict(net),
+                    "commands": commands},
                    state_path + ".tmp")
         os.replace(state_path + ".tmp", state_path)
         record = {
             "command": command,
+            "commands": commands,
             "step": step,
             "steps_planned": config.steps,
             "training_minutes": round(elapsed / 60, 2),
