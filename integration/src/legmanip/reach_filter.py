@@ -29,6 +29,16 @@ def scored_maps(policy, observation: pcpolicy.Observation) -> tuple[np.ndarray, 
     raise TypeError(f"{type(policy).__name__} does not rank (point, leg) pairs; nothing to filter")
 
 
+def first_reachable(reachable, pairs: np.ndarray, motion_map: np.ndarray) -> int | None:
+    """Returns the index into `pairs` (K, 2) of (point, leg index) of the first one that
+    `reachable(leg_index, points (k,), motions (k, 3)) -> (k,) bool` accepts, or None. One call per leg."""
+    ok = np.zeros(len(pairs), dtype=bool)
+    for leg in np.unique(pairs[:, 1]):
+        rows = pairs[:, 1] == leg
+        ok[rows] = reachable(int(leg), pairs[rows, 0], motion_map[pairs[rows, 0], leg])
+    return int(np.argmax(ok)) if ok.any() else None
+
+
 class ReachabilityFilter(pcpolicy.PointCloudPolicy):
     """The wrapped policy's highest-scoring (point, leg) pair that the env's controller can reach.
 
@@ -56,21 +66,19 @@ class ReachabilityFilter(pcpolicy.PointCloudPolicy):
         if not np.all(np.isfinite(scores)):
             raise ValueError("the policy's score map contains NaN or infinite values")
         order = np.argsort(-scores, axis=None, kind="stable")[: self.max_candidates]
-        points, legs = np.unravel_index(order, scores.shape)
-        for start in range(0, len(order), self.chunk):
-            sl = slice(start, start + self.chunk)
-            ok = np.zeros(len(order[sl]), dtype=bool)
-            for leg_index in np.unique(legs[sl]):
-                mask = legs[sl] == leg_index
-                ok[mask] = self.env.reachable_actions(self.legs[leg_index], points[sl][mask],
-                                                      motions[points[sl][mask], leg_index])
-            self.tested += len(ok)
-            if ok.any():
-                k = start + int(np.argmax(ok))
-                self.skipped += int(k > 0)
-                return self._action(points[k], legs[k], motions)
+        pairs = np.stack(np.unravel_index(order, scores.shape), axis=1)
+        for start in range(0, len(pairs), self.chunk):
+            chunk = pairs[start:start + self.chunk]
+            k = first_reachable(self._reachable, chunk, motions)
+            self.tested += len(chunk)
+            if k is not None:
+                self.skipped += int(start + k > 0)
+                return self._action(*chunk[k], motions)
         self.exhausted += 1
-        return self._action(points[0], legs[0], motions)
+        return self._action(*pairs[0], motions)
+
+    def _reachable(self, leg_index: int, points: np.ndarray, motions: np.ndarray) -> np.ndarray:
+        return self.env.reachable_actions(self.legs[leg_index], points, motions)
 
     def stats(self) -> dict:
         """Returns the counters: pairs tested, acts that skipped their top pair, acts with none reachable."""

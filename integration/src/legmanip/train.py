@@ -8,6 +8,7 @@ and the counters are written atomically every `--checkpoint-every` env steps to 
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import os
 import shutil
@@ -25,6 +26,7 @@ import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
 from legmanip.evaluate import RANKED_METHODS, method_legs, run_episodes, summarise
 from legmanip.executor import ExecutorConfig
+from legmanip.reach_filter import first_reachable
 from pcpolicy import spaces as pc_spaces
 
 TRAINABLE_METHODS = ("ours", "ours-left-leg", "random-location", "flow")
@@ -102,14 +104,6 @@ class RolloutReachFilter:
         return np.asarray(self.venv.env_method("reachable_actions", self.legs[leg], points, motions,
                                                indices=[env_index])[0])
 
-    def _first_reachable(self, env_index: int, pairs: np.ndarray, motion_map: np.ndarray) -> int | None:
-        """Index into `pairs` (K, 2) of (point, leg) of the first reachable one, or None."""
-        ok = np.zeros(len(pairs), dtype=bool)
-        for leg in np.unique(pairs[:, 1]):
-            rows = pairs[:, 1] == leg
-            ok[rows] = self._reachable(env_index, int(leg), pairs[rows, 0], motion_map[pairs[rows, 0], leg])
-        return int(np.argmax(ok)) if ok.any() else None
-
     def __call__(self, vectors: np.ndarray, choice) -> np.ndarray:
         vectors = vectors.copy()
         n_legs = choice.q_map.shape[2]
@@ -122,12 +116,13 @@ class RolloutReachFilter:
             weights = np.exp((flat_q - flat_q.max()) / self.beta)
             weights[point * n_legs + leg] = 0.0
             n_draws = min(self.draws, int(np.count_nonzero(weights)))
-            drawn = self.rng.choice(len(flat_q), size=n_draws, replace=False, p=weights / weights.sum())
+            drawn = (self.rng.choice(len(flat_q), size=n_draws, replace=False, p=weights / weights.sum())
+                     if n_draws else np.empty(0, dtype=np.int64))
             ranked = np.argsort(-flat_q, kind="stable")[: self.max_candidates]
             found = None
             for candidates in (drawn, ranked):
                 pairs = np.stack(np.divmod(candidates, n_legs), axis=1)
-                k = self._first_reachable(i, pairs, motion_map)
+                k = first_reachable(functools.partial(self._reachable, i), pairs, motion_map)
                 if k is not None:
                     found = pairs[k]
                     break
