@@ -100,14 +100,14 @@ def test_shipped_checkpoint_loads_and_beats_icp_on_large_rotations(shapes):
     assert "command" in info and "training_minutes" in info
     rng = np.random.default_rng(21)
     icp_hits = rpm_hits = 0
-    for k, shape in enumerate(shapes):
+    for k in range(16):  # 60-90 deg about random axes, each held-out shape twice
         axis = rng.normal(size=3)
-        case = case_with_rotation(shape, rng, axis_angle_to_matrix(axis, np.radians(50 + 2 * k)))
+        case = case_with_rotation(shapes[k % len(shapes)], rng, axis_angle_to_matrix(axis, np.radians(60 + 2 * k)))
         icp = register(case.source, case.target, "icp", camera_position=case.camera_position)
         rpm = register(case.source, case.target, "rpmnet", camera_position=case.camera_position)
         icp_hits += succeeded(case, icp, rot=10.0, trans=0.01)
         rpm_hits += succeeded(case, rpm, rot=10.0, trans=0.01)
-    assert rpm_hits > icp_hits, f"rpmnet {rpm_hits}/8 vs icp {icp_hits}/8 on 50-64 deg rotations"
+    assert rpm_hits > icp_hits, f"rpmnet {rpm_hits}/16 vs icp {icp_hits}/16 on 60-90 deg rotations"
 
 
 @pytest.mark.parametrize(
