@@ -28,6 +28,7 @@ from legmanip.evaluate import RANKED_METHODS, method_legs, run_episodes, summari
 from legmanip.executor import ExecutorConfig
 from legmanip.reach_filter import first_reachable
 from pcpolicy import spaces as pc_spaces
+from pcpolicy.maps import location_probabilities
 
 TRAINABLE_METHODS = ("ours", "ours-left-leg", "random-location", "flow")
 
@@ -112,8 +113,9 @@ class RolloutReachFilter:
             motion_map = choice.motion_map[i]
             if self._reachable(i, leg, np.array([point]), vector[None, pc_spaces.MOTION_SLOTS])[0]:
                 continue
-            flat_q = choice.q_map[i].reshape(-1).astype(np.float64)
-            weights = np.exp((flat_q - flat_q.max()) / self.beta)
+            flat_q = choice.q_map[i].reshape(-1)
+            # the rollout's own location distribution, softmax(Q / beta) over points x legs, minus the refused pair
+            weights = location_probabilities(torch.as_tensor(choice.q_map[i][None]), self.beta)[0].double().numpy()
             weights[point * n_legs + leg] = 0.0
             n_draws = min(self.draws, int(np.count_nonzero(weights)))
             drawn = (self.rng.choice(len(flat_q), size=n_draws, replace=False, p=weights / weights.sum())

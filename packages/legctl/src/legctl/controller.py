@@ -511,12 +511,11 @@ class LocoManipController:
             self._emit("unreachable", command, str(err))
             return False
         rot0 = state.rotation
-        to_world = lambda p: state.base_pos + rot0 @ p  # noqa: E731
         rot_s = yaw_matrix(quat_to_rpy(pose.base_quat)[2])
         to_shift_base = lambda p: rot_s.T @ (p - pose.base_pos)  # noqa: E731
         from_shift_base = lambda p: pose.base_pos + rot_s @ p  # noqa: E731
-        contact_w = to_world(contact_b)
         approach = _approach_points_world(state, contact_b, motion_b, cfg.precontact_offset)
+        contact_w = approach[-1]
         for p in approach:
             res = self.model.inverse_kinematics(leg, to_shift_base(p), q_init=pose.q)
             if not res.success:
