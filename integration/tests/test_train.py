@@ -57,3 +57,22 @@ def test_reach_filter_trains_and_refuses_the_random_location_baseline(tmp_path, 
 def test_unknown_method_is_refused(tmp_path):
     with pytest.raises(SystemExit):
         train.main(["--task", "box-push-fixed", "--method", "magic", "--steps", "2", "--out", str(tmp_path)])
+
+
+def test_init_from_starts_a_fresh_run_from_a_trained_policy(tmp_path, capsys):
+    _train(tmp_path / "base", 2)
+    base = tmp_path / "base" / "policy.pt"
+    # Fewer steps than learning starts: no update, so the exported networks are the ones it started from.
+    _train(tmp_path / "tuned", 2, "--seed", "1", "--init-from", str(base))
+    capsys.readouterr()
+    tuned = pcpolicy.Policy.from_checkpoint(tmp_path / "tuned" / "policy.pt")
+    started = pcpolicy.Policy.from_checkpoint(base)
+    for key, value in started.critic.state_dict().items():
+        assert torch.equal(value, tuned.critic.state_dict()[key])
+    config = json.loads((tmp_path / "tuned" / "train_config.json").read_text())
+    assert config["init_from"]["path"] == str(base) and len(config["init_from"]["sha256"]) == 64
+    # A policy for other legs is refused by name, before any step.
+    two_legs = tmp_path / "two_legs.pt"
+    pcpolicy.Policy.create(pcpolicy.default_config(legs=("FL", "FR"), n_object=400, n_background=400)).save(two_legs)
+    with pytest.raises(ValueError, match="legs"):
+        _train(tmp_path / "refused", 2, "--init-from", str(two_legs))

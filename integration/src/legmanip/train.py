@@ -215,6 +215,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--reach-filter", action="store_true",
                         help="replace rollout actions the leg cannot reach by reachable draws from the same "
                              "location distribution (RolloutReachFilter)")
+    parser.add_argument("--init-from", type=Path, default=None, metavar="POLICY_PT",
+                        help="start a fresh run from a trained policy's actor and critic (fine-tuning on another "
+                             "task); the replay buffer, optimisers and counters start empty")
     parser.add_argument("--learner-threads", type=int, default=None,
                         help="torch threads for the gradient updates (default: every core; SB3 alternates "
                              "collecting and updating, so the env workers, one thread each, are idle then)")
@@ -252,6 +255,8 @@ def main(argv: list[str] | None = None) -> int:
                                                buffer_size=max(args.buffer_size or args.steps, 1),
                                                **method_overrides(args.method, env_config.executor.motion_scale_m))
         model = pcpolicy.HybridTD3("PointCloudPolicy", env, agent_config, seed=args.seed)
+        if args.init_from is not None:
+            model.init_from_policy(pcpolicy.Policy.from_checkpoint(args.init_from))
         model.set_logger(_logger(args.out))
         (args.out / "train_config.json").write_text(json.dumps({
             "command": "legmanip train " + " ".join(argv if argv is not None else sys.argv[1:]),
@@ -259,6 +264,8 @@ def main(argv: list[str] | None = None) -> int:
             "seed": args.seed, "steps": args.steps, "n_envs": args.n_envs, "network": args.network,
             "proxy_dt": args.proxy_dt,
             "learning_starts": learning_starts, "legmanip": _versions(),
+            "init_from": None if args.init_from is None else {
+                "path": str(args.init_from), "sha256": _sha256(args.init_from)},
         }, indent=2))
 
     # Learn
@@ -293,6 +300,12 @@ def _logger(out: Path):
             part += 1
         progress.rename(progress.parent / f"progress.{part}.csv")
     return configure(str(out / "tb"), ["tensorboard", "csv"])
+
+
+def _sha256(path: Path) -> str:
+    import hashlib
+
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
 def _versions() -> dict:

@@ -231,3 +231,27 @@ def test_random_location_baseline_training_keeps_locations_uniform():
     assert len({policy.act(obs).point_index for _ in range(30)}) > 10
     with pytest.raises(ValueError, match="location_policy"):
         default_config(location_policy="nearest")
+
+
+def test_init_from_policy_copies_networks_and_refuses_mismatches():
+    trained, env = _tiny_model(n_envs=1)
+    trained.learn(60)
+    policy = trained.to_policy()
+    fresh, fresh_env = _tiny_model(n_envs=1)
+    obs = fresh_env.reset()
+    before, _ = fresh.predict(obs, deterministic=True)
+    fresh.init_from_policy(policy)
+    after, _ = fresh.predict(obs, deterministic=True)
+    expected, _ = trained.predict(obs, deterministic=True)
+    np.testing.assert_allclose(after, expected, atol=1e-6)
+    assert not np.allclose(before, after)  # the fresh networks acted otherwise
+    for online, target in ((fresh.actor, fresh.actor_target), (fresh.critic, fresh.critic_target)):
+        for a, b in zip(online.parameters(), target.parameters(), strict=True):
+            torch.testing.assert_close(a, b)
+            assert a.data_ptr() != b.data_ptr()  # targets are copies, not shared tensors
+    assert fresh.num_timesteps == 0  # counters stay fresh
+
+    two_legs = dataclasses.replace(tiny_env_config(), legs=("FL", "FR"))
+    other, _ = _tiny_model(n_envs=1, env_config=two_legs)
+    with pytest.raises(ValueError, match="legs"):
+        other.init_from_policy(policy)

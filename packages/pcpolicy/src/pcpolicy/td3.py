@@ -19,6 +19,7 @@ everywhere) and ``motion_policy="flow"`` (motion = goal flow / ``flow_motion_sca
 
 from __future__ import annotations
 
+import copy
 import pathlib
 from collections.abc import Callable
 from typing import Any, ClassVar, NamedTuple
@@ -644,6 +645,27 @@ class HybridTD3(TD3):
         from .policy import Policy
 
         return Policy.from_networks(self.config, self.actor, self.critic)
+
+    def init_from_policy(self, policy: Any) -> None:
+        """Start from a trained :class:`pcpolicy.Policy`: copy its actor and critic into the online and target
+        networks (fine-tuning on a new task). Optimisers, replay buffer and counters stay fresh.
+
+        Raises ValueError when the policy's legs, network or number of critics differ from this model's.
+        """
+        mine, theirs = self.config, policy.config
+        if tuple(theirs.legs) != tuple(mine.legs):
+            raise ValueError(f"cannot initialise from a policy for legs {theirs.legs}: this model has {mine.legs}")
+        if theirs.network != mine.network:
+            raise ValueError("cannot initialise from a policy with another network configuration "
+                             f"({theirs.network} vs {mine.network})")
+        if policy.critic.n_critics != self.critic.n_critics:
+            raise ValueError(f"cannot initialise from a policy with {policy.critic.n_critics} critics: "
+                             f"this model has {self.critic.n_critics}")
+        for online, target, trained in ((self.actor, self.actor_target, policy.actor),
+                                        (self.critic, self.critic_target, policy.critic)):
+            state = copy.deepcopy(trained.state_dict())
+            online.load_state_dict(state)
+            target.load_state_dict(state)
 
     def save_training_state(self, directory: str | pathlib.Path) -> pathlib.Path:
         """Write model.zip (networks, optimisers, counters), replay_buffer.pkl and policy.pt to ``directory``."""
