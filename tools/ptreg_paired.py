@@ -17,8 +17,7 @@ from math import comb
 
 import numpy as np
 
-from ptreg.evaluate import SUCCESS_ROT_DEG, SUCCESS_TRANS_M, benchmark_cases, object_frame_errors
-from ptreg.registration import register
+from ptreg.evaluate import benchmark_cases, evaluate_cases
 
 
 def mcnemar_exact(a: np.ndarray, b: np.ndarray) -> dict:
@@ -38,16 +37,13 @@ def main() -> int:
     args = parser.parse_args()
     checkpoints = dict(item.split("=", 1) for item in args.rpmnet)
     runs = {args.against: {}} | {name: {"checkpoint": path} for name, path in checkpoints.items()}
-    hits: dict[str, list[bool]] = {name: [] for name in runs}
+    hits: dict[str, list[np.ndarray]] = {name: [] for name in runs}
     for seed in args.seeds:
-        for k, case in enumerate(benchmark_cases(args.n, seed)):
-            for name, opts in runs.items():
-                method = args.against if name == args.against else "rpmnet"
-                result = register(case.source, case.target, method, camera_position=case.camera_position,
-                                  seed=seed + k, **opts)
-                rot, trans = object_frame_errors(case, result.transform)
-                hits[name].append(rot < SUCCESS_ROT_DEG and trans < SUCCESS_TRANS_M)
-    arrays = {name: np.asarray(v) for name, v in hits.items()}
+        cases = benchmark_cases(args.n, seed)
+        for name, opts in runs.items():
+            method = args.against if name == args.against else "rpmnet"
+            hits[name].append(evaluate_cases(method, cases, seed, **opts).success)
+    arrays = {name: np.concatenate(v) for name, v in hits.items()}
     print(json.dumps({
         "cases": len(arrays[args.against]), "seeds": args.seeds, "n_per_seed": args.n,
         "success_rate": {name: float(v.mean()) for name, v in arrays.items()},

@@ -6,7 +6,8 @@ import pytest
 
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
-from legmanip.evaluate import CHECKPOINT_DIR, bundled_checkpoint, method_legs
+from legmanip.evaluate import CHECKPOINT_DIR, bundled_checkpoint
+from legmanip.methods import method_legs
 
 BUNDLED = sorted(CHECKPOINT_DIR.glob("*.pt"))
 

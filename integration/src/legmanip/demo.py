@@ -17,7 +17,8 @@ import numpy as np
 
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
-from legmanip.evaluate import bundled_checkpoint, make_policy, method_legs, with_reach_filter
+from legmanip.evaluate import bundled_checkpoint, make_policy, with_reach_filter
+from legmanip.methods import method_legs
 
 
 def critic_map_figure(observation: pcpolicy.Observation, action: pcpolicy.Action, path: Path,

@@ -17,19 +17,12 @@ import numpy as np
 
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
+from legmanip.methods import METHODS, RANKED_METHODS, method_legs
 from legmanip.reach_filter import ReachabilityFilter
 from legmanip.report import wilson_interval
 from legmanip.tasks import episodes
 
-METHODS = ("ours", "ours-left-leg", "random-location", "flow", "planning")
-#: Methods whose location comes from a critic-map ranking, which the reachability filter can walk down.
-RANKED_METHODS = ("ours", "ours-left-leg", "flow")
 CHECKPOINT_DIR = Path(__file__).parent / "checkpoints"
-
-
-def method_legs(method: str) -> tuple[str, ...]:
-    """Returns the legs a method may use: leg selection for 'ours', the front-left leg otherwise (paper)."""
-    return ("FL", "FR") if method == "ours" else ("FL",)
 
 
 def bundled_checkpoint(task: str, method: str) -> Path | None:

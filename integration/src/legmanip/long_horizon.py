@@ -40,10 +40,10 @@ import numpy as np
 import legsim
 import pcpolicy
 from legmanip import evaluate
-from legmanip.evaluate import METHODS
 from legmanip.executor import ExecutorConfig, FullExecutor, to_controller_state
 from legmanip.flow import mean_flow
 from legmanip.geometry import invert, rotation_about_axis, yaw_of
+from legmanip.methods import METHODS
 from legmanip.perception import (
     PerceptionConfig,
     PerceptionError,

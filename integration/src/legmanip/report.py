@@ -8,7 +8,9 @@ import math
 from collections import defaultdict
 from pathlib import Path
 
-METHOD_ORDER = ("ours", "ours-left-leg", "random-location", "flow", "planning")
+from legmanip.methods import METHODS, RANKED_METHODS
+
+METHOD_ORDER = METHODS
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
@@ -40,8 +42,6 @@ def load_results(paths: list[Path]) -> list[dict]:
 def method_label(result: dict) -> str:
     """Returns the method name, marked where the policy acted without the reachability filter it defaults to
     (results written before the filter existed carry no `reach_filter` key and are marked too)."""
-    from legmanip.evaluate import RANKED_METHODS
-
     if result["method"] in RANKED_METHODS and not result.get("reach_filter", False):
         return f"{result['method']} (no reach filter)"
     return result["method"]

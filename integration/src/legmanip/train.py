@@ -24,13 +24,12 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
-from legmanip.evaluate import RANKED_METHODS, method_legs, run_episodes, summarise
+from legmanip.evaluate import run_episodes, summarise
 from legmanip.executor import ExecutorConfig
+from legmanip.methods import RANKED_METHODS, TRAINABLE_METHODS, method_legs
 from legmanip.reach_filter import first_reachable
 from pcpolicy import spaces as pc_spaces
 from pcpolicy.maps import location_probabilities
-
-TRAINABLE_METHODS = ("ours", "ours-left-leg", "random-location", "flow")
 
 
 def method_overrides(method: str, motion_scale_m: float) -> dict:

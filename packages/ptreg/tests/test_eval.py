@@ -7,7 +7,7 @@ import open3d as o3d
 import pytest
 
 from ptreg.__main__ import main
-from ptreg.evaluate import benchmark_cases, evaluate
+from ptreg.evaluate import SUCCESS_ROT_DEG, benchmark_cases, evaluate, evaluate_cases
 from ptreg.shapes import random_urdf_shape
 
 
@@ -22,6 +22,17 @@ def test_eval_output_format_on_obj_directory(tmp_path):
         assert set(row) == {"success_rate", "rot_err_deg", "trans_err_m", "ms_per_call"}
         assert set(row["rot_err_deg"]) == {"median", "mean"} and set(row["trans_err_m"]) == {"median", "mean"}
         assert 0.0 <= row["success_rate"] <= 1.0 and row["ms_per_call"] > 0
+
+
+def test_per_case_results_agree_with_the_table():
+    cases = benchmark_cases(4, seed=2)
+    results = evaluate_cases("icp", cases, seed=2)
+    assert results.rot_err_deg.shape == results.trans_err_m.shape == results.success.shape == (4,)
+    assert np.all(results.seconds > 0) and np.all(np.isfinite(results.rot_err_deg))
+    assert np.all(results.success <= (results.rot_err_deg < SUCCESS_ROT_DEG))
+    row = evaluate(["icp"], n=4, seed=2)["methods"]["icp"]
+    assert row["success_rate"] == results.success.mean()
+    assert row["rot_err_deg"]["median"] == pytest.approx(np.median(results.rot_err_deg))
 
 
 def test_cli_json(capsys):

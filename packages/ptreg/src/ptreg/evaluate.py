@@ -5,7 +5,9 @@ from __future__ import annotations
 import functools
 import glob
 import os
+import sys
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -62,33 +64,48 @@ def object_frame_errors(case: RegistrationCase, estimate: np.ndarray) -> tuple[f
     return rotation_error_deg(estimate, case.T_target_source), translation_error(t_est, t_true)
 
 
+@dataclass(frozen=True)
+class CaseResults:
+    """Per-case outcome of one method on a list of benchmark cases (each array (n,))."""
+
+    rot_err_deg: np.ndarray
+    trans_err_m: np.ndarray
+    seconds: np.ndarray
+    success: np.ndarray  # rotation < SUCCESS_ROT_DEG and translation < SUCCESS_TRANS_M
+
+
+def evaluate_cases(method: str, cases: list[RegistrationCase], seed: int, **opts) -> CaseResults:
+    """Returns one method's per-case errors and wall times; case k is registered with seed `seed + k`."""
+    rot, trans, seconds = [], [], []
+    for k, case in enumerate(cases):
+        start = time.perf_counter()
+        result = register(case.source, case.target, method, camera_position=case.camera_position, seed=seed + k,
+                          **opts)
+        seconds.append(time.perf_counter() - start)
+        r, t = object_frame_errors(case, result.transform)
+        rot.append(r)
+        trans.append(t)
+    rot, trans = np.asarray(rot), np.asarray(trans)
+    return CaseResults(rot_err_deg=rot, trans_err_m=trans, seconds=np.asarray(seconds),
+                       success=(rot < SUCCESS_ROT_DEG) & (trans < SUCCESS_TRANS_M))
+
+
 def evaluate(methods: list[str], n: int, seed: int, objects_dir: str | None = None, progress: bool = False,
              **opts) -> dict:
     """Run each method on the same n cases; -> {"methods": {name: {success_rate, rot_err_deg, ...}}}."""
     cases = benchmark_cases(n, seed, objects_dir)
     table = {}
     for method in methods:
-        rot, trans, seconds = [], [], []
-        for k, case in enumerate(cases):
-            start = time.perf_counter()
-            result = register(
-                case.source, case.target, method, camera_position=case.camera_position, seed=seed + k, **opts
-            )
-            seconds.append(time.perf_counter() - start)
-            r, t = object_frame_errors(case, result.transform)
-            rot.append(r)
-            trans.append(t)
-        rot, trans = np.asarray(rot), np.asarray(trans)
-        success = (rot < SUCCESS_ROT_DEG) & (trans < SUCCESS_TRANS_M)
+        results = evaluate_cases(method, cases, seed, **opts)
         table[method] = {
-            "success_rate": float(success.mean()),
-            "rot_err_deg": {"median": float(np.median(rot)), "mean": float(np.mean(rot))},
-            "trans_err_m": {"median": float(np.median(trans)), "mean": float(np.mean(trans))},
-            "ms_per_call": float(1000 * np.mean(seconds)),
+            "success_rate": float(results.success.mean()),
+            "rot_err_deg": {"median": float(np.median(results.rot_err_deg)),
+                            "mean": float(np.mean(results.rot_err_deg))},
+            "trans_err_m": {"median": float(np.median(results.trans_err_m)),
+                            "mean": float(np.mean(results.trans_err_m))},
+            "ms_per_call": float(1000 * np.mean(results.seconds)),
         }
         if progress:
-            import sys
-
             print(method, table[method], file=sys.stderr, flush=True)
     return {"methods": table}
 

@@ -1,0 +1,14 @@
+"""The methods the paper compares: which legs each may use and which part of the action each learns."""
+
+from __future__ import annotations
+
+METHODS = ("ours", "ours-left-leg", "random-location", "flow", "planning")
+#: Methods trained by `legmanip train` (planning is a hand-written baseline).
+TRAINABLE_METHODS = ("ours", "ours-left-leg", "random-location", "flow")
+#: Methods whose location comes from a critic-map ranking, which the reachability filter can walk down.
+RANKED_METHODS = ("ours", "ours-left-leg", "flow")
+
+
+def method_legs(method: str) -> tuple[str, ...]:
+    """Returns the legs a method may use: leg selection for 'ours', the front-left leg otherwise (paper)."""
+    return ("FL", "FR") if method == "ours" else ("FL",)
