@@ -57,3 +57,27 @@ def test_bad_actions_raise_clear_errors():
 def test_unknown_fidelity_is_named():
     with pytest.raises(ValueError, match="fidelity"):
         LegManipEnv(EnvConfig(fidelity="approximate"))
+
+
+def test_a_lateral_push_at_the_top_edge_flips_the_box_toward_its_goal():
+    env = LegManipEnv(EnvConfig(task="box-flip-push", fidelity="proxy", legs=("FL", "FR")))
+    obs, _ = env.reset(seed=1)
+    observation = pcpolicy.Observation.from_dict(obs)
+    points, flow = observation.object_points, observation.goal_flow
+    # Push where the top goes relative to the bottom (the flip's direction), from the top edge behind it.
+    top = np.flatnonzero(points[:, 2] > points[:, 2].max() - 0.01)
+    bottom = points[:, 2] < points[:, 2].min() + 0.01
+    side = np.sign(flow[top, 1].mean() - flow[bottom, 1].mean())
+    index = int(top[np.argmin(side * points[top, 1])])
+    action = pcpolicy.Action(leg="FL", point_index=index, motion=np.array([0.0, side, 0.0]))
+    start = env.scene.object_pose()
+    _, _, _, _, info = env.step(pcpolicy.spaces.encode_action(action, ("FL", "FR")))
+    end = env.scene.object_pose()
+    assert not info["unreachable"] and not info["fell"]
+
+    def angle_deg(a, b):
+        return np.degrees(np.arccos(np.clip((np.trace(a.T @ b) - 1) / 2, -1.0, 1.0)))
+
+    assert angle_deg(start[:3, :3], end[:3, :3]) > 60.0  # tipped over, not slid
+    assert angle_deg(end[:3, :3], env.scene.goal_pose[:3, :3]) < 30.0  # onto the goal's side
+    env.close()

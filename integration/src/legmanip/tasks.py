@@ -60,7 +60,10 @@ def task_config(name: str, **overrides) -> TaskConfig:
     presets = {
         "box-push-fixed": dict(object_kind="box", goal="fixed"),
         "box-push-random": dict(object_kind="box", goal="random"),
-        "box-flip-push": dict(object_kind="box", goal="random", flip=True),
+        # A lateral push at a box's top edge tips it only if the ground friction exceeds about w / 2h (w its
+        # lateral width, h its height); at 0.5 (x 1.0 ground) most of the 5-10 cm x 4-8 cm boxes slide instead
+        # (measured: no tilt in any of 24 probe pushes), at 1.0 they tip. The paper does not give the friction.
+        "box-flip-push": dict(object_kind="box", goal="random", flip=True, object_friction=1.0),
         "multi-push-fixed": dict(object_kind="multi", goal="fixed"),
         "multi-push-random": dict(object_kind="multi", goal="random"),
     }

@@ -165,6 +165,27 @@ def test_planning_baseline_flips_at_top_edge():
     assert action.motion[0] > 0.9
 
 
+def test_planning_flip_direction_ignores_the_goal_translation():
+    # The box tips over its right bottom edge (+90 deg about x: the top goes to -y) and its goal is also 15 cm
+    # ahead, as in box-flip-push: the push must be sideways, from the top's left edge, not forward.
+    rng = np.random.default_rng(1)
+    points = rng.uniform(-0.04, 0.04, size=(600, 3))
+    face = rng.integers(0, 3, size=600)
+    points[face == 0, 2] = 0.04  # top
+    points[face == 1, 0] = -0.04  # face toward the robot
+    points[face == 2, 1] = 0.04  # left side
+    pivot = np.array([0.0, -0.04, -0.04])
+    rotation = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
+    goal = (points - pivot) @ rotation.T + pivot + np.array([0.15, 0.0, 0.0])
+    obs = Observation(object_points=points, background_points=np.zeros((0, 3)), goal_flow=goal - points)
+    policy = PlanningPolicy(("FL", "FR"))
+    assert policy.is_flip(obs)
+    action = policy.act(obs)
+    point = points[action.point_index]
+    assert action.motion[1] < -0.9 and abs(action.motion[0]) < 0.1
+    assert point[2] == pytest.approx(0.04) and point[1] > 0.03
+
+
 def test_action_decodes_in_env():
     env = PushBoxEnv(tiny_env_config(), seed=0)
     obs, _ = env.reset(seed=0)

@@ -318,7 +318,9 @@ class PlanningPolicy(PointCloudPolicy):
         flow = obs.goal_flow.astype(np.float64)
         if self.is_flip(obs):
             top = points[:, 2] >= points[:, 2].max() - self.side_band * np.ptp(points[:, 2])
-            direction = flow[top].mean(axis=0)
+            # The flip direction is where the top goes relative to the whole object: the goal's translation
+            # (10-20 cm forward) would otherwise swamp the few centimetres of the rotation.
+            direction = flow[top].mean(axis=0) - flow.mean(axis=0)
             direction[2] = 0.0
             direction = direction / max(np.linalg.norm(direction), 1e-9)
             top_indices = np.flatnonzero(top)
