@@ -28,6 +28,17 @@ def _last_progress_row(run: Path) -> dict:
     return max(rows, key=lambda r: int(r["time/total_timesteps"])) if rows else {}
 
 
+def _init_from(config: dict) -> dict | None:
+    """The policy a fine-tuning run started from (`train --init-from`), with its own record where it has one."""
+    start = config.get("init_from")
+    if not start:
+        return None
+    record_path = Path(start["path"]).with_suffix(".json")
+    if record_path.exists():
+        start = start | {"record": json.loads(record_path.read_text())}
+    return start
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("run", type=Path)
@@ -61,6 +72,7 @@ def main() -> int:
         "seed": config["seed"], "env_steps": args.env_steps or int(last.get("time/total_timesteps", config["steps"])),
         "n_envs": config["n_envs"], "network": config["network"], "proxy_dt": config["proxy_dt"],
         "learning_starts": config["learning_starts"], "versions": config["legmanip"],
+        "init_from": _init_from(config),
         "training_evals": evals,
         "continuations": [json.loads(line) for line in (args.run / "resumes.jsonl").read_text().splitlines()
                           if line] if (args.run / "resumes.jsonl").exists() else [],
