@@ -237,6 +237,8 @@ def main(argv: list[str] | None = None) -> int:
         model = pcpolicy.HybridTD3.load_training_state(checkpoint, env)
         model.set_logger(_logger(args.out))
         print(f"resumed from {checkpoint} at {model.num_timesteps} env steps", file=sys.stderr)
+        if args.init_from is not None:
+            print("note: --init-from applies to a fresh run only; the resumed networks are kept", file=sys.stderr)
         with open(args.out / "resumes.jsonl", "a") as log:  # what each continuation ran with
             log.write(json.dumps({"at_steps": int(model.num_timesteps), "command": "legmanip train " + " ".join(
                 argv if argv is not None else sys.argv[1:]), "legmanip": _versions()}) + "\n")
