@@ -19,11 +19,7 @@ from legmanip.env import EnvConfig, LegManipEnv
 from legmanip.evaluate import make_policy, with_reach_filter
 from legmanip.methods import method_legs
 from legmanip.tasks import episodes
-
-
-def rotation_angle_deg(a: np.ndarray, b: np.ndarray) -> float:
-    """Returns the angle (deg) of the rotation between two 3x3 rotation matrices."""
-    return float(np.degrees(np.arccos(np.clip((np.trace(a.T @ b) - 1.0) / 2.0, -1.0, 1.0))))
+from ptreg.metrics import rotation_error_deg
 
 
 def main() -> int:
@@ -51,7 +47,7 @@ def main() -> int:
         print(json.dumps({"episode": i, "object": episode.obj.name, "success": bool(info["is_success"]),
                           "mean_flow_m": round(info["mean_flow_m"], 3),
                           "position_error_m": round(float(np.linalg.norm(pose[:2, 3] - goal[:2, 3])), 3),
-                          "rotation_error_deg": round(rotation_angle_deg(pose[:3, :3], goal[:3, :3]), 1),
+                          "rotation_error_deg": round(rotation_error_deg(pose, goal), 1),
                           "steps": steps}), flush=True)
     env.close()
     return 0

@@ -7,6 +7,7 @@ import pytest
 
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
+from ptreg.metrics import rotation_error_deg
 
 
 def _back_centre_index(points: np.ndarray) -> int:
@@ -74,10 +75,6 @@ def test_a_lateral_push_at_the_top_edge_flips_the_box_toward_its_goal():
     _, _, _, _, info = env.step(pcpolicy.spaces.encode_action(action, ("FL", "FR")))
     end = env.scene.object_pose()
     assert not info["unreachable"] and not info["fell"]
-
-    def angle_deg(a, b):
-        return np.degrees(np.arccos(np.clip((np.trace(a.T @ b) - 1) / 2, -1.0, 1.0)))
-
-    assert angle_deg(start[:3, :3], end[:3, :3]) > 60.0  # tipped over, not slid
-    assert angle_deg(end[:3, :3], env.scene.goal_pose[:3, :3]) < 30.0  # onto the goal's side
+    assert rotation_error_deg(end, start) > 60.0  # tipped over, not slid
+    assert rotation_error_deg(end, env.scene.goal_pose) < 30.0  # onto the goal's side
     env.close()

@@ -145,18 +145,24 @@ def test_planning_baseline_pushes_centre_of_trailing_side():
     assert env.mean_flow() < before / 2
 
 
+def _visible_cube_flip(half: float, seed: int, pivot, rotation, shift=(0.0, 0.0, 0.0)):
+    """A cube's top, robot-facing and left faces (600 points) whose goal turns it by `rotation` about `pivot`
+    and then moves it by `shift`; returns (points, observation)."""
+    rng = np.random.default_rng(seed)
+    points = rng.uniform(-half, half, size=(600, 3))
+    face = rng.integers(0, 3, size=600)
+    points[face == 0, 2] = half  # top
+    points[face == 1, 0] = -half  # face toward the robot
+    points[face == 2, 1] = half  # left side
+    pivot = np.asarray(pivot)
+    goal = (points - pivot) @ np.asarray(rotation).T + pivot + np.asarray(shift)
+    return points, Observation(object_points=points, background_points=np.zeros((0, 3)), goal_flow=goal - points)
+
+
 def test_planning_baseline_flips_at_top_edge():
     # A 10 cm cube whose goal is a +90 deg pitch about its front-bottom edge (top goes forward, +x).
-    rng = np.random.default_rng(0)
-    points = rng.uniform(-0.05, 0.05, size=(600, 3))
-    face = rng.integers(0, 3, size=600)
-    points[face == 0, 2] = 0.05  # top
-    points[face == 1, 0] = -0.05  # face toward the robot
-    points[face == 2, 1] = 0.05  # left side
-    pivot = np.array([0.05, 0.0, -0.05])
-    rotation = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])  # +90 deg about y
-    goal = (points - pivot) @ rotation.T + pivot
-    obs = Observation(object_points=points, background_points=np.zeros((0, 3)), goal_flow=goal - points)
+    points, obs = _visible_cube_flip(0.05, 0, pivot=[0.05, 0.0, -0.05],
+                                     rotation=[[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])  # +90° about y
     policy = PlanningPolicy(("FL",))
     assert policy.is_flip(obs)
     action = policy.act(obs)
@@ -168,16 +174,9 @@ def test_planning_baseline_flips_at_top_edge():
 def test_planning_flip_direction_ignores_the_goal_translation():
     # The box tips over its right bottom edge (+90 deg about x: the top goes to -y) and its goal is also 15 cm
     # ahead, as in box-flip-push: the push must be sideways, from the top's left edge, not forward.
-    rng = np.random.default_rng(1)
-    points = rng.uniform(-0.04, 0.04, size=(600, 3))
-    face = rng.integers(0, 3, size=600)
-    points[face == 0, 2] = 0.04  # top
-    points[face == 1, 0] = -0.04  # face toward the robot
-    points[face == 2, 1] = 0.04  # left side
-    pivot = np.array([0.0, -0.04, -0.04])
-    rotation = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
-    goal = (points - pivot) @ rotation.T + pivot + np.array([0.15, 0.0, 0.0])
-    obs = Observation(object_points=points, background_points=np.zeros((0, 3)), goal_flow=goal - points)
+    points, obs = _visible_cube_flip(0.04, 1, pivot=[0.0, -0.04, -0.04],
+                                     rotation=[[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]],
+                                     shift=[0.15, 0.0, 0.0])
     policy = PlanningPolicy(("FL", "FR"))
     assert policy.is_flip(obs)
     action = policy.act(obs)
