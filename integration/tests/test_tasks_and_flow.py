@@ -128,3 +128,22 @@ def test_report_writes_table_and_plot(tmp_path):
     assert "| ours (no reach filter) | 40 | 60.0 %" in table
     assert table.index("| ours |") < table.index("| ours (no reach filter) |") < table.index("| flow |")
     assert (out / "success_rates.png").stat().st_size > 1000
+
+
+def test_report_tags_checkpoints_and_lateral_offsets(tmp_path):
+    base = {"task": "box-push-random", "sim": "mujoco", "fidelity": "full", "episodes": 40,
+            "mean_final_flow_m": 0.03, "falls": 0, "unreachable": 0, "reach_filter": True}
+    runs = (("bundled", "ours", None, None, 0.85), ("left", "ours-left-leg", "runs/left/checkpoint/policy.pt",
+            [-0.2, -0.1], 0.1), ("ours_right", "ours", None, [-0.2, -0.1], 0.6),
+            ("tuned", "ours", "runs/mpr_ours_9600_policy.pt", None, 0.5))
+    for name, method, checkpoint, offset, rate in runs:
+        (tmp_path / f"{name}.json").write_text(json.dumps(base | {
+            "method": method, "checkpoint": checkpoint, "lateral_offset_m": offset, "success_rate": rate,
+            "ci95": report.wilson_interval(round(40 * rate), 40)}))
+    table = report.markdown_table(report.load_results([tmp_path]))
+    assert "| box-push-random | mujoco | full | ours | 40 | 85.0 %" in table
+    assert "| box-push-random | mujoco | full | ours [mpr_ours_9600_policy] | 40 | 50.0 %" in table
+    assert "| box-push-random (lateral -20 to -10 cm) | mujoco | full | ours-left-leg [left] | 40 | 10.0 %" in table
+    assert "| box-push-random (lateral -20 to -10 cm) | mujoco | full | ours | 40 | 60.0 %" in table
+    # Distinct checkpoints are distinct bars, not one overwriting the other.
+    assert report.main([str(tmp_path), "--out", str(tmp_path / "out")]) == 0

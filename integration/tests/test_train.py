@@ -71,8 +71,19 @@ def test_init_from_starts_a_fresh_run_from_a_trained_policy(tmp_path, capsys):
         assert torch.equal(value, tuned.critic.state_dict()[key])
     config = json.loads((tmp_path / "tuned" / "train_config.json").read_text())
     assert config["init_from"]["path"] == str(base) and len(config["init_from"]["sha256"]) == 64
-    # A policy for other legs is refused by name, before any step.
+    # The left-leg-only ablation starts from a two-leg policy's front-left leg; a leg the policy lacks is refused.
     two_legs = tmp_path / "two_legs.pt"
     pcpolicy.Policy.create(pcpolicy.default_config(legs=("FL", "FR"), n_object=400, n_background=400)).save(two_legs)
-    with pytest.raises(ValueError, match="legs"):
-        _train(tmp_path / "refused", 2, "--init-from", str(two_legs))
+    _train(tmp_path / "left", 2, "--init-from", str(two_legs), "--lateral-offset", "-0.2", "-0.1")
+    capsys.readouterr()
+    left = pcpolicy.Policy.from_checkpoint(tmp_path / "left" / "policy.pt")
+    source = pcpolicy.Policy.from_checkpoint(two_legs)
+    assert left.legs == ("FL",)
+    head = f"head.{len(source.actor.head) - 1}.weight"
+    assert torch.equal(left.actor.state_dict()[head], source.actor.state_dict()[head][:3])  # FL's motion rows
+    config = json.loads((tmp_path / "left" / "train_config.json").read_text())
+    assert config["lateral_offset_m"] == [-0.2, -0.1]
+    with pytest.raises(ValueError, match="no \\['FR'\\]"):
+        train.main(["--task", "box-push-fixed", "--method", "ours", "--steps", "2", "--learning-starts", "3",
+                    "--n-envs", "1", "--out", str(tmp_path / "refused"), "--buffer-size", "8", "--no-progress",
+                    "--init-from", str(base)])

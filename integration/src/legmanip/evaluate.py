@@ -165,6 +165,7 @@ def main(argv: list[str] | None = None) -> int:
     result = summarise(outcomes, task=args.task, method=args.method, sim=args.sim, fidelity=args.fidelity,
                        seed=args.seed, split=args.split if "multi" in args.task else None,
                        pose_source=args.pose_source, checkpoint=str(args.checkpoint) if args.checkpoint else None,
+                       lateral_offset_m=list(args.lateral_offset) if args.lateral_offset else None,
                        reach_filter=filtered, reach_filter_stats=policy.stats() if filtered else None)
     emit_json(result, compact=args.json, out=args.out)
     return 0

@@ -41,15 +41,37 @@ def load_results(paths: list[Path]) -> list[dict]:
 
 def method_label(result: dict) -> str:
     """Returns the method name, marked where the policy acted without the reachability filter it defaults to
-    (results written before the filter existed carry no `reach_filter` key and are marked too)."""
+    (results written before the filter existed carry no `reach_filter` key and are marked too), and tagged with
+    the checkpoint where it was not the bundled policy."""
+    label = result["method"]
     if result["method"] in RANKED_METHODS and not result.get("reach_filter", False):
-        return f"{result['method']} (no reach filter)"
-    return result["method"]
+        label += " (no reach filter)"
+    if result.get("checkpoint"):
+        label += f" [{checkpoint_tag(result['checkpoint'])}]"
+    return label
+
+
+def checkpoint_tag(path: str) -> str:
+    """Returns a short name for a checkpoint: its file stem, or its run directory for a run's `policy.pt`."""
+    path = Path(path)
+    if path.stem != "policy":
+        return path.stem
+    run = path.parent.parent if path.parent.name == "checkpoint" else path.parent
+    return run.name or path.stem
+
+
+def task_label(result: dict) -> str:
+    """Returns the task name, with the leg-selection ablation's lateral object offset (cm) where one was set."""
+    offset = result.get("lateral_offset_m")
+    if not offset:
+        return result["task"]
+    lo, hi = (100 * float(v) for v in offset)
+    return f"{result['task']} (lateral {lo:+.0f} to {hi:+.0f} cm)"
 
 
 def markdown_table(results: list[dict]) -> str:
     """Returns a Markdown table: one row per (task, sim, fidelity, method) with success and 95 % interval."""
-    rows = sorted(results, key=lambda r: (r["task"], r.get("sim", ""), r.get("fidelity", ""),
+    rows = sorted(results, key=lambda r: (task_label(r), r.get("sim", ""), r.get("fidelity", ""),
                                           _method_rank(r["method"]), method_label(r)))
     lines = [
         "| task | sim | fidelity | method | episodes | success | 95 % CI | mean final flow (m) | falls | unreachable |",
@@ -58,7 +80,7 @@ def markdown_table(results: list[dict]) -> str:
     for r in rows:
         lo, hi = r.get("ci95", (float("nan"), float("nan")))
         lines.append(
-            f"| {r['task']} | {r.get('sim', '')} | {r.get('fidelity', '')} | {method_label(r)} | {r['episodes']} | "
+            f"| {task_label(r)} | {r.get('sim', '')} | {r.get('fidelity', '')} | {method_label(r)} | {r['episodes']} | "
             f"{100 * r['success_rate']:.1f} % | {100 * lo:.0f}–{100 * hi:.0f} % | "
             f"{r.get('mean_final_flow_m', float('nan')):.3f} | {r.get('falls', 0)} | {r.get('unreachable', 0)} |")
     return "\n".join(lines) + "\n"
@@ -80,7 +102,7 @@ def bar_plot(results: list[dict], path: Path) -> Path:
         # One bar per method, simulator and fidelity: MuJoCo at full fidelity is the plain method name.
         where = [w for w in (r.get("sim", "mujoco"), r.get("fidelity", "full")) if w not in ("mujoco", "full")]
         label = method_label(r) + (f" ({', '.join(where)})" if where else "")
-        by_task[r["task"]][label] = r
+        by_task[task_label(r)][label] = r
     tasks = sorted(by_task)
     methods = sorted({m for t in by_task.values() for m in t}, key=lambda m: (_method_rank(m.split(" ")[0]), m))
     width = 0.8 / max(1, len(methods))

@@ -194,6 +194,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--method", default="ours", choices=TRAINABLE_METHODS)
     parser.add_argument("--fidelity", default="proxy", choices=("proxy", "full"))
     parser.add_argument("--sim", default="mujoco", choices=("mujoco", "pybullet"))
+    parser.add_argument("--lateral-offset", type=float, nargs=2, default=None, metavar=("LO", "HI"),
+                        help="extra lateral object offset range (m), for the leg-selection ablation")
     parser.add_argument("--steps", type=int, required=True, help="total env steps (primitives)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", type=Path, required=True)
@@ -226,8 +228,9 @@ def main(argv: list[str] | None = None) -> int:
 
     # Environments
     legs = method_legs(args.method)
+    overrides = {"lateral_offset_m": tuple(args.lateral_offset)} if args.lateral_offset else {}
     env_config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=legs,
-                           executor=ExecutorConfig(proxy_dt=args.proxy_dt))
+                           executor=ExecutorConfig(proxy_dt=args.proxy_dt), task_overrides=tuple(overrides.items()))
     env = make_vec_env(env_config, args.n_envs, args.seed)
     args.out.mkdir(parents=True, exist_ok=True)
 
@@ -263,7 +266,7 @@ def main(argv: list[str] | None = None) -> int:
             "command": "legmanip train " + " ".join(argv if argv is not None else sys.argv[1:]),
             "task": args.task, "method": args.method, "fidelity": args.fidelity, "sim": args.sim,
             "seed": args.seed, "steps": args.steps, "n_envs": args.n_envs, "network": args.network,
-            "proxy_dt": args.proxy_dt,
+            "proxy_dt": args.proxy_dt, "lateral_offset_m": args.lateral_offset,
             "learning_starts": learning_starts, "legmanip": _versions(),
             "init_from": None if args.init_from is None else {
                 "path": str(args.init_from), "sha256": _sha256(args.init_from)},

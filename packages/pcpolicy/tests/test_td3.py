@@ -255,3 +255,39 @@ def test_init_from_policy_copies_networks_and_refuses_mismatches():
     other, _ = _tiny_model(n_envs=1, env_config=two_legs)
     with pytest.raises(ValueError, match="legs"):
         other.init_from_policy(policy)
+
+
+
+@pytest.mark.parametrize("kept_leg", ["FL", "FR"])
+def test_init_from_policy_keeps_one_leg_of_a_two_leg_policy(kept_leg):
+    two_legs = dataclasses.replace(tiny_env_config(), legs=("FL", "FR"))
+    trained, env = _tiny_model(n_envs=1, env_config=two_legs)
+    trained.learn(40)
+    source = trained.to_policy()
+    one_leg = dataclasses.replace(tiny_env_config(), legs=(kept_leg,))
+    fresh, _ = _tiny_model(n_envs=1, env_config=one_leg)
+    fresh.init_from_policy(source)
+    derived = fresh.to_policy()
+    assert derived.legs == (kept_leg,)
+
+    batch = env.reset()
+    observation = {key: value[0] for key, value in batch.items()}
+    column = source.legs.index(kept_leg)
+    np.testing.assert_allclose(derived.critic_map(observation)[:, 0], source.critic_map(observation)[:, column],
+                               atol=1e-5)
+    np.testing.assert_allclose(derived.actor_map(observation)[:, 0], source.actor_map(observation)[:, column],
+                               atol=1e-6)
+    for online, target in ((fresh.actor, fresh.actor_target), (fresh.critic, fresh.critic_target)):
+        for a, b in zip(online.parameters(), target.parameters(), strict=True):
+            torch.testing.assert_close(a, b)
+            assert a.data_ptr() != b.data_ptr()
+
+
+def test_leg_subset_state_refuses_legs_out_of_range():
+    from pcpolicy.maps import leg_subset_state
+
+    model, _ = _tiny_model(n_envs=1)
+    with pytest.raises(ValueError, match="leg indices"):
+        leg_subset_state(model.actor, [1])
+    with pytest.raises(ValueError, match="leg indices"):
+        leg_subset_state(model.critic, [])

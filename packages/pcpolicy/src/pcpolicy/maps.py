@@ -161,6 +161,37 @@ class CriticMap(nn.Module):
         return self.q_maps(self.point_features(observation, indices), motion)
 
 
+def _leg_rows(module: ActorMap | CriticMap) -> dict[str, int]:
+    """Returns each state-dict entry of `module` whose leading dimension is per leg, with the rows each leg owns."""
+    if isinstance(module, ActorMap):
+        last = f"head.{len(module.head) - 1}"
+        return {f"{last}.weight": 3, f"{last}.bias": 3}  # motion rows are (leg, xyz), leg-major
+    rows: dict[str, int] = {}
+    for i, head in enumerate(module.heads):
+        if isinstance(head.rest, nn.Identity):  # no hidden layer: the projections themselves output one Q per leg
+            names = ("feature_projection.weight", "feature_projection.bias", "motion_projection.weight")
+        else:
+            last = f"rest.{len(head.rest) - 1}"
+            names = (f"{last}.weight", f"{last}.bias")
+        rows.update({f"heads.{i}.{name}": 1 for name in names})
+    return rows
+
+
+def leg_subset_state(module: ActorMap | CriticMap, leg_indices: list[int]) -> dict[str, torch.Tensor]:
+    """Returns a copy of `module`'s state dict for a map over the legs `leg_indices` (of module's legs, in order).
+
+    The backbone and hidden layers are shared by all legs and copied whole; the output rows of each kept leg are
+    copied, the others dropped. Raises ValueError on a leg index out of range.
+    """
+    if not leg_indices or any(not 0 <= i < module.n_legs for i in leg_indices):
+        raise ValueError(f"leg indices {leg_indices} are not a non-empty subset of range({module.n_legs})")
+    state = {name: tensor.detach().clone() for name, tensor in module.state_dict().items()}
+    for name, per_leg in _leg_rows(module).items():
+        rows = torch.tensor([leg * per_leg + k for leg in leg_indices for k in range(per_leg)])
+        state[name] = state[name].index_select(0, rows).clone()
+    return state
+
+
 def flow_motion_map(goal_flow: torch.Tensor, n_legs: int, motion_scale: float) -> torch.Tensor:
     """Flow baseline's motions: goal flow (B, N_o, 3) / ``motion_scale`` clipped to [-1, 1], per leg (B, N_o, L, 3)."""
     motion = (goal_flow / motion_scale).clamp(-1.0, 1.0)

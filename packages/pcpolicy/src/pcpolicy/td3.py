@@ -19,7 +19,6 @@ everywhere) and ``motion_policy="flow"`` (motion = goal flow / ``flow_motion_sca
 
 from __future__ import annotations
 
-import copy
 import pathlib
 from collections.abc import Callable
 from typing import Any, ClassVar, NamedTuple
@@ -41,6 +40,7 @@ from .maps import (
     LocationChoice,
     choose_locations,
     flow_motion_map,
+    leg_subset_state,
     location_probabilities,
     observation_indices,
     observation_to_tensors,
@@ -650,22 +650,29 @@ class HybridTD3(TD3):
         """Start from a trained :class:`pcpolicy.Policy`: copy its actor and critic into the online and target
         networks (fine-tuning on a new task). Optimisers, replay buffer and counters stay fresh.
 
-        Raises ValueError when the policy's legs, network or number of critics differ from this model's.
+        This model's legs may be a subset of the policy's (e.g. ("FL",) from an ("FL", "FR") policy, the
+        left-leg-only ablation): the shared backbone and hidden layers are copied and only those legs' output rows.
+
+        Raises ValueError when a leg of this model is not one of the policy's, or the network or number of
+        critics differ.
         """
         mine, theirs = self.config, policy.config
-        if tuple(theirs.legs) != tuple(mine.legs):
-            raise ValueError(f"cannot initialise from a policy for legs {theirs.legs}: this model has {mine.legs}")
+        missing = [leg for leg in mine.legs if leg not in theirs.legs]
+        if missing:
+            raise ValueError(f"cannot initialise legs {mine.legs} from a policy for legs {theirs.legs}: "
+                             f"it has no {missing}")
         if theirs.network != mine.network:
             raise ValueError("cannot initialise from a policy with another network configuration "
                              f"({theirs.network} vs {mine.network})")
         if policy.critic.n_critics != self.critic.n_critics:
             raise ValueError(f"cannot initialise from a policy with {policy.critic.n_critics} critics: "
                              f"this model has {self.critic.n_critics}")
+        leg_indices = [list(theirs.legs).index(leg) for leg in mine.legs]
         for online, target, trained in ((self.actor, self.actor_target, policy.actor),
                                         (self.critic, self.critic_target, policy.critic)):
-            state = copy.deepcopy(trained.state_dict())
+            state = leg_subset_state(trained, leg_indices)
             online.load_state_dict(state)
-            target.load_state_dict(state)
+            target.load_state_dict(state)  # load_state_dict copies: online and target stay separate
 
     def save_training_state(self, directory: str | pathlib.Path) -> pathlib.Path:
         """Write model.zip (networks, optimisers, counters), replay_buffer.pkl and policy.pt to ``directory``."""
