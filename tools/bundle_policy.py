@@ -71,7 +71,8 @@ def main() -> int:
         "task": config["task"], "method": config["method"], "fidelity": config["fidelity"], "sim": config["sim"],
         "seed": config["seed"], "env_steps": args.env_steps or int(last.get("time/total_timesteps", config["steps"])),
         "n_envs": config["n_envs"], "network": config["network"], "proxy_dt": config["proxy_dt"],
-        "learning_starts": config["learning_starts"], "versions": config["legmanip"],
+        "learning_starts": config["learning_starts"], "lateral_offset_m": config.get("lateral_offset_m"),
+        "versions": config["legmanip"],
         "init_from": _init_from(config),
         "training_evals": evals,
         "continuations": [json.loads(line) for line in (args.run / "resumes.jsonl").read_text().splitlines()

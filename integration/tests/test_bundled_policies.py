@@ -23,8 +23,8 @@ def test_bundled_policy_records_its_making_and_acts(path):
     assert record["checkpoint"] == path.name
     assert record["command"].startswith("legmanip train ")
     assert isinstance(record["seed"], int) and record["env_steps"] > 0
-    task, method = path.stem.split("__")
-    assert method == record["method"]
+    task, method, *variant = path.stem.split("__")
+    assert method == record["method"] and len(variant) <= 1
     policy = pcpolicy.Policy.from_checkpoint(path)
     assert policy.legs == method_legs(method)
 
@@ -43,3 +43,13 @@ def test_aliases_point_at_shipped_policies():
         task, method = name.split("__")
         assert (CHECKPOINT_DIR / f"{target}.pt").exists(), (name, target)
         assert bundled_checkpoint(task, method) == CHECKPOINT_DIR / f"{target}.pt"
+
+
+def test_a_lateral_offset_picks_the_lateral_variant_where_one_ships():
+    lateral = CHECKPOINT_DIR / "box-push-random__ours__lateral.pt"
+    assert bundled_checkpoint("box-push-random", "ours", "lateral") == lateral
+    assert json.loads(lateral.with_suffix(".json").read_text())["lateral_offset_m"] == [-0.2, 0.0]
+    assert bundled_checkpoint("box-push-random", "ours") == CHECKPOINT_DIR / "box-push-random__ours.pt"
+    # Without a variant of its own, a method falls back to its plain checkpoint.
+    left = CHECKPOINT_DIR / "box-push-random__ours-left-leg.pt"
+    assert bundled_checkpoint("box-push-random", "ours-left-leg", "lateral") == left

@@ -145,5 +145,8 @@ def test_report_tags_checkpoints_and_lateral_offsets(tmp_path):
     assert "| box-push-random | mujoco | full | ours [mpr_ours_9600_policy] | 40 | 50.0 %" in table
     assert "| box-push-random (lateral -20 to -10 cm) | mujoco | full | ours-left-leg [left] | 40 | 10.0 %" in table
     assert "| box-push-random (lateral -20 to -10 cm) | mujoco | full | ours | 40 | 60.0 %" in table
+    variant = base | {"method": "ours", "bundled_checkpoint": "box-push-random__ours__lateral.pt", "success_rate": 0.8}
+    assert report.method_label(variant) == "ours [lateral]"
+    assert report.method_label(base | {"method": "ours", "bundled_checkpoint": "box-push-random__ours.pt"}) == "ours"
     # Distinct checkpoints are distinct bars, not one overwriting the other.
     assert report.main([str(tmp_path), "--out", str(tmp_path / "out")]) == 0

@@ -25,24 +25,32 @@ from legmanip.tasks import episodes
 CHECKPOINT_DIR = Path(__file__).parent / "checkpoints"
 
 
-def bundled_checkpoint(task: str, method: str) -> Path | None:
+def bundled_checkpoint(task: str, method: str, variant: str | None = None) -> Path | None:
     """Returns the shipped checkpoint of a learned method on a task, or None where none ships.
 
-    Looks for `{task}__{method}.pt`, then for that name in `aliases.json` (a policy trained on one task that
-    also serves another, e.g. box-push-fixed's goals lie inside box-push-random's), then `any__{method}.pt`.
+    Looks for `{task}__{method}__{variant}.pt` when a variant is asked for (e.g. "lateral": trained with the
+    leg-selection ablation's lateral object offsets), then `{task}__{method}.pt`, then that name in `aliases.json`
+    (a policy trained on one task that also serves another, e.g. box-push-fixed's goals lie inside
+    box-push-random's), then `any__{method}.pt`.
     """
     name = f"{task}__{method}"
     aliases_path = CHECKPOINT_DIR / "aliases.json"
     aliases = json.loads(aliases_path.read_text()) if aliases_path.exists() else {}
-    for stem in (name, aliases.get(name), f"any__{method}"):
+    variant_name = f"{name}__{variant}" if variant else None
+    for stem in (variant_name, name, aliases.get(name), f"any__{method}"):
         if stem is not None and (CHECKPOINT_DIR / f"{stem}.pt").exists():
             return CHECKPOINT_DIR / f"{stem}.pt"
     return None
 
 
-def make_policy(method: str, task: str, checkpoint: str | Path | None, seed: int, motion_scale_m: float):
+#: The bundled-checkpoint variant each evaluation setting asks for first.
+LATERAL_VARIANT = "lateral"
+
+
+def make_policy(method: str, task: str, checkpoint: str | Path | None, seed: int, motion_scale_m: float,
+                variant: str | None = None):
     """Returns an object with `act(Observation) -> Action` for a method; unknown methods and missing
-    checkpoints raise."""
+    checkpoints raise. `variant` picks a bundled checkpoint variant where one ships (see `bundled_checkpoint`)."""
     if method not in METHODS:
         raise ValueError(f"unknown method {method!r}; expected one of {METHODS}")
     if checkpoint is not None and not Path(checkpoint).exists():
@@ -51,7 +59,7 @@ def make_policy(method: str, task: str, checkpoint: str | Path | None, seed: int
         return pcpolicy.PlanningPolicy(legs=method_legs(method), motion_scale=motion_scale_m)
     # The baselines learn part of the action (trained by `legmanip train --method <baseline>`): random-location
     # acts with the learned motion at a uniform point, flow with the learned location and the goal flow.
-    path = Path(checkpoint) if checkpoint else bundled_checkpoint(task, method)
+    path = Path(checkpoint) if checkpoint else bundled_checkpoint(task, method, variant)
     if path is None:
         raise FileNotFoundError(
             f"no checkpoint for method {method!r} on task {task!r}: pass --checkpoint or train one with "
@@ -157,7 +165,12 @@ def main(argv: list[str] | None = None) -> int:
     config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(args.method),
                        task_overrides=tuple(overrides.items()), pose_source=args.pose_source)
     env = LegManipEnv(config)
-    policy = make_policy(args.method, args.task, args.checkpoint, args.seed, config.executor.motion_scale_m)
+    # With a lateral offset, the policy trained with lateral offsets (where one ships) acts.
+    variant = LATERAL_VARIANT if args.lateral_offset else None
+    policy = make_policy(args.method, args.task, args.checkpoint, args.seed, config.executor.motion_scale_m,
+                         variant=variant)
+    bundled = (bundled_checkpoint(args.task, args.method, variant)
+               if args.checkpoint is None and args.method != "planning" else None)
     policy = with_reach_filter(policy, args.method, env, enabled=not args.no_reach_filter)
     outcomes = run_episodes(env, policy, args.episodes, args.seed, progress=args.progress)
     env.close()
@@ -165,6 +178,7 @@ def main(argv: list[str] | None = None) -> int:
     result = summarise(outcomes, task=args.task, method=args.method, sim=args.sim, fidelity=args.fidelity,
                        seed=args.seed, split=args.split if "multi" in args.task else None,
                        pose_source=args.pose_source, checkpoint=str(args.checkpoint) if args.checkpoint else None,
+                       bundled_checkpoint=bundled.name if bundled else None,
                        lateral_offset_m=list(args.lateral_offset) if args.lateral_offset else None,
                        reach_filter=filtered, reach_filter_stats=policy.stats() if filtered else None)
     emit_json(result, compact=args.json, out=args.out)

@@ -48,6 +48,8 @@ def method_label(result: dict) -> str:
         label += " (no reach filter)"
     if result.get("checkpoint"):
         label += f" [{checkpoint_tag(result['checkpoint'])}]"
+    elif (result.get("bundled_checkpoint") or "").count("__") == 2:  # a bundled variant, e.g. task__ours__lateral.pt
+        label += f" [{Path(result['bundled_checkpoint']).stem.split('__')[2]}]"
     return label
 
 
