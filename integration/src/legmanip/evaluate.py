@@ -43,7 +43,7 @@ def bundled_checkpoint(task: str, method: str, variant: str | None = None) -> Pa
     return None
 
 
-#: The bundled-checkpoint variant each evaluation setting asks for first.
+#: The bundled-checkpoint variant that `legmanip eval --lateral-offset` asks for first.
 LATERAL_VARIANT = "lateral"
 
 
