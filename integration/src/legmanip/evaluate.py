@@ -47,10 +47,9 @@ def bundled_checkpoint(task: str, method: str, variant: str | None = None) -> Pa
 LATERAL_VARIANT = "lateral"
 
 
-def make_policy(method: str, task: str, checkpoint: str | Path | None, seed: int, motion_scale_m: float,
-                variant: str | None = None):
+def make_policy(method: str, task: str, checkpoint: str | Path | None, seed: int, motion_scale_m: float):
     """Returns an object with `act(Observation) -> Action` for a method; unknown methods and missing
-    checkpoints raise. `variant` picks a bundled checkpoint variant where one ships (see `bundled_checkpoint`)."""
+    checkpoints raise."""
     if method not in METHODS:
         raise ValueError(f"unknown method {method!r}; expected one of {METHODS}")
     if checkpoint is not None and not Path(checkpoint).exists():
@@ -59,7 +58,7 @@ def make_policy(method: str, task: str, checkpoint: str | Path | None, seed: int
         return pcpolicy.PlanningPolicy(legs=method_legs(method), motion_scale=motion_scale_m)
     # The baselines learn part of the action (trained by `legmanip train --method <baseline>`): random-location
     # acts with the learned motion at a uniform point, flow with the learned location and the goal flow.
-    path = Path(checkpoint) if checkpoint else bundled_checkpoint(task, method, variant)
+    path = Path(checkpoint) if checkpoint else bundled_checkpoint(task, method)
     if path is None:
         raise FileNotFoundError(
             f"no checkpoint for method {method!r} on task {task!r}: pass --checkpoint or train one with "
@@ -166,11 +165,10 @@ def main(argv: list[str] | None = None) -> int:
                        task_overrides=tuple(overrides.items()), pose_source=args.pose_source)
     env = LegManipEnv(config)
     # With a lateral offset, the policy trained with lateral offsets (where one ships) acts.
-    variant = LATERAL_VARIANT if args.lateral_offset else None
-    policy = make_policy(args.method, args.task, args.checkpoint, args.seed, config.executor.motion_scale_m,
-                         variant=variant)
-    bundled = (bundled_checkpoint(args.task, args.method, variant)
+    bundled = (bundled_checkpoint(args.task, args.method, LATERAL_VARIANT if args.lateral_offset else None)
                if args.checkpoint is None and args.method != "planning" else None)
+    policy = make_policy(args.method, args.task, args.checkpoint or bundled, args.seed,
+                         config.executor.motion_scale_m)
     policy = with_reach_filter(policy, args.method, env, enabled=not args.no_reach_filter)
     outcomes = run_episodes(env, policy, args.episodes, args.seed, progress=args.progress)
     env.close()
