@@ -131,10 +131,7 @@ class ProxyExecutor(_ReachabilityMixin):
         sim.hold_base(stand_pose)
         scene.executor_state["stand_pose"] = stand_pose
         scene.executor_state["stand_q"] = stand_q
-        hold = legctl.LegImpedanceExecutor(self.model, self.controller_config, hold_kp=self.config.stance_kp,
-                                           hold_kd=self.config.stance_kd)
-        _settle_object(scene, lambda: sim.step(hold.step(to_controller_state(sim.state()))), 1.0,
-                       self.config.settle_speed_mps)
+        _settle_object(scene, self._holding_step(sim), 1.0, self.config.settle_speed_mps)
 
     def _standing_q(self, base_height: float) -> np.ndarray:
         """Returns joint angles that put each foot under its hip on the ground at this trunk height."""
@@ -181,13 +178,14 @@ class ProxyExecutor(_ReachabilityMixin):
             return result(unreachable=True, reason=event.detail if event else "unreachable")
         li = self.model.leg_index(leg)
         path, contact_error = [], float("nan")
+        # The trunk is held still at the shifted pose: each tick needs only the joints (no RobotState built).
         for k in range(int(round(config.primitive_timeout_s / sim.dt))):
-            state = to_controller_state(sim.state())
-            sim.step(leg_controller.step(state))
+            q, dq = sim.joint_state()
+            sim.step(leg_controller.step_joints(sim.time, q, dq))
             if k % 10 == 0:
-                path.append(self.model.foot_positions_world(state.base_pos, state.base_quat, state.q)[li])
+                path.append(self.model.foot_positions_world(shifted.base_pos, shifted.base_quat, q)[li])
             if k % 5 == 0:  # closest approach of the foot to the commanded contact point
-                gap = float(np.linalg.norm(self.model.foot_positions_base(state.q)[li] - contact_shifted))
+                gap = float(np.linalg.norm(self.model.foot_positions_base(q)[li] - contact_shifted))
                 contact_error = gap if np.isnan(contact_error) else min(contact_error, gap)
             if frames is not None and k % 40 == 0:
                 frames.append(sim.render(320, 240))
@@ -206,10 +204,17 @@ class ProxyExecutor(_ReachabilityMixin):
         stand_pose, stand_q = scene.executor_state["stand_pose"], scene.executor_state["stand_q"]
         sim.set_robot_state(stand_pose[:3, 3], matrix_to_quat(stand_pose[:3, :3]), stand_q)
         sim.hold_base(stand_pose)
+        _settle_object(scene, self._holding_step(sim), self.config.settle_s, self.config.settle_speed_mps)
+
+    def _holding_step(self, sim):
+        """Returns a function that steps the simulator once with every joint held by the stance PD."""
         hold = legctl.LegImpedanceExecutor(self.model, self.controller_config, hold_kp=self.config.stance_kp,
                                            hold_kd=self.config.stance_kd)
-        _settle_object(scene, lambda: sim.step(hold.step(to_controller_state(sim.state()))), self.config.settle_s,
-                       self.config.settle_speed_mps)
+        hold.step(to_controller_state(sim.state()))  # the trunk pose and the angles to hold
+
+        def step() -> None:
+            sim.step(hold.step_joints(sim.time, *sim.joint_state()))
+        return step
 
 
 class FullExecutor(_ReachabilityMixin):

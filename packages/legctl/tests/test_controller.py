@@ -336,3 +336,48 @@ def test_leg_impedance_executor_proxy(model):
     executor.step(plant.state())
     assert executor.poll_event().kind == "done"
     np.testing.assert_allclose(plant.q[3:], q_other)  # the other legs were never moved
+
+
+def _reference_one_leg_torques(model, executor, state, leg):
+    """The proxy torques composed from the public per-term functions (what the compiled kernel must equal)."""
+    from legctl.impedance import clip_torques, impedance_torques, joint_limit_torques
+
+    rot = state.rotation
+    kin = model.kinematics(state.q, state.dq, gravity_base=rot.T @ np.array([0.0, 0.0, -9.81]))
+    tau = executor.hold_kp * (executor._q_hold - state.q) - executor.hold_kd * state.dq + kin.gravity_torques
+    li, sl = model.leg_index(leg), model.leg_joints(leg)
+    p_w, v_w = executor._traj.sample(state.time)
+    tau[sl] = impedance_torques(kin.jacobians[li], kin.foot_pos[li], kin.foot_vel[li], rot.T @ (p_w - state.base_pos),
+                                rot.T @ (v_w - state.base_lin_vel), executor.config.gains, kin.gravity_torques[sl])
+    tau += joint_limit_torques(state.q, state.dq, model.joint_lower, model.joint_upper)
+    return clip_torques(tau, model.torque_limits)
+
+
+def test_leg_impedance_step_joints_equals_step_for_a_held_trunk(model):
+    """step_joints (joint angles alone, trunk still at the planning pose) gives step()'s torques, and both equal
+    the per-term formula (PD hold + impedance + end stops + clip), through lift, push and a joint-limit band."""
+    from legctl import LegImpedanceExecutor
+
+    cfg = dataclasses.replace(default_config(), **FAST)
+    fast, full = LegImpedanceExecutor(model, cfg), LegImpedanceExecutor(model, cfg)
+    with pytest.raises(RuntimeError, match="trunk pose"):
+        fast.step_joints(0.0, np.zeros(12), np.zeros(12))
+    plant = KinematicPlant(model)
+    plant.base_pos[:] = [0.1, -0.05, 0.27]
+    plant.yaw = 0.4  # a rotated trunk: the base-frame conversions must use the held pose
+    start = plant.state()
+    contact, motion = np.array([0.3, 0.13, -0.2]), np.array([0.06, 0.02, 0.0])
+    assert fast.manipulate(start, "FL", contact, motion) and full.manipulate(start, "FL", contact, motion)
+    rng = np.random.default_rng(0)
+    for k, t in enumerate(np.linspace(0.0, fast._traj.duration, 25)):
+        q = start.q + rng.normal(0.0, 0.05, 12)
+        if k == 10:
+            q[2] = model.joint_upper[2] - 0.01  # inside the knee's end-stop band
+        dq = rng.normal(0.0, 1.0, 12)
+        state = dataclasses.replace(start, time=float(t), q=q, dq=dq)
+        expected = _reference_one_leg_torques(model, full, state, "FL")
+        np.testing.assert_allclose(full.step(state), expected, atol=1e-9)
+        np.testing.assert_allclose(fast.step_joints(t, q, dq), expected, atol=1e-9)
+    assert np.any(np.abs(expected) > 0.1)
+    with pytest.raises(ValueError, match="finite"):
+        fast.step_joints(0.1, np.full(12, np.nan), np.zeros(12))

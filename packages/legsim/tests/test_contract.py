@@ -122,6 +122,19 @@ def test_returned_arrays_are_not_shared(sim):
     assert np.all(sim.last_torques == 1.0)
 
 
+def test_joint_state_equals_state_and_is_not_shared(sim):
+    sim.step(np.full(12, 0.5))  # moving joints: dq is not all zero
+    q, dq = sim.joint_state()
+    state = sim.state()
+    np.testing.assert_array_equal(q, state.q)
+    np.testing.assert_array_equal(dq, state.dq)
+    assert q.shape == dq.shape == (12,) and np.any(dq != 0.0)
+    q[:] = 99.0
+    dq[:] = 99.0
+    q2, dq2 = sim.joint_state()
+    assert not np.any(q2 == 99.0) and not np.any(dq2 == 99.0)
+
+
 def test_torques_are_clipped_to_limits(sim):
     sim.step(np.full(12, 1e3))
     np.testing.assert_allclose(sim.last_torques, GO1.torque_limits)

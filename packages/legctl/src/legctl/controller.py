@@ -19,8 +19,7 @@ from .gait import GaitConfig, GaitSchedule, bezier_swing, min_jerk, raibert_foot
 from .impedance import (
     ImpedanceGains,
     clip_torques,
-    impedance_torques,
-    joint_limit_torques,
+    one_leg_torques,
     whole_body_torques,
 )
 from .model import RobotModel, UnreachableError
@@ -40,6 +39,8 @@ __all__ = [
 
 FSM_STATES = ("qp_stand", "com_shift", "manipulation", "post_com_shift", "walking", "fallen")
 MANIPULATION_LEGS = ("FL", "FR")
+_GRAVITY_WORLD = np.array([0.0, 0.0, -GRAVITY])
+_ZERO3 = np.zeros(3)  # read only: shared by every tick that needs a zero vector
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -871,6 +872,8 @@ class LegImpedanceExecutor:
         self._time = 0.0
         self._events: deque[ControllerEvent] = deque()
         self._last_state: RobotState | None = None
+        self._held_frame: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None  # rotation, position, gravity
+        self._reported = False
 
     @property
     def done(self) -> bool:
@@ -940,27 +943,43 @@ class LegImpedanceExecutor:
         self._to_base = to_base
         self._leg = leg
         self._q_hold = state.q.copy()
+        self._held_frame = (rot, state.base_pos.copy(), rot.T @ _GRAVITY_WORLD)
+        self._reported = False
         return True
 
     def step(self, state: RobotState) -> np.ndarray:
         """Torques (12,): impedance + gravity compensation on the manipulating leg, joint PD elsewhere."""
-        self._time = state.time
         self._last_state = state
-        if self._q_hold is None:
-            self._q_hold = state.q.copy()
         rot = state.rotation
-        kin = self.model.kinematics(state.q, state.dq, gravity_base=rot.T @ np.array([0.0, 0.0, -GRAVITY]))
-        tau = self.hold_kp * (self._q_hold - state.q) - self.hold_kd * state.dq + kin.gravity_torques
+        self._held_frame = (rot, state.base_pos, rot.T @ _GRAVITY_WORLD)
+        return self._torques(state.time, state.q, state.dq, state.base_lin_vel)
+
+    def step_joints(self, time: float, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        """Torques (12,) as step(), from the time (s), joint angles q (12,) rad and speeds dq (12,) rad/s alone.
+
+        For a trunk the simulator holds still at the pose of the last state given to manipulate() or step():
+        that pose is reused and the trunk's velocity is taken as zero, which saves building a RobotState every
+        tick. Raises RuntimeError before any state has been seen.
+        """
+        if self._held_frame is None:
+            raise RuntimeError("step_joints needs the trunk pose: call manipulate() or step() with a state first")
+        return self._torques(float(time), self.model._check_q(q), self.model._check_q(dq, "dq"), _ZERO3)
+
+    def _torques(self, time: float, q: np.ndarray, dq: np.ndarray, base_lin_vel: np.ndarray) -> np.ndarray:
+        self._time = time
+        if self._q_hold is None:
+            self._q_hold = q.copy()
+        rot, base_pos, gravity_base = self._held_frame
+        kin = self.model.kinematics(q, dq, gravity_base=gravity_base)
+        leg, pos_des, vel_des = -1, _ZERO3, _ZERO3
         if self._leg is not None and self._traj is not None:
-            li = self.model.leg_index(self._leg)
-            sl = self.model.leg_joints(self._leg)
-            p_w, v_w = self._traj.sample(state.time)
-            p_b = rot.T @ (p_w - state.base_pos)
-            v_b = rot.T @ (v_w - state.base_lin_vel)
-            tau[sl] = impedance_torques(kin.jacobians[li], kin.foot_pos[li], kin.foot_vel[li], p_b, v_b,
-                                        self.config.gains, kin.gravity_torques[sl])
-            if self._traj.finished(state.time) and not getattr(self, "_reported", False):
-                self._events.append(ControllerEvent(time=state.time, kind="done", command="manipulate"))
+            leg = self.model.leg_index(self._leg)
+            p_w, v_w = self._traj.sample(time)
+            pos_des = rot.T @ (p_w - base_pos)
+            vel_des = rot.T @ (v_w - base_lin_vel)
+            if self._traj.finished(time) and not self._reported:
+                self._events.append(ControllerEvent(time=time, kind="done", command="manipulate"))
                 self._reported = True
-        tau += joint_limit_torques(state.q, state.dq, self.model.joint_lower, self.model.joint_upper)
-        return clip_torques(tau, self.model.torque_limits)
+        return one_leg_torques(kin.jacobians, kin.foot_pos, kin.foot_vel, kin.gravity_torques, q, dq, self._q_hold,
+                               self.hold_kp, self.hold_kd, leg, pos_des, vel_des, self.config.gains,
+                               self.model.joint_lower, self.model.joint_upper, self.model.torque_limits)

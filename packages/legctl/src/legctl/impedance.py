@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import numba
 import numpy as np
 
 __all__ = ["ImpedanceGains", "impedance_torques", "joint_limit_torques", "clip_torques", "whole_body_torques",
-           "JOINT_LIMIT_BUFFER"]
+           "one_leg_torques", "JOINT_LIMIT_BUFFER"]
 
 JOINT_LIMIT_BUFFER = 0.05  # rad inside each joint limit where the virtual end stop acts
 JOINT_LIMIT_STIFFNESS = 200.0  # N m / rad of the virtual end stop
@@ -26,6 +27,16 @@ class ImpedanceGains:
     def __post_init__(self):
         if len(self.kp) != 3 or len(self.kd) != 3 or min(self.kp) < 0 or min(self.kd) < 0:
             raise ValueError(f"impedance gains must be three non-negative values each, got {self}")
+
+    @functools.cached_property
+    def kp_array(self) -> np.ndarray:
+        """(3,) stiffness, N/m."""
+        return np.array(self.kp, dtype=np.float64)
+
+    @functools.cached_property
+    def kd_array(self) -> np.ndarray:
+        """(3,) damping, N s/m."""
+        return np.array(self.kd, dtype=np.float64)
 
 
 def impedance_torques(jacobian: np.ndarray, foot_pos: np.ndarray, foot_vel: np.ndarray, pos_des: np.ndarray,
@@ -137,3 +148,46 @@ def whole_body_torques(jacobians: np.ndarray, foot_pos: np.ndarray, foot_vel: np
     if not math.isfinite(out @ out):
         raise FloatingPointError(f"non-finite joint torques: {out[:12]}")
     return out[:12], out[12:].reshape(4, 3)
+
+
+@numba.njit(cache=True)
+def _one_leg_kernel(jac, foot_pos, foot_vel, gravity_torques, q, dq, q_hold, hold_kp, hold_kd, leg, pos_des, vel_des,
+                    kp, kd, lower, upper, buffer, limit_stiffness, limit_damping, torque_limits):
+    tau = np.empty(12)
+    for i in range(12):
+        tau[i] = hold_kp * (q_hold[i] - q[i]) - hold_kd * dq[i] + gravity_torques[i]
+    if leg >= 0:
+        force = np.empty(3)
+        for a in range(3):
+            force[a] = kp[a] * (pos_des[a] - foot_pos[leg, a]) + kd[a] * (vel_des[a] - foot_vel[leg, a])
+        for j in range(3):
+            tau[3 * leg + j] = gravity_torques[3 * leg + j] + jac[leg, 0, j] * force[0] \
+                + jac[leg, 1, j] * force[1] + jac[leg, 2, j] * force[2]
+    for i in range(12):
+        excess = max(lower[i] + buffer - q[i], 0.0) - max(q[i] - (upper[i] - buffer), 0.0)
+        if excess != 0.0:
+            tau[i] += limit_stiffness * excess - limit_damping * dq[i]
+        if math.isfinite(tau[i]):  # a non-finite torque stays so, for the caller to refuse (clipping would hide it)
+            tau[i] = min(max(tau[i], -torque_limits[i]), torque_limits[i])
+    return tau
+
+
+def one_leg_torques(jacobians: np.ndarray, foot_pos: np.ndarray, foot_vel: np.ndarray, gravity_torques: np.ndarray,
+                    q: np.ndarray, dq: np.ndarray, q_hold: np.ndarray, hold_kp: float, hold_kd: float, leg: int,
+                    pos_des: np.ndarray, vel_des: np.ndarray, gains: ImpedanceGains, lower: np.ndarray,
+                    upper: np.ndarray, torque_limits: np.ndarray) -> np.ndarray:
+    """Joint torques (12,) N m for one free leg under impedance and the other joints held by a joint PD.
+
+    Every joint: tau = hold_kp (q_hold - q) - hold_kd dq + gravity; the free leg `leg` (0..3, or -1 for none)
+    instead gets J^T (Kp (pos_des - p) + Kd (vel_des - v)) + gravity, as impedance_torques. Then the virtual end
+    stops of joint_limit_torques and the torque limits, as clip_torques. jacobians (4,3,3), foot_pos and
+    foot_vel (4,3), pos_des and vel_des (3,): base frame, m, m/s; q, dq, q_hold, gravity_torques, lower, upper,
+    torque_limits (12,). One compiled pass: the proxy executor calls it every tick. Raises FloatingPointError on
+    a non-finite result.
+    """
+    tau = _one_leg_kernel(jacobians, foot_pos, foot_vel, gravity_torques, q, dq, q_hold, float(hold_kp),
+                          float(hold_kd), int(leg), pos_des, vel_des, gains.kp_array, gains.kd_array, lower, upper,
+                          JOINT_LIMIT_BUFFER, JOINT_LIMIT_STIFFNESS, JOINT_LIMIT_DAMPING, torque_limits)
+    if not math.isfinite(tau @ tau):
+        raise FloatingPointError(f"non-finite joint torques: {tau}")
+    return tau

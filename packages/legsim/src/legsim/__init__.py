@@ -5,7 +5,7 @@ simulator of either backend for a :class:`SceneConfig`; ``capture`` gives depth,
 labelled point cloud in the robot's base frame.
 """
 
-__version__ = "0.1.0"
+__version__ = "0.1.1"
 
 import os as _os
 

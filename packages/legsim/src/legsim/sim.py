@@ -51,6 +51,7 @@ class Simulator(Protocol):
     @property
     def camera_names(self) -> tuple[str, ...]: ...
     def state(self) -> RobotState: ...
+    def joint_state(self) -> tuple[np.ndarray, np.ndarray]: ...
     def step(self, torques) -> None: ...
     def reset(self, seed: int | None = None) -> RobotState: ...
     def set_robot_state(self, base_pos, base_quat, q, dq=None, base_lin_vel=None, base_ang_vel=None) -> None: ...
@@ -228,6 +229,13 @@ class SimulatorBase(ABC):
             imu_gyro=ang_vel.copy(),
             imu_quat=quat.copy(),
         )
+
+    def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """Returns joint angles (12,) rad and speeds (12,) rad/s in JOINT_NAMES order (fresh arrays).
+
+        The cheap part of state(), for control loops that already know the trunk (e.g. while it is held).
+        """
+        return self._read_joints()
 
     # ------------------------------------------------------------------ stepping
     @staticmethod
