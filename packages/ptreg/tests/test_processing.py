@@ -44,6 +44,25 @@ def test_hidden_point_removal_keeps_the_near_half():
     assert np.all(points[visible, 0] > -0.01)
 
 
+@pytest.mark.parametrize("cloud", ["ground_plane", "clusters", "lattice_with_ties", "line"])
+def test_bucketed_farthest_point_sampling_picks_exactly_what_the_plain_pass_picks(cloud):
+    """Large clouds take the bucketed kernel; its picks must be the plain kernel's, index for index (ties too)."""
+    from ptreg.processing import _BUCKETED_MIN_POINTS, _farthest_point_kernel
+
+    rng = np.random.default_rng(0)
+    points = {
+        "ground_plane": np.c_[rng.uniform(-0.6, 0.6, (30000, 2)), rng.normal(0.0, 1e-3, 30000)],
+        "clusters": np.concatenate([rng.normal(c, 0.02, (2000, 3)) for c in rng.uniform(-1, 1, (4, 3))]),
+        "lattice_with_ties": np.stack(np.meshgrid(np.arange(70), np.arange(70), [0.0, 1.0]), -1).reshape(-1, 3) * 0.01,
+        "line": np.c_[np.linspace(0.0, 1.0, 6000), np.zeros(6000), np.zeros(6000)],
+    }[cloud]
+    assert len(points) >= _BUCKETED_MIN_POINTS
+    for seed in (0, 1):
+        start = int(np.random.default_rng(seed).integers(len(points)))
+        expected = _farthest_point_kernel(np.ascontiguousarray(points), 300, start)
+        np.testing.assert_array_equal(farthest_point_sample(points, 300, seed=seed), expected)
+
+
 def test_farthest_point_sampling_spreads_and_is_seeded():
     points = sphere()
     idx = farthest_point_sample(points, 100, seed=3)
