@@ -151,6 +151,22 @@ def _gl_context(mujoco, width: int, height: int):
     return mujoco.GLContext(width, height)
 
 
+_SHARED_GL: dict[int, object] = {}  # process id -> its one GL context (a child process never reuses its parent's)
+
+
+def _shared_gl_context(mujoco):
+    """Returns this process's off-screen GL context, made on first use and kept for the process's life.
+
+    Every renderer draws into its own MjrContext's off-screen framebuffer, so one GL context serves them all;
+    making a MjrContext in a context that already made one costs ~110 ms instead of ~500 ms (llvmpipe), and a
+    simulator is rebuilt at every episode reset.
+    """
+    pid = os.getpid()
+    if pid not in _SHARED_GL:
+        _SHARED_GL[pid] = _gl_context(mujoco, 1280, 960)  # the largest render size; EGL ignores it
+    return _SHARED_GL[pid]
+
+
 class _OffscreenRenderer:
     """Renders one model camera off-screen: RGB, or ID colours and depth read from one pass.
 
@@ -162,7 +178,7 @@ class _OffscreenRenderer:
         self._mj = mujoco
         self._model = model
         self._geom_label = geom_label
-        self._gl = _gl_context(mujoco, width, height)
+        self._gl = _shared_gl_context(mujoco)
         self._gl.make_current()
         self._ctx = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150.value)
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self._ctx)
@@ -186,6 +202,8 @@ class _OffscreenRenderer:
     def _draw(self, data, segment: bool) -> None:
         mj = self._mj
         self._gl.make_current()
+        # The GL context is shared: bind this renderer's own off-screen framebuffer before drawing into it.
+        mj.mjr_setBuffer(mj.mjtFramebuffer.mjFB_OFFSCREEN.value, self._ctx)
         self._scene.flags[mj.mjtRndFlag.mjRND_SEGMENT] = segment
         self._scene.flags[mj.mjtRndFlag.mjRND_IDCOLOR] = segment
         mj.mjv_updateScene(self._model, data, self._option, None, self._camera, mj.mjtCatBit.mjCAT_ALL.value,
@@ -216,10 +234,9 @@ class _OffscreenRenderer:
         return depth, labels
 
     def close(self) -> None:
-        """Free the GL resources."""
+        """Free this renderer's GL resources (the process's shared GL context stays)."""
         self._gl.make_current()
         self._ctx.free()
-        self._gl.free()
 
 
 class MujocoSimulator(SimulatorBase):
