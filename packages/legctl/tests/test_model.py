@@ -159,3 +159,29 @@ def test_kinematics_arrays_are_fresh_and_inputs_checked(model, stand_q):
     with pytest.raises(ValueError, match="shape"):
         model.kinematics(np.zeros(11))
     np.testing.assert_allclose(model.kinematics(stand_q.tolist()).foot_pos, first.foot_pos)  # lists convert
+
+
+def test_compiled_ik_matches_the_numpy_reference(model):
+    """inverse_kinematics runs one compiled kernel; on reachable and unreachable targets from two seeds it must
+    agree with the numpy Gauss-Newton it replaces (success, angles, foot, error)."""
+    assert model.uses_chain_kinematics
+    rng = np.random.default_rng(0)
+    stand = np.tile([0.0, 0.9, -1.8], 4)
+    outcomes = []
+    for k in range(120):
+        leg = model.leg_names[k % 4]
+        li, sl = model.leg_index(leg), model.leg_joints(leg)
+        # Around the standing foot, out to well beyond the leg's reach
+        target = model.foot_positions_base(stand)[li] + rng.uniform(-0.25, 0.25, 3)
+        q_init = None if k % 3 == 0 else stand + rng.normal(0.0, 0.3, 12)
+        fast = model.inverse_kinematics(leg, target, q_init=q_init)
+        seeds = [stand if q_init is None else q_init, stand]
+        reference = model._inverse_kinematics_python(li, sl, target, seeds, 1e-4, 60)
+        assert fast.success == reference.success
+        # Same iterations; rounding differs in the last bits, which 60 steps against a joint limit can grow
+        np.testing.assert_allclose(fast.q_leg, reference.q_leg, atol=1e-6)
+        np.testing.assert_allclose(fast.foot_pos, reference.foot_pos, atol=1e-6)
+        assert fast.error == pytest.approx(reference.error, abs=1e-6)
+        assert np.all(fast.q_leg >= model.joint_lower[sl]) and np.all(fast.q_leg <= model.joint_upper[sl])
+        outcomes.append(fast.success)
+    assert 20 < sum(outcomes) < 100  # both kinds of target were tested

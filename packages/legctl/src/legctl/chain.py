@@ -118,6 +118,44 @@ def _chain_kernel(q, dq, gravity, rot, trans, axes, masses, levers, feet, trunk_
     return out
 
 
+@numba.njit(cache=True)
+def _leg_ik_kernel(target, q_first, q_second, leg, lower, upper, tol, max_iter, rot, trans, axes, masses, levers,
+                   feet, trunk_moment, total_mass):
+    """See ChainKinematics.leg_inverse_kinematics: the damped Gauss-Newton of RobotModel.inverse_kinematics
+    from two seeds, with the kinematics of _chain_kernel. Returns (q_leg (3), foot (3), error) in one buffer."""
+    zero = np.zeros(12)
+    gravity = np.array([0.0, 0.0, -9.81])
+    eye = np.eye(3)
+    out = np.empty(7)
+    best_error = np.inf
+    for seed in range(2):
+        q = (q_first if seed == 0 else q_second).copy()
+        for j in range(3):
+            q[3 * leg + j] = min(max(q[3 * leg + j], lower[j]), upper[j])
+        for _ in range(max_iter):
+            kin = _chain_kernel(q, zero, gravity, rot, trans, axes, masses, levers, feet, trunk_moment, total_mass)
+            err = target - kin[3 * leg:3 * leg + 3]
+            norm = np.sqrt(err[0] * err[0] + err[1] * err[1] + err[2] * err[2])
+            if norm < tol:
+                break
+            jac = kin[24 + 9 * leg:33 + 9 * leg].reshape(3, 3)
+            step = np.linalg.solve(jac.T @ jac + (1e-4 + 1e-2 * norm) * eye, jac.T @ err)
+            for j in range(3):
+                q[3 * leg + j] = min(max(q[3 * leg + j] + min(max(step[j], -0.5), 0.5), lower[j]), upper[j])
+        kin = _chain_kernel(q, zero, gravity, rot, trans, axes, masses, levers, feet, trunk_moment, total_mass)
+        foot = kin[3 * leg:3 * leg + 3]
+        d = target - foot
+        error = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+        if error < best_error:
+            best_error = error
+            out[0:3] = q[3 * leg:3 * leg + 3]
+            out[3:6] = foot
+            out[6] = error
+        if best_error < max(tol, 1e-3):
+            break
+    return out
+
+
 class ChainKinematics:
     """Feet, Jacobians, CoM and gravity torques of four 3-joint legs on a trunk at the identity (base frame)."""
 
@@ -180,3 +218,13 @@ class ChainKinematics:
         out = _chain_kernel(q, dq, gravity, *self._constants, self._trunk_moment, self.total_mass)
         return (out[_FOOT_POS].reshape(4, 3), out[_FOOT_VEL].reshape(4, 3), out[_JAC].reshape(4, 3, 3), out[_COM],
                 out[_TORQUES])
+
+    def leg_inverse_kinematics(self, leg: int, target: np.ndarray, q_first: np.ndarray, q_second: np.ndarray,
+                               lower: np.ndarray, upper: np.ndarray, tol: float,
+                               max_iter: int) -> tuple[np.ndarray, np.ndarray, float]:
+        """(q_leg (3,), foot (3,), error m): leg `leg` (0..3) toward target (3,) (base frame, m) by damped
+        Gauss-Newton within the leg's joint limits lower, upper (3,), from seed q_first (12,), then from
+        q_second (12,) if the first ends farther than max(tol, 1 mm). One compiled call."""
+        out = _leg_ik_kernel(target, q_first, q_second, int(leg), lower, upper, float(tol), int(max_iter),
+                             *self._constants, self._trunk_moment, self.total_mass)
+        return out[0:3], out[3:6], float(out[6])

@@ -26,6 +26,8 @@ __all__ = [
 
 LEG_NAMES = ("FL", "FR", "RL", "RR")
 GRAVITY_WORLD = np.array([0.0, 0.0, -9.81])
+_STAND_Q = np.tile([0.0, 0.9, -1.8], 4)  # the default IK seed (read only)
+_STAND_Q.flags.writeable = False
 
 
 class UnreachableError(ValueError):
@@ -127,7 +129,8 @@ class RobotModel:
         # Vectorised chain kinematics when the legs have the usual shape; pinocchio's algorithms otherwise.
         self._chain = ChainKinematics.from_pinocchio(self.model, joint_ids, self._foot_ids)
         if self._chain is not None:
-            self.kinematics(self._zero12)  # load (or compile) the kernel now, not inside someone's control loop
+            self.kinematics(self._zero12)  # load (or compile) the kernels now, not inside someone's control loop
+            self.inverse_kinematics(self.leg_names[0], self.foot_positions_base(_STAND_Q)[0])
 
     @classmethod
     def from_urdf(cls, urdf_path: str, leg_names=LEG_NAMES, joint_names=None, foot_frames=None,
@@ -252,8 +255,19 @@ class RobotModel:
         sl = self.leg_joints(leg)
         li = self.leg_index(leg)
         lo, hi = self.joint_lower[sl], self.joint_upper[sl]
-        stand = np.tile([0.0, 0.9, -1.8], 4)
+        stand = _STAND_Q
         seeds = [stand if q_init is None else self._check_q(q_init, "q_init"), stand]
+        if self._chain is not None:
+            q_leg, foot, error = self._chain.leg_inverse_kinematics(li, target, seeds[0], seeds[1], lo, hi, tol,
+                                                                     max_iter)
+            return IKResult(q_leg=q_leg, foot_pos=foot, error=error, success=error < max(tol, 1e-3))
+        return self._inverse_kinematics_python(li, sl, target, seeds, tol, max_iter)
+
+    def _inverse_kinematics_python(self, li: int, sl: slice, target: np.ndarray, seeds: list[np.ndarray],
+                                   tol: float, max_iter: int) -> IKResult:
+        """inverse_kinematics in numpy over kinematics(): the reference of the compiled kernel, and the path for
+        models without chain kinematics."""
+        lo, hi = self.joint_lower[sl], self.joint_upper[sl]
         best = None
         for seed in seeds:
             q = np.array(seed, dtype=np.float64)
