@@ -20,3 +20,25 @@ def test_help_and_unknown_command(capsys):
     assert "demo" in capsys.readouterr().out
     with pytest.raises(SystemExit):
         cli.main(["fly"])
+
+
+def test_eval_writes_the_issue_json_with_one_line_per_episode(tmp_path):
+    """`legmanip eval --json --out`: the issue's keys, and per-episode lines that add up to the summary."""
+    import json
+
+    from legmanip import evaluate
+
+    out = tmp_path / "eval.json"
+    assert evaluate.main(["--task", "box-push-fixed", "--method", "planning", "--fidelity", "proxy", "--episodes",
+                          "2", "--seed", "0", "--json", "--out", str(out)]) == 0
+    result = json.loads(out.read_text())
+    for key in ("task", "method", "sim", "fidelity", "episodes", "success_rate", "ci95", "mean_final_flow_m",
+                "mean_steps", "falls", "unreachable"):
+        assert key in result, key
+    lines = result["per_episode"]
+    assert [line["index"] for line in lines] == [0, 1]
+    assert all(line["object"].startswith("box ") and line["object"].endswith(" cm") for line in lines)
+    assert sum(line["success"] for line in lines) / 2 == result["success_rate"]
+    assert sum(line["unreachable"] for line in lines) == result["unreachable"]
+    assert abs(sum(line["final_flow_m"] for line in lines) / 2 - result["mean_final_flow_m"]) < 1e-4
+    assert result["ci95"][0] <= result["success_rate"] <= result["ci95"][1]

@@ -81,6 +81,7 @@ class EpisodeOutcome:
     """One evaluated episode."""
 
     index: int
+    object_name: str  # the mesh's name, or "box" with its size
     success: bool
     final_flow_m: float
     steps: int
@@ -106,7 +107,10 @@ def run_episodes(env: LegManipEnv, policy, n: int, seed: int, progress: bool = F
             falls += int(info["fell"])
             unreachable += int(info["unreachable"])
             done = terminated or truncated
-        outcomes.append(EpisodeOutcome(index=i, success=bool(info["is_success"]), final_flow_m=info["mean_flow_m"],
+        name = episode.obj.name if episode.obj.kind == "mesh" else "box " + " x ".join(
+            f"{100 * extent:.1f}" for extent in episode.obj.size) + " cm"
+        outcomes.append(EpisodeOutcome(index=i, object_name=name, success=bool(info["is_success"]),
+                                       final_flow_m=info["mean_flow_m"],
                                        steps=steps, falls=falls, unreachable=unreachable,
                                        wall_s=time.perf_counter() - started))
         if progress:
@@ -129,6 +133,9 @@ def summarise(outcomes: list[EpisodeOutcome], **header) -> dict:
         "falls": int(sum(o.falls for o in outcomes)),
         "unreachable": int(sum(o.unreachable for o in outcomes)),
         "wall_s": float(sum(o.wall_s for o in outcomes)),
+        "per_episode": [{"index": o.index, "object": o.object_name, "success": o.success,
+                         "final_flow_m": round(float(o.final_flow_m), 5), "steps": o.steps,
+                         "unreachable": o.unreachable, "falls": o.falls} for o in outcomes],
     }
 
 

@@ -69,10 +69,13 @@ def robot_model() -> legctl.RobotModel:
                                        joint_names=legsim.JOINT_NAMES, foot_frames=legsim.FOOT_NAMES)
 
 
+_STATE_FIELDS = tuple(f.name for f in dataclasses.fields(legctl.RobotState))
+
+
 def to_controller_state(sim_state) -> legctl.RobotState:
     """Returns legctl's RobotState from legsim's (the two share field names)."""
-    names = [f.name for f in dataclasses.fields(legctl.RobotState)]
-    return legctl.RobotState(**{name: getattr(sim_state, name) for name in names})
+    # Called every control tick at full fidelity: the field names are read once, at import.
+    return legctl.RobotState(**{name: getattr(sim_state, name) for name in _STATE_FIELDS})
 
 
 def make_executor(fidelity: str, config: ExecutorConfig):
