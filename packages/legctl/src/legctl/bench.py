@@ -89,6 +89,11 @@ def run_benchmarks(urdf_path: str, n: int = 300, seed: int = 0) -> dict:
                                                                 target, np.zeros(3), gains,
                                                                 kin.gravity_torques[:3]), 5 * n)
     result["kinematics_us"] = _time_us(lambda: model.kinematics(stand_q, np.zeros(12)), 5 * n)
+    # Single-leg IK, as the reachability test runs it: a reachable target, and one beyond reach (both seeds run
+    # their 60 iterations)
+    result["ik_reachable_us"] = _time_us(lambda: model.inverse_kinematics("FL", target, q_init=stand_q), n)
+    far = kin.foot_pos[0] + np.array([0.4, 0.0, 0.3])
+    result["ik_unreachable_us"] = _time_us(lambda: model.inverse_kinematics("FL", far, q_init=stand_q), n // 3)
     controller = LocoManipController(model, cfg)
     state = RobotState(time=0.0, base_pos=np.array([0.0, 0.0, 0.28]), base_quat=np.array([1.0, 0, 0, 0]),
                        base_lin_vel=np.zeros(3), base_ang_vel=np.zeros(3), q=stand_q, dq=np.zeros(12),

@@ -146,9 +146,14 @@ def bench(methods: list[str], n: int = 10, seed: int = 0) -> dict:
     ground = np.column_stack(
         [rng.uniform(-0.3, 0.3, 3000), rng.uniform(-0.3, 0.3, 3000), rng.normal(0, 0.001, 3000)]
     )
+    # A camera's ground plane (legmanip's background cloud is ~70 000 points): the bucketed FPS path
+    plane = np.column_stack(
+        [rng.uniform(0.2, 0.9, 70000), rng.uniform(-0.35, 0.35, 70000), rng.normal(-0.3, 0.001, 70000)]
+    )
     out["processing"] = {
         "estimate_normals_400_ms": timed(lambda c: estimate_normals(c.source, c.camera_position, radius=0.01)),
         "downsample_to_count_fps_1000_to_400_ms": timed(lambda c: downsample_to_count(c.target, 400)),
+        "downsample_to_count_fps_70000_plane_to_400_ms": timed(lambda c: downsample_to_count(plane, 400)),
         "hidden_point_removal_1000_ms": timed(lambda c: hidden_point_removal(c.target, c.camera_position)),
         "segment_objects_3400_ms": timed(
             lambda c: segment_objects(np.vstack([ground, c.source - c.source.min(0) * [0, 0, 1] + [0, 0, 0.004]]))
