@@ -40,7 +40,8 @@ __all__ = [
 FSM_STATES = ("qp_stand", "com_shift", "manipulation", "post_com_shift", "walking", "fallen")
 MANIPULATION_LEGS = ("FL", "FR")
 _GRAVITY_WORLD = np.array([0.0, 0.0, -GRAVITY])
-_ZERO3 = np.zeros(3)  # read only: shared by every tick that needs a zero vector
+_ZERO3 = np.zeros(3)  # shared by every tick that needs a zero vector
+_ZERO3.flags.writeable = False
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)

@@ -159,7 +159,7 @@ def _shared_gl_context(mujoco):
 
     Every renderer draws into its own MjrContext's off-screen framebuffer, so one GL context serves them all;
     making a MjrContext in a context that already made one costs ~110 ms instead of ~500 ms (llvmpipe), and a
-    simulator is rebuilt at every episode reset.
+    simulator is rebuilt at every episode reset. One context means one rendering thread at a time per process.
     """
     pid = os.getpid()
     if pid not in _SHARED_GL:
