@@ -55,6 +55,16 @@ def estimate_normals(
     return normals / np.maximum(length, 1e-12)
 
 
+@numba.njit(cache=True, inline="always")
+def _fold_pick(points: np.ndarray, distance: np.ndarray, i: int, x: float, y: float, z: float) -> float:
+    """Folds the pick (x, y, z) into point i's nearest-pick squared distance and returns it. Both samplers use
+    this one expression, which is what makes the bucketed one's picks identical to the plain one's."""
+    dx, dy, dz = points[i, 0] - x, points[i, 1] - y, points[i, 2] - z
+    d = min(distance[i], dx * dx + dy * dy + dz * dz)
+    distance[i] = d
+    return d
+
+
 @numba.njit(cache=True)
 def _farthest_point_kernel(points: np.ndarray, count: int, start: int) -> np.ndarray:
     total = points.shape[0]
@@ -67,9 +77,7 @@ def _farthest_point_kernel(points: np.ndarray, count: int, start: int) -> np.nda
         x, y, z = points[last, 0], points[last, 1], points[last, 2]
         best, best_distance = 0, -1.0
         for i in range(total):
-            dx, dy, dz = points[i, 0] - x, points[i, 1] - y, points[i, 2] - z
-            d = min(distance[i], dx * dx + dy * dy + dz * dz)
-            distance[i] = d
+            d = _fold_pick(points, distance, i, x, y, z)
             if d > best_distance:
                 best, best_distance = i, d
         chosen[k] = best
@@ -90,7 +98,7 @@ def _bucketed_farthest_point_kernel(points: np.ndarray, count: int, start: int, 
     Points are grouped by a grid (origin `low` (3,), edge `cell`, `dims` (3,) cells). A bucket whose bounding
     box lies farther from the new pick than the largest nearest-pick distance inside it cannot change (every
     distance there is already smaller), so it keeps its distances and its farthest point. Distances are computed
-    by the plain kernel's expression and ties go to the lowest index, so the picks are identical.
+    by the plain kernel's expression (`_fold_pick`) and ties go to the lowest index, so the picks are identical.
     """
     total = points.shape[0]
     n_cells = dims[0] * dims[1] * dims[2]
@@ -143,9 +151,7 @@ def _bucketed_farthest_point_kernel(points: np.ndarray, count: int, start: int, 
                 top, top_distance = -1, -1.0
                 for j in range(counts[c], counts[c + 1]):
                     i = order[j]
-                    dx, dy, dz = points[i, 0] - x, points[i, 1] - y, points[i, 2] - z
-                    d = min(distance[i], dx * dx + dy * dy + dz * dz)
-                    distance[i] = d
+                    d = _fold_pick(points, distance, i, x, y, z)
                     if d > top_distance:
                         top, top_distance = i, d
                 bucket_max[c] = top_distance
