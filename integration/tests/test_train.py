@@ -87,3 +87,21 @@ def test_init_from_starts_a_fresh_run_from_a_trained_policy(tmp_path, capsys):
         train.main(["--task", "box-push-fixed", "--method", "ours", "--steps", "2", "--learning-starts", "3",
                     "--n-envs", "1", "--out", str(tmp_path / "refused"), "--buffer-size", "8", "--no-progress",
                     "--init-from", str(base)])
+
+
+def test_planning_prior_fills_its_share_of_the_rollout_and_is_recorded(tmp_path, capsys):
+    out = tmp_path / "prior"
+    _train(out, 4, "--prior", "planning", "--prior-fraction", "1.0")
+    assert json.loads(capsys.readouterr().out.strip().splitlines()[-1])["env_steps"] == 4
+    config = json.loads((out / "train_config.json").read_text())
+    assert config["prior"] == "planning" and config["prior_fraction"] == 1.0
+    # Every stored action is the planner's contact for its observation.
+    model = pcpolicy.HybridTD3.load_training_state(out / "checkpoint", None)
+    planner = pcpolicy.PlanningPolicy(legs=model.config.legs)
+    buffer = model.replay_buffer
+    for t in range(buffer.pos):
+        observation = pcpolicy.Observation.from_dict({k: v[t, 0] for k, v in buffer.observations.items()})
+        assert int(buffer.actions[t, 0, 0]) == planner.act(observation).point_index
+    with pytest.raises(SystemExit, match="ours"):
+        train.main(["--task", "box-push-fixed", "--method", "flow", "--steps", "2", "--n-envs", "1",
+                    "--out", str(tmp_path / "flow"), "--prior", "planning", "--no-progress"])

@@ -166,6 +166,8 @@ class TrainingCallback(BaseCallback):
         if isinstance(reach_filter, RolloutReachFilter):
             self.logger.record("rollout/reach_replaced", reach_filter.replaced)
             self.logger.record("rollout/reach_kept_unreachable", reach_filter.kept_unreachable)
+        if getattr(self.model, "behaviour_prior", None) is not None:
+            self.logger.record("rollout/prior_actions", self.model.prior_actions)
         if self.checkpoint_every and self.num_timesteps - self._last_checkpoint >= self.checkpoint_every:
             self._last_checkpoint = self.num_timesteps
             save_atomically(self.model, self.out / "checkpoint")
@@ -219,10 +221,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--init-from", type=Path, default=None, metavar="POLICY_PT",
                         help="start a fresh run from a trained policy's actor and critic (fine-tuning on another "
                              "task); the replay buffer, optimisers and counters start empty")
+    parser.add_argument("--prior", default=None, choices=("planning",),
+                        help="behaviour prior: a fraction --prior-fraction of rollout steps, warm-up included, act "
+                             "with the scripted planner (the planning baseline, over this method's legs) plus the "
+                             "motion noise, so that the replay buffer holds its pushes; TD3 learns off-policy")
+    parser.add_argument("--prior-fraction", type=float, default=0.25)
     parser.add_argument("--learner-threads", type=int, default=None,
                         help="torch threads for the gradient updates (default: every core; SB3 alternates "
                              "collecting and updating, so the env workers, one thread each, are idle then)")
     args = parser.parse_args(argv)
+    if not 0.0 <= args.prior_fraction <= 1.0:
+        parser.error(f"--prior-fraction must be in [0, 1], got {args.prior_fraction}")
     # 2 threads instead of 1 cut a critic update from 133 to 85 ms on this machine (pcpolicy bench).
     torch.set_num_threads(max(1, args.learner_threads or os.cpu_count() or 1))
 
@@ -268,6 +277,7 @@ def main(argv: list[str] | None = None) -> int:
             "seed": args.seed, "steps": args.steps, "n_envs": args.n_envs, "network": args.network,
             "proxy_dt": args.proxy_dt, "lateral_offset_m": args.lateral_offset,
             "learning_starts": learning_starts, "legmanip": _versions(),
+            "prior": args.prior, "prior_fraction": args.prior_fraction if args.prior else None,
             "init_from": None if args.init_from is None else {
                 "path": str(args.init_from), "sha256": _sha256(args.init_from)},
         }, indent=2))
@@ -279,6 +289,11 @@ def main(argv: list[str] | None = None) -> int:
                              f"{args.method} would stop being itself")
         model.action_filter = RolloutReachFilter(env, legs, model.beta, model.config.exploration_noise,
                                                  seed=args.seed + int(model.num_timesteps))
+    if args.prior is not None:
+        if args.method not in ("ours", "ours-left-leg"):  # the baselines would stop being themselves
+            raise SystemExit(f"--prior trains 'ours' or 'ours-left-leg' only, not {args.method}")
+        model.behaviour_prior = pcpolicy.PlanningPolicy(legs=legs, motion_scale=env_config.executor.motion_scale_m)
+        model.prior_fraction = args.prior_fraction
     remaining = args.steps - int(model.num_timesteps)
     callback = TrainingCallback(args.out, args.checkpoint_every, args.eval_every, env_config, args.eval_episodes,
                                 args.seed)

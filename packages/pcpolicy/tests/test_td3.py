@@ -5,6 +5,7 @@ import pytest
 import torch
 
 from pcpolicy import HybridTD3, default_config
+from pcpolicy import spaces as pcpolicy_spaces
 from pcpolicy.td3 import critic_target_values
 from pcpolicy.testing import PushBoxEnv, make_push_vec_env, tiny_env_config
 
@@ -291,3 +292,42 @@ def test_leg_subset_state_refuses_legs_out_of_range():
         leg_subset_state(model.actor, [1])
     with pytest.raises(ValueError, match="leg indices"):
         leg_subset_state(model.critic, [])
+
+
+def test_behaviour_prior_acts_in_its_fraction_of_rollout_steps_warmup_included():
+    from pcpolicy import PlanningPolicy
+
+    model, env = _tiny_model(n_envs=2, learning_starts=10_000, exploration_noise=0.0)
+    prior = PlanningPolicy(legs=model.config.legs)
+    model._last_obs = env.reset()
+    model._last_obs_indices = None
+    expected = [pcpolicy_spaces.encode_action(prior.act(pcpolicy_spaces.Observation.from_dict(
+        {k: v[i] for k, v in model._last_obs.items()})), model.config.legs) for i in range(2)]
+    model.behaviour_prior, model.prior_fraction = prior, 1.0
+    for timesteps in (0, 10_000):  # in warm-up and after it
+        model.num_timesteps = timesteps
+        vectors = model._sample_action(10_000, n_envs=2)[0]
+        np.testing.assert_allclose(vectors, np.stack(expected))
+    model.prior_fraction = 0.3
+    model.prior_actions = 0
+    for _ in range(200):
+        model._sample_action(10_000, n_envs=2)
+    assert 0.2 < model.prior_actions / 400 < 0.4
+    model.prior_fraction = 1.5
+    with pytest.raises(ValueError, match="prior_fraction"):
+        model._sample_action(10_000, n_envs=2)
+
+
+def test_behaviour_prior_transitions_land_in_the_replay_buffer_with_noisy_motion():
+    from pcpolicy import PlanningPolicy
+
+    model, env = _tiny_model(n_envs=1, learning_starts=1000, exploration_noise=0.2)
+    model.behaviour_prior, model.prior_fraction = PlanningPolicy(legs=model.config.legs), 1.0
+    model.learn(12)
+    actions = model.replay_buffer.actions[: model.replay_buffer.pos, 0]
+    observations = model.replay_buffer.observations
+    planned = np.stack([pcpolicy_spaces.encode_action(model.behaviour_prior.act(pcpolicy_spaces.Observation.from_dict(
+        {k: v[t, 0] for k, v in observations.items()})), model.config.legs) for t in range(len(actions))])
+    np.testing.assert_array_equal(actions[:, :2], planned[:, :2])  # the prior's point and leg
+    assert 0.0 < np.abs(actions[:, 2:] - planned[:, 2:]).mean() < 0.3  # its motion, with the rollout's noise
+    assert model.prior_actions == 12

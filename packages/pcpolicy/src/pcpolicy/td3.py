@@ -6,6 +6,8 @@ overridden extension points:
 
 * ``_sample_action``: location = softmax(Q1/β) over object points and legs, ε-uniform, batched over all envs;
   uniform location and motion before ``learning_starts``; Gaussian noise on the motion after warm-up.
+* ``behaviour_prior`` (optional, not saved): a fraction ``prior_fraction`` of rollout steps, warm-up included,
+  act with another policy (e.g. the scripted planner) plus the motion noise; off-policy TD3 learns from them.
 * ``_store_transition``: stores the PointNet++ sampling indices of both observations with the transition
   (each observation's indices are computed exactly once), and the real terminal observation of each episode.
 * ``train``: critic target = r + γ(1 - done) Σ softmax(min(Q1', Q2')/β) · min(Q1', Q2') over points and legs
@@ -53,7 +55,9 @@ from .spaces import (
     MOTION_SLOTS,
     OBJECT_POINTS,
     POINT_INDEX_SLOT,
+    Observation,
     action_space,
+    encode_action,
     observation_space,
     validate_observation_batch,
 )
@@ -355,6 +359,13 @@ class HybridTD3(TD3):
         #: Optional hook ``(vectors (B, 5), choice: LocationChoice) -> vectors (B, 5)`` applied to the exploring
         #: rollout actions after the location choice (e.g. to replace pairs the robot cannot execute). Not saved.
         self.action_filter: Callable[[np.ndarray, LocationChoice], np.ndarray] | None = None
+        #: Optional behaviour prior (any PointCloudPolicy over ``config.legs``): with probability ``prior_fraction``
+        #: per env step, warm-up included, the rollout acts with it instead (its motion plus
+        #: ``config.exploration_noise``). It seeds the replay buffer with what a scripted strategy achieves; the
+        #: learner stays off-policy TD3. Not saved: set it again after loading. ``prior_actions`` counts its steps.
+        self.behaviour_prior: Any = None
+        self.prior_fraction = 0.0
+        self.prior_actions = 0
         if _init_setup_model:  # (SB3's load() passes False and checks the saved spaces itself)
             if env is not None:
                 self._check_spaces()
@@ -473,7 +484,25 @@ class HybridTD3(TD3):
             vectors = encode_choice(choice)
             if self.action_filter is not None:
                 vectors = np.asarray(self.action_filter(vectors, choice), dtype=np.float32)
+        if self.behaviour_prior is not None and self.prior_fraction > 0.0:
+            vectors = self._prior_actions(observations, vectors)  # type: ignore[arg-type]
         return vectors, vectors.copy()
+
+    def _prior_actions(self, observations: dict[str, np.ndarray], vectors: np.ndarray) -> np.ndarray:
+        """Replaces each env's action by the behaviour prior's with probability ``prior_fraction``."""
+        if not 0.0 <= self.prior_fraction <= 1.0:
+            raise ValueError(f"prior_fraction must be in [0, 1], got {self.prior_fraction}")
+        vectors = vectors.copy()
+        for i in np.flatnonzero(self._rng.random(len(vectors)) < self.prior_fraction):
+            observation = Observation.from_dict({key: np.asarray(value)[i] for key, value in observations.items()})
+            action = self.behaviour_prior.act(observation)
+            vector = encode_action(action, self.config.legs, self.config.n_object)  # unknown legs raise
+            if self.config.motion_policy == "learned" and self.config.exploration_noise > 0.0:
+                noise = self._rng.normal(0.0, self.config.exploration_noise, size=3)
+                vector[MOTION_SLOTS] = np.clip(vector[MOTION_SLOTS] + noise, -1.0, 1.0)
+            vectors[i] = vector
+            self.prior_actions += 1
+        return vectors
 
     def _store_transition(
         self,
