@@ -72,6 +72,7 @@ def main() -> int:
         "seed": config["seed"], "env_steps": args.env_steps or int(last.get("time/total_timesteps", config["steps"])),
         "n_envs": config["n_envs"], "network": config["network"], "proxy_dt": config["proxy_dt"],
         "learning_starts": config["learning_starts"], "lateral_offset_m": config.get("lateral_offset_m"),
+        "prior": config.get("prior"), "prior_fraction": config.get("prior_fraction"),
         "versions": config["legmanip"],
         "init_from": _init_from(config),
         "training_evals": evals,

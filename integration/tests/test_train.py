@@ -26,6 +26,8 @@ def test_training_checkpoints_and_resumes_without_loss(tmp_path, capsys):
     checkpoint = out / "checkpoint"
     saved = pcpolicy.HybridTD3.load_training_state(checkpoint, env=None)
     assert saved.num_timesteps == 4 and saved.replay_buffer.size() == 4
+    # Every checkpoint's policy is kept beside the latest training state.
+    assert sorted(p.name for p in (out / "policies").glob("*.pt")) == ["policy_0000002.pt", "policy_0000004.pt"]
     critic_before = {k: v.clone() for k, v in saved.policy.critic.state_dict().items()}
 
     progress = out / "tb" / "progress.csv"

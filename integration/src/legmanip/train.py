@@ -2,7 +2,8 @@
 
 Everything that training has saved survives a killed process: the model, its optimisers, the replay buffer
 and the counters are written atomically every `--checkpoint-every` env steps to OUT/checkpoint, and
-`--resume` continues from there with the same step count.
+`--resume` continues from there with the same step count. Each checkpoint's policy is also kept as
+OUT/policies/policy_<steps>.pt, to choose among after the run.
 """
 
 from __future__ import annotations
@@ -171,6 +172,9 @@ class TrainingCallback(BaseCallback):
         if self.checkpoint_every and self.num_timesteps - self._last_checkpoint >= self.checkpoint_every:
             self._last_checkpoint = self.num_timesteps
             save_atomically(self.model, self.out / "checkpoint")
+            # Later policies can be worse (session 8: 87.5 % at 4000 steps, 65 % at 7600, proxy): keep each one
+            # (about 0.3 MB) so that the best can be picked after the run.
+            self.model.to_policy().save(self.out / "policies" / f"policy_{self.num_timesteps:07d}.pt")
         if self.eval_every and self.num_timesteps - self._last_eval >= self.eval_every:
             self._last_eval = self.num_timesteps
             self.evaluate()
