@@ -362,7 +362,8 @@ class HybridTD3(TD3):
         #: Optional behaviour prior (any PointCloudPolicy over ``config.legs``): with probability ``prior_fraction``
         #: per env step, warm-up included, the rollout acts with it instead (its motion plus
         #: ``config.exploration_noise``). It seeds the replay buffer with what a scripted strategy achieves; the
-        #: learner stays off-policy TD3. Not saved: set it again after loading. ``prior_actions`` counts its steps.
+        #: learner stays off-policy TD3. Not saved: set it again after loading. ``prior_actions`` counts its
+        #: steps in this process.
         self.behaviour_prior: Any = None
         self.prior_fraction = 0.0
         self.prior_actions = 0
