@@ -174,7 +174,9 @@ class TrainingCallback(BaseCallback):
             save_atomically(self.model, self.out / "checkpoint")
             # Later policies can be worse (session 8: 87.5 % at 4000 steps, 65 % at 7600, proxy): keep each one
             # (about 0.3 MB) so that the best can be picked after the run.
-            self.model.to_policy().save(self.out / "policies" / f"policy_{self.num_timesteps:07d}.pt")
+            kept = self.out / "policies" / f"policy_{self.num_timesteps:07d}.pt"
+            kept.parent.mkdir(exist_ok=True)
+            shutil.copyfile(self.out / "checkpoint" / "policy.pt", kept)  # the checkpoint already exported it
         if self.eval_every and self.num_timesteps - self._last_eval >= self.eval_every:
             self._last_eval = self.num_timesteps
             self.evaluate()
