@@ -150,3 +150,25 @@ def test_report_tags_checkpoints_and_lateral_offsets(tmp_path):
     assert report.method_label(base | {"method": "ours", "bundled_checkpoint": "box-push-random__ours.pt"}) == "ours"
     # Distinct checkpoints are distinct bars, not one overwriting the other.
     assert report.main([str(tmp_path), "--out", str(tmp_path / "out")]) == 0
+
+
+def test_report_coverage_names_every_missing_cell_and_ignores_ablations_and_proxy(tmp_path):
+    base = {"task": "box-push-random", "method": "ours", "sim": "mujoco", "fidelity": "full", "episodes": 40,
+            "mean_final_flow_m": 0.03, "falls": 0, "unreachable": 0, "reach_filter": True, "ci95": [0.7, 0.9]}
+    rows = [base | {"success_rate": 0.85},
+            base | {"success_rate": 0.55, "checkpoint": "runs/bpr_prior_7600_policy.pt"},
+            base | {"success_rate": 0.6, "lateral_offset_m": [-0.2, -0.1], "task": "box-flip-push"},
+            base | {"success_rate": 0.8, "fidelity": "proxy", "task": "multi-push-fixed"}]
+    multi_flow = base | {"method": "flow", "sim": "pybullet", "task": "multi-push-random"}
+    rows += [multi_flow | {"success_rate": 0.9, "split": "train"}, multi_flow | {"success_rate": 0.3, "split": "test"}]
+    cells = report.coverage(rows)
+    assert len(cells) == 5 * 2 * 4
+    assert [r["success_rate"] for r in cells["box-push-random", "mujoco", "ours"]] == [0.85, 0.55]
+    assert cells["box-flip-push", "mujoco", "ours"] == [] and cells["multi-push-fixed", "mujoco", "ours"] == []
+    table = report.coverage_table(rows)
+    assert ("| box-push-random | mujoco | 85.0 %; 55.0 % [bpr_prior_7600_policy] | missing | missing | missing |"
+            in table)
+    assert "| multi-push-random | pybullet | missing | missing | 30.0 % | missing |" in table
+    assert "Missing cells: 38 of 40:" in table
+    assert "- box-flip-push, mujoco, ours" in table and "- box-push-random, mujoco, flow" in table
+    assert "- multi-push-random, pybullet, flow" not in table

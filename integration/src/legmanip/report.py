@@ -9,8 +9,13 @@ from collections import defaultdict
 from pathlib import Path
 
 from legmanip.methods import METHODS, RANKED_METHODS
+from legmanip.tasks import TASK_NAMES
 
 METHOD_ORDER = METHODS
+#: The paper's comparison: every task under every method in both simulators. Left-leg-only is the leg-selection
+#: ablation, evaluated with lateral object offsets, so it is not a column here.
+COVERAGE_METHODS = ("ours", "random-location", "flow", "planning")
+COVERAGE_SIMS = ("mujoco", "pybullet")
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
@@ -88,6 +93,39 @@ def markdown_table(results: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def coverage(results: list[dict]) -> dict[tuple[str, str, str], list[dict]]:
+    """Returns the full-fidelity rows of each (task, sim, method) cell of the paper's comparison, lateral-offset
+    ablations and multi-object rows not on the held-out objects left out; a cell with no row maps to []."""
+    cells: dict[tuple[str, str, str], list[dict]] = {
+        (task, sim, method): [] for task in TASK_NAMES for sim in COVERAGE_SIMS for method in COVERAGE_METHODS}
+    for r in results:
+        key = (r["task"], r.get("sim", "mujoco"), r["method"])
+        held_out = not r["task"].startswith("multi-") or r.get("split") == "test"
+        if key in cells and r.get("fidelity", "full") == "full" and not r.get("lateral_offset_m") and held_out:
+            cells[key].append(r)
+    return cells
+
+
+def coverage_table(results: list[dict]) -> str:
+    """Returns a Markdown matrix of the comparison's cells: each cell's full-fidelity success rates (policy tag in
+    brackets where it was not the bundled policy), or "missing"; then the list of missing cells."""
+    cells = coverage(results)
+    lines = ["| task | sim | " + " | ".join(COVERAGE_METHODS) + " |", "|---|---|" + "---|" * len(COVERAGE_METHODS)]
+    for task in TASK_NAMES:
+        for sim in COVERAGE_SIMS:
+            entries = []
+            for method in COVERAGE_METHODS:
+                rows = sorted(cells[task, sim, method], key=method_label)
+                entries.append("; ".join(
+                    f"{100 * r['success_rate']:.1f} %{method_label(r)[len(method):]}" for r in rows) or "missing")
+            lines.append(f"| {task} | {sim} | " + " | ".join(entries) + " |")
+    missing = [key for key, rows in cells.items() if not rows]
+    lines.append("")
+    lines.append(f"Missing cells: {len(missing)} of {len(cells)}" + (":" if missing else "."))
+    lines.extend(f"- {task}, {sim}, {method}" for task, sim, method in missing)
+    return "\n".join(lines) + "\n"
+
+
 def _method_rank(method: str) -> int:
     return METHOD_ORDER.index(method) if method in METHOD_ORDER else len(METHOD_ORDER)
 
@@ -141,7 +179,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     results = load_results(args.inputs)
     args.out.mkdir(parents=True, exist_ok=True)
-    table = markdown_table(results)
+    table = markdown_table(results) + "\n## Coverage (full fidelity)\n\n" + coverage_table(results)
     (args.out / "report.md").write_text(table)
     plot = bar_plot(results, args.out / "success_rates.png")
     print(table)
