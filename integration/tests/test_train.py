@@ -1,12 +1,14 @@
 """`legmanip train` on a tiny budget: it learns from the environment, checkpoints, and resumes without loss."""
 
+import hashlib
 import json
 
 import pytest
 import torch
 
 import pcpolicy
-from legmanip import train
+from legmanip import evaluate, train
+from legmanip.executor import ExecutorConfig
 
 
 def _train(out, steps, *extra):
@@ -107,3 +109,39 @@ def test_planning_prior_fills_its_share_of_the_rollout_and_is_recorded(tmp_path,
     with pytest.raises(SystemExit, match="ours"):
         train.main(["--task", "box-push-fixed", "--method", "flow", "--steps", "2", "--n-envs", "1",
                     "--out", str(tmp_path / "flow"), "--prior", "planning", "--no-progress"])
+
+
+def test_flow_prior_acts_with_the_trained_flow_baseline_and_is_recorded(tmp_path, capsys):
+    flow = evaluate.bundled_checkpoint("box-push-random", "flow")
+    out = tmp_path / "flow-prior"
+    _train(out, 3, "--method", "ours", "--prior", "flow", "--prior-fraction", "1.0", "--prior-checkpoint", str(flow))
+    capsys.readouterr()
+    config = json.loads((out / "train_config.json").read_text())
+    assert config["prior"] == "flow"
+    assert config["prior_checkpoint"] == {"path": str(flow), "sha256": hashlib.sha256(flow.read_bytes()).hexdigest()}
+    # Every stored contact (point and leg) is the flow baseline's for its observation.
+    model = pcpolicy.HybridTD3.load_training_state(out / "checkpoint", None)
+    prior = pcpolicy.FlowPolicy(pcpolicy.Policy.from_checkpoint(flow), motion_scale=ExecutorConfig().motion_scale_m)
+    buffer = model.replay_buffer
+    assert buffer.pos == 3
+    for t in range(buffer.pos):
+        observation = pcpolicy.Observation.from_dict({k: v[t, 0] for k, v in buffer.observations.items()})
+        action = prior.act(observation)
+        assert int(buffer.actions[t, 0, 0]) == action.point_index
+        assert model.config.legs[int(buffer.actions[t, 0, 1])] == action.leg
+
+    # A flow policy acting with a leg the trained policy lacks is refused (the bundled one acts with FL only).
+    with pytest.raises(SystemExit, match="legs \\['FL'\\]"):
+        train.make_prior("flow", "box-push-random", ("FR",), flow, 0, ExecutorConfig().motion_scale_m)
+
+    # Refused before any environment starts: a task without a bundled flow policy, a checkpoint without --prior flow.
+    def refused(*extra):
+        train.main(["--task", "box-push-fixed", "--steps", "2", "--n-envs", "1", "--no-progress",
+                    "--out", str(tmp_path / "refused"), *extra])
+
+    with pytest.raises(SystemExit, match="no checkpoint for method 'flow'"):
+        refused("--method", "ours", "--prior", "flow", "--task", "box-flip-push")
+    with pytest.raises(SystemExit):
+        refused("--method", "ours", "--prior", "planning", "--prior-checkpoint", str(flow))
+    assert "--prior-checkpoint" in capsys.readouterr().err
+    assert not (tmp_path / "refused").exists()

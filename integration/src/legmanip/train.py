@@ -25,7 +25,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
-from legmanip.evaluate import run_episodes, summarise
+from legmanip.evaluate import bundled_checkpoint, make_policy, run_episodes, summarise
 from legmanip.executor import ExecutorConfig
 from legmanip.methods import RANKED_METHODS, TRAINABLE_METHODS, method_legs
 from legmanip.reach_filter import first_reachable
@@ -40,6 +40,37 @@ def method_overrides(method: str, motion_scale_m: float) -> dict:
     if method == "flow":
         return {"motion_policy": "flow", "flow_motion_scale": motion_scale_m}
     return {}
+
+
+#: Behaviour priors `legmanip train --prior` can act with.
+PRIORS = ("planning", "flow")
+
+
+def make_prior(name: str, task: str, legs: tuple[str, ...], checkpoint: Path | None, seed: int,
+               motion_scale_m: float):
+    """Returns the behaviour prior `name` acting over `legs`; a flow prior with other legs, or none to load, raises."""
+    if name == "planning":
+        return pcpolicy.PlanningPolicy(legs=legs, motion_scale=motion_scale_m)
+    if name != "flow":
+        raise ValueError(f"unknown prior {name!r}; expected one of {PRIORS}")
+    try:
+        prior = make_policy("flow", task, checkpoint, seed, motion_scale_m)
+    except FileNotFoundError as error:
+        raise SystemExit(f"--prior flow: {error}") from error
+    if not set(prior.legs) <= set(legs):  # its actions must be actions of the policy being trained
+        raise SystemExit(f"--prior flow: the flow policy acts with legs {list(prior.legs)}, the trained policy with "
+                         f"{list(legs)}")
+    return prior
+
+
+def _prior_checkpoint_record(name: str | None, task: str, checkpoint: Path | None) -> dict | None:
+    """Returns the path and sha256 of the policy a flow prior loads, for train_config.json."""
+    if name != "flow":
+        return None
+    path = checkpoint if checkpoint is not None else bundled_checkpoint(task, "flow")
+    if path is None or not Path(path).exists():
+        return None  # make_prior refuses the run with the reason
+    return {"path": str(path), "sha256": _sha256(Path(path))}
 
 
 def make_env_factory(config: EnvConfig, seed: int, rank: int):
@@ -227,17 +258,22 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--init-from", type=Path, default=None, metavar="POLICY_PT",
                         help="start a fresh run from a trained policy's actor and critic (fine-tuning on another "
                              "task); the replay buffer, optimisers and counters start empty")
-    parser.add_argument("--prior", default=None, choices=("planning",),
+    parser.add_argument("--prior", default=None, choices=PRIORS,
                         help="behaviour prior: a fraction --prior-fraction of rollout steps, warm-up included, act "
-                             "with the scripted planner (the planning baseline, over this method's legs) plus the "
+                             "with 'planning' (the scripted planner over this method's legs) or 'flow' (a trained "
+                             "flow baseline: learned location, goal-flow motion; --prior-checkpoint) plus the "
                              "motion noise, so that the replay buffer holds its pushes; TD3 learns off-policy")
     parser.add_argument("--prior-fraction", type=float, default=0.25)
+    parser.add_argument("--prior-checkpoint", type=Path, default=None, metavar="POLICY_PT",
+                        help="the flow baseline that --prior flow acts with (default: the task's bundled one)")
     parser.add_argument("--learner-threads", type=int, default=None,
                         help="torch threads for the gradient updates (default: every core; SB3 alternates "
                              "collecting and updating, so the env workers, one thread each, are idle then)")
     args = parser.parse_args(argv)
     if not 0.0 <= args.prior_fraction <= 1.0:
         parser.error(f"--prior-fraction must be in [0, 1], got {args.prior_fraction}")
+    if args.prior_checkpoint is not None and args.prior != "flow":
+        parser.error("--prior-checkpoint names the policy of --prior flow; it needs --prior flow")
     # 2 threads instead of 1 cut a critic update from 133 to 85 ms on this machine (pcpolicy bench).
     torch.set_num_threads(max(1, args.learner_threads or os.cpu_count() or 1))
 
@@ -246,6 +282,12 @@ def main(argv: list[str] | None = None) -> int:
     overrides = {"lateral_offset_m": tuple(args.lateral_offset)} if args.lateral_offset else {}
     env_config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=legs,
                            executor=ExecutorConfig(proxy_dt=args.proxy_dt), task_overrides=tuple(overrides.items()))
+    prior = None
+    if args.prior is not None:  # refused before any environment starts
+        if args.method not in ("ours", "ours-left-leg"):  # the baselines would stop being themselves
+            raise SystemExit(f"--prior trains 'ours' or 'ours-left-leg' only, not {args.method}")
+        prior = make_prior(args.prior, args.task, legs, args.prior_checkpoint, args.seed,
+                           env_config.executor.motion_scale_m)
     env = make_vec_env(env_config, args.n_envs, args.seed)
     args.out.mkdir(parents=True, exist_ok=True)
 
@@ -284,6 +326,7 @@ def main(argv: list[str] | None = None) -> int:
             "proxy_dt": args.proxy_dt, "lateral_offset_m": args.lateral_offset,
             "learning_starts": learning_starts, "legmanip": _versions(),
             "prior": args.prior, "prior_fraction": args.prior_fraction if args.prior else None,
+            "prior_checkpoint": _prior_checkpoint_record(args.prior, args.task, args.prior_checkpoint),
             "init_from": None if args.init_from is None else {
                 "path": str(args.init_from), "sha256": _sha256(args.init_from)},
         }, indent=2))
@@ -295,10 +338,8 @@ def main(argv: list[str] | None = None) -> int:
                              f"{args.method} would stop being itself")
         model.action_filter = RolloutReachFilter(env, legs, model.beta, model.config.exploration_noise,
                                                  seed=args.seed + int(model.num_timesteps))
-    if args.prior is not None:
-        if args.method not in ("ours", "ours-left-leg"):  # the baselines would stop being themselves
-            raise SystemExit(f"--prior trains 'ours' or 'ours-left-leg' only, not {args.method}")
-        model.behaviour_prior = pcpolicy.PlanningPolicy(legs=legs, motion_scale=env_config.executor.motion_scale_m)
+    if prior is not None:
+        model.behaviour_prior = prior
         model.prior_fraction = args.prior_fraction
     remaining = args.steps - int(model.num_timesteps)
     callback = TrainingCallback(args.out, args.checkpoint_every, args.eval_every, env_config, args.eval_episodes,
