@@ -63,16 +63,6 @@ def make_prior(name: str, task: str, legs: tuple[str, ...], checkpoint: Path | N
     return prior
 
 
-def _prior_checkpoint_record(name: str | None, task: str, checkpoint: Path | None) -> dict | None:
-    """Returns the path and sha256 of the policy a flow prior loads, for train_config.json."""
-    if name != "flow":
-        return None
-    path = checkpoint if checkpoint is not None else bundled_checkpoint(task, "flow")
-    if path is None or not Path(path).exists():
-        return None  # make_prior refuses the run with the reason
-    return {"path": str(path), "sha256": _sha256(Path(path))}
-
-
 def make_env_factory(config: EnvConfig, seed: int, rank: int):
     """Returns a thunk that builds one monitored environment (for vectorised training)."""
 
@@ -282,11 +272,13 @@ def main(argv: list[str] | None = None) -> int:
     overrides = {"lateral_offset_m": tuple(args.lateral_offset)} if args.lateral_offset else {}
     env_config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=legs,
                            executor=ExecutorConfig(proxy_dt=args.proxy_dt), task_overrides=tuple(overrides.items()))
-    prior = None
+    prior, prior_checkpoint = None, None
     if args.prior is not None:  # refused before any environment starts
         if args.method not in ("ours", "ours-left-leg"):  # the baselines would stop being themselves
             raise SystemExit(f"--prior trains 'ours' or 'ours-left-leg' only, not {args.method}")
-        prior = make_prior(args.prior, args.task, legs, args.prior_checkpoint, args.seed,
+        if args.prior == "flow":  # resolved once: the policy loaded is the one recorded
+            prior_checkpoint = args.prior_checkpoint or bundled_checkpoint(args.task, "flow")
+        prior = make_prior(args.prior, args.task, legs, prior_checkpoint, args.seed,
                            env_config.executor.motion_scale_m)
     env = make_vec_env(env_config, args.n_envs, args.seed)
     args.out.mkdir(parents=True, exist_ok=True)
@@ -326,7 +318,8 @@ def main(argv: list[str] | None = None) -> int:
             "proxy_dt": args.proxy_dt, "lateral_offset_m": args.lateral_offset,
             "learning_starts": learning_starts, "legmanip": _versions(),
             "prior": args.prior, "prior_fraction": args.prior_fraction if args.prior else None,
-            "prior_checkpoint": _prior_checkpoint_record(args.prior, args.task, args.prior_checkpoint),
+            "prior_checkpoint": None if prior_checkpoint is None else {
+                "path": str(prior_checkpoint), "sha256": _sha256(Path(prior_checkpoint))},
             "init_from": None if args.init_from is None else {
                 "path": str(args.init_from), "sha256": _sha256(args.init_from)},
         }, indent=2))
