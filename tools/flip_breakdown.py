@@ -1,0 +1,96 @@
+"""Where a flip policy misses: which face of the box ends up, and how far off it is.
+
+    python tools/flip_breakdown.py --method ours --checkpoint runs/flip_plan/policies/policy_0006800.pt --episodes 20
+
+Runs `--episodes` episodes of box-flip-push, seed 0 (MuJoCo, `--fidelity`), with the policy behind the
+reachability filter, as `legmanip eval` does. After every step it records which box face is up: the goal's
+(the flip went the right way), the start's (no flip yet), the opposite of the goal's (the box went over the
+wrong way, or on past the goal face), or another (it tipped forward or backward). Prints one JSON line per
+episode, then a summary line with the counts and, for the episodes that end goal face up, the median planar
+position error (cm) and rotation error (deg) left to the goal pose.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+import numpy as np
+
+import pcpolicy
+from legmanip.env import EnvConfig, LegManipEnv
+from legmanip.evaluate import make_policy, with_reach_filter
+from legmanip.methods import method_legs
+from legmanip.tasks import episodes
+from ptreg.metrics import rotation_error_deg
+
+
+def up_face(rotation: np.ndarray) -> tuple[int, int]:
+    """Returns (body axis index, sign) of the box face pointing up, for a 3x3 object-to-world rotation."""
+    axis = int(np.argmax(np.abs(rotation[2])))
+    return axis, int(np.sign(rotation[2, axis]))
+
+
+def face_label(pose: np.ndarray, start: np.ndarray, goal: np.ndarray) -> str:
+    """Returns 'goal', 'start', 'opposite' (of the goal's) or 'other': which face of the box is up in `pose`."""
+    face, goal_face, start_face = up_face(pose[:3, :3]), up_face(goal[:3, :3]), up_face(start[:3, :3])
+    if face == goal_face:
+        return "goal"
+    if face == start_face:
+        return "start"
+    if face == (goal_face[0], -goal_face[1]):
+        return "opposite"
+    return "other"
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--method", default="ours")
+    parser.add_argument("--checkpoint", default=None)
+    parser.add_argument("--fidelity", default="proxy", choices=("proxy", "full"))
+    parser.add_argument("--episodes", type=int, default=20)
+    args = parser.parse_args()
+
+    env = LegManipEnv(EnvConfig(task="box-flip-push", sim="mujoco", fidelity=args.fidelity,
+                                legs=method_legs(args.method)))
+    policy = make_policy(args.method, "box-flip-push", args.checkpoint, 0, env.config.executor.motion_scale_m)
+    policy = with_reach_filter(policy, args.method, env, enabled=True)
+    rows = []
+    for i, episode in enumerate(episodes(env.task, args.episodes, 0)):
+        obs, info = env.reset(seed=i, options={"episode": episode})
+        scene = env.scene
+        start = scene.sim.object_pose(scene.object_name)
+        done, faces = info["is_success"], []
+        while not done:
+            action = policy.act(pcpolicy.Observation.from_dict(obs))
+            obs, _, terminated, truncated, info = env.step(pcpolicy.spaces.encode_action(action, env.config.legs))
+            faces.append(face_label(scene.sim.object_pose(scene.object_name), start, scene.goal_pose))
+            done = terminated or truncated
+        pose = scene.sim.object_pose(scene.object_name)
+        rows.append({
+            "index": i, "flip": "left" if episode.flip_rad > 0 else "right", "success": bool(info["is_success"]),
+            "mean_flow_m": round(float(info["mean_flow_m"]), 4), "faces": faces,
+            "position_error_cm": round(100 * float(np.linalg.norm(pose[:2, 3] - scene.goal_pose[:2, 3])), 1),
+            "rotation_error_deg": round(float(rotation_error_deg(pose[:3, :3], scene.goal_pose[:3, :3])), 1),
+        })
+        print(json.dumps(rows[-1]), flush=True)
+
+    on_goal_face = [r for r in rows if r["faces"][-1] == "goal"]
+    print(json.dumps({
+        "method": args.method, "checkpoint": args.checkpoint, "fidelity": args.fidelity, "episodes": len(rows),
+        "success": sum(r["success"] for r in rows),
+        "ever_goal_face_up": sum("goal" in r["faces"] for r in rows),
+        "ever_opposite_face_up": sum("opposite" in r["faces"] for r in rows),
+        "ever_other_face_up": sum("other" in r["faces"] for r in rows),
+        "final_face": {label: sum(r["faces"][-1] == label for r in rows)
+                       for label in ("goal", "start", "opposite", "other")},
+        "goal_face_median_position_error_cm": float(np.median([r["position_error_cm"] for r in on_goal_face]))
+        if on_goal_face else None,
+        "goal_face_median_rotation_error_deg": float(np.median([r["rotation_error_deg"] for r in on_goal_face]))
+        if on_goal_face else None,
+    }))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
