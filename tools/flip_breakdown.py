@@ -5,9 +5,11 @@
 Runs `--episodes` episodes of box-flip-push, seed 0 (MuJoCo, `--fidelity`), with the policy behind the
 reachability filter, as `legmanip eval` does. After every step it records which box face is up: the goal's
 (the flip went the right way), the start's (no flip yet), the opposite of the goal's (the box went over the
-wrong way, or on past the goal face), or another (it tipped forward or backward). Prints one JSON line per
-episode, then a summary line with the counts and, for the episodes that end goal face up, the median planar
-position error (cm) and rotation error (deg) left to the goal pose.
+wrong way, or on past the goal face), or another (it tipped forward or backward), and the height of the chosen
+contact above the lowest observed object point (cm). Prints one JSON line per episode, then a summary line with
+the counts; for the episodes that end goal face up, the median planar position error (cm) and rotation error
+(deg) left to the goal pose; and, for the steps taken from the start face, the median contact height by the face
+they left up.
 """
 
 from __future__ import annotations
@@ -60,9 +62,12 @@ def main() -> int:
         obs, info = env.reset(seed=i, options={"episode": episode})
         scene = env.scene
         start = scene.sim.object_pose(scene.object_name)
-        done, faces = info["is_success"], []
+        done, faces, heights = info["is_success"], [], []
         while not done:
-            action = policy.act(pcpolicy.Observation.from_dict(obs))
+            observation = pcpolicy.Observation.from_dict(obs)
+            action = policy.act(observation)
+            points = observation.object_points
+            heights.append(float(points[action.point_index, 2] - points[:, 2].min()))
             obs, _, terminated, truncated, info = env.step(pcpolicy.spaces.encode_action(action, env.config.legs))
             faces.append(face_label(scene.sim.object_pose(scene.object_name), start, scene.goal_pose))
             done = terminated or truncated
@@ -70,12 +75,19 @@ def main() -> int:
         rows.append({
             "index": i, "flip": "left" if episode.flip_rad > 0 else "right", "success": bool(info["is_success"]),
             "mean_flow_m": round(float(info["mean_flow_m"]), 4), "faces": faces,
+            "contact_height_cm": [round(100 * h, 1) for h in heights],
             "position_error_cm": round(100 * float(np.linalg.norm(pose[:2, 3] - scene.goal_pose[:2, 3])), 1),
             "rotation_error_deg": round(float(rotation_error_deg(pose[:3, :3], scene.goal_pose[:3, :3])), 1),
         })
         print(json.dumps(rows[-1]), flush=True)
 
     on_goal_face = [r for r in rows if r["faces"][-1] == "goal"]
+    from_start: dict[str, list[float]] = {label: [] for label in ("goal", "start", "opposite", "other")}
+    for r in rows:
+        before = ["start"] + r["faces"][:-1]
+        for face_before, face_after, height in zip(before, r["faces"], r["contact_height_cm"], strict=True):
+            if face_before == "start":
+                from_start[face_after].append(height)
     print(json.dumps({
         "method": args.method, "checkpoint": args.checkpoint, "fidelity": args.fidelity, "episodes": len(rows),
         "success": sum(r["success"] for r in rows),
@@ -88,6 +100,9 @@ def main() -> int:
         if on_goal_face else None,
         "goal_face_median_rotation_error_deg": float(np.median([r["rotation_error_deg"] for r in on_goal_face]))
         if on_goal_face else None,
+        "steps_from_start_face": {label: len(h) for label, h in from_start.items()},
+        "from_start_face_median_contact_height_cm": {label: float(np.median(h)) if h else None
+                                                     for label, h in from_start.items()},
     }))
     return 0
 
