@@ -6,10 +6,12 @@ Runs `--episodes` episodes of box-flip-push, seed 0 (MuJoCo, `--fidelity`), with
 reachability filter, as `legmanip eval` does. After every step it records which box face is up: the goal's
 (the flip went the right way), the start's (no flip yet), the opposite of the goal's (the box went over the
 wrong way, or on past the goal face), or another (it tipped forward or backward), and the height of the chosen
-contact above the lowest observed object point (cm). Prints one JSON line per episode, then a summary line with
-the counts; for the episodes that end goal face up, the median planar position error (cm) and rotation error
-(deg) left to the goal pose; and, for the steps taken from the start face, the median contact height by the face
-they left up.
+contact above the lowest observed object point (cm) and the push (the action's motion, base frame, in [-1, 1]).
+Prints one JSON line per episode, then a summary line with the counts; for the episodes that end goal face up,
+the median planar position error (cm) and rotation error (deg) left to the goal pose; and, for the steps taken
+from the start face, by the face they left up: the median contact height, the median lateral share of the push
+(|y| / (|x| + |y|)), and how many pushed toward the side that the goal turns the box's top to. A goal rotation of
++90 deg about the robot's x axis (`flip_rad` > 0, which `legmanip.tasks` calls a left flip) takes the top to -y.
 """
 
 from __future__ import annotations
@@ -62,12 +64,13 @@ def main() -> int:
         obs, info = env.reset(seed=i, options={"episode": episode})
         scene = env.scene
         start = scene.sim.object_pose(scene.object_name)
-        done, faces, heights = info["is_success"], [], []
+        done, faces, heights, motions = info["is_success"], [], [], []
         while not done:
             observation = pcpolicy.Observation.from_dict(obs)
             action = policy.act(observation)
             points = observation.object_points
             heights.append(float(points[action.point_index, 2] - points[:, 2].min()))
+            motions.append([round(float(m), 2) for m in action.motion])
             obs, _, terminated, truncated, info = env.step(pcpolicy.spaces.encode_action(action, env.config.legs))
             faces.append(face_label(scene.sim.object_pose(scene.object_name), start, scene.goal_pose))
             done = terminated or truncated
@@ -75,19 +78,26 @@ def main() -> int:
         rows.append({
             "index": i, "flip": "left" if episode.flip_rad > 0 else "right", "success": bool(info["is_success"]),
             "mean_flow_m": round(float(info["mean_flow_m"]), 4), "faces": faces,
-            "contact_height_cm": [round(100 * h, 1) for h in heights],
+            "contact_height_cm": [round(100 * h, 1) for h in heights], "motion": motions,
             "position_error_cm": round(100 * float(np.linalg.norm(pose[:2, 3] - scene.goal_pose[:2, 3])), 1),
             "rotation_error_deg": round(float(rotation_error_deg(pose[:3, :3], scene.goal_pose[:3, :3])), 1),
         })
         print(json.dumps(rows[-1]), flush=True)
 
     on_goal_face = [r for r in rows if r["faces"][-1] == "goal"]
-    from_start: dict[str, list[float]] = {label: [] for label in ("goal", "start", "opposite", "other")}
+    labels = ("goal", "start", "opposite", "other")
+    from_start: dict[str, list[float]] = {label: [] for label in labels}
+    lateral_share: dict[str, list[float]] = {label: [] for label in labels}
+    toward_flip: dict[str, int] = dict.fromkeys(labels, 0)
     for r in rows:
         before = ["start"] + r["faces"][:-1]
-        for face_before, face_after, height in zip(before, r["faces"], r["contact_height_cm"], strict=True):
+        flip_side = -1.0 if r["flip"] == "left" else 1.0  # the y direction the goal turns the top to
+        for face_before, face_after, height, motion in zip(before, r["faces"], r["contact_height_cm"], r["motion"],
+                                                           strict=True):
             if face_before == "start":
                 from_start[face_after].append(height)
+                lateral_share[face_after].append(abs(motion[1]) / max(abs(motion[0]) + abs(motion[1]), 1e-9))
+                toward_flip[face_after] += int(motion[1] * flip_side > 0)
     print(json.dumps({
         "method": args.method, "checkpoint": args.checkpoint, "fidelity": args.fidelity, "episodes": len(rows),
         "success": sum(r["success"] for r in rows),
@@ -103,6 +113,9 @@ def main() -> int:
         "steps_from_start_face": {label: len(h) for label, h in from_start.items()},
         "from_start_face_median_contact_height_cm": {label: float(np.median(h)) if h else None
                                                      for label, h in from_start.items()},
+        "from_start_face_median_lateral_share": {label: round(float(np.median(s)), 2) if s else None
+                                                 for label, s in lateral_share.items()},
+        "from_start_face_toward_flip_side": toward_flip,
     }))
     return 0
 
