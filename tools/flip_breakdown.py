@@ -17,6 +17,7 @@ from the start face, by the face they left up: the median contact height, the me
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 
 import numpy as np
@@ -53,10 +54,15 @@ def main() -> int:
     parser.add_argument("--checkpoint", default=None)
     parser.add_argument("--fidelity", default="proxy", choices=("proxy", "full"))
     parser.add_argument("--episodes", type=int, default=20)
+    parser.add_argument("--approach-clearance", type=float, default=None,
+                        help="override legctl's ControllerConfig.approach_clearance (m); 0 = straight approach")
     args = parser.parse_args()
 
     env = LegManipEnv(EnvConfig(task="box-flip-push", sim="mujoco", fidelity=args.fidelity,
                                 legs=method_legs(args.method)))
+    if args.approach_clearance is not None:
+        env.executor.controller_config = dataclasses.replace(env.executor.controller_config,
+                                                             approach_clearance=args.approach_clearance)
     policy = make_policy(args.method, "box-flip-push", args.checkpoint, 0, env.config.executor.motion_scale_m)
     policy = with_reach_filter(policy, args.method, env, enabled=True)
     rows = []
@@ -100,6 +106,7 @@ def main() -> int:
                 toward_flip[face_after] += int(motion[1] * flip_side > 0)
     print(json.dumps({
         "method": args.method, "checkpoint": args.checkpoint, "fidelity": args.fidelity, "episodes": len(rows),
+        "approach_clearance_m": env.executor.controller_config.approach_clearance,
         "success": sum(r["success"] for r in rows),
         "ever_goal_face_up": sum("goal" in r["faces"] for r in rows),
         "ever_opposite_face_up": sum("opposite" in r["faces"] for r in rows),

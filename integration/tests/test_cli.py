@@ -42,3 +42,6 @@ def test_eval_writes_the_issue_json_with_one_line_per_episode(tmp_path):
     assert sum(line["unreachable"] for line in lines) == result["unreachable"]
     assert abs(sum(line["final_flow_m"] for line in lines) / 2 - result["mean_final_flow_m"]) < 1e-4
     assert result["ci95"][0] <= result["success_rate"] <= result["ci95"][1]
+    import legctl
+    assert result["versions"]["legctl"] == legctl.__version__ and set(result["versions"]) == {
+        "legmanip", "legsim", "legctl", "ptreg", "pcpolicy"}

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -78,3 +80,53 @@ def test_a_lateral_push_at_the_top_edge_flips_the_box_toward_its_goal():
     assert rotation_error_deg(end, start) > 60.0  # tipped over, not slid
     assert rotation_error_deg(end, env.scene.goal_pose) < 30.0  # onto the goal's side
     env.close()
+
+
+def _up_axis(pose: np.ndarray) -> tuple[int, int]:
+    """(body axis, sign) of the box face pointing up in a 4x4 object-to-world pose."""
+    axis = int(np.argmax(np.abs(pose[2, :3])))
+    return axis, int(np.sign(pose[2, axis]))
+
+
+@pytest.mark.parametrize("clearance, expected", [(None, "goal"), (0.0, "other")])
+def test_the_planners_top_edge_push_flips_sideways_only_when_the_foot_rises_over_the_box(clearance, expected):
+    """Episode 0 of box-flip-push (a 7.7 cm tall box): the planner pushes its far top edge sideways. With the
+    task's approach clearance the box lands goal face up; with the straight approach (0) the foot strikes the
+    near top edge on the way in and tips it forward, onto a face that is neither the start's nor the goal's."""
+    from legmanip.evaluate import make_policy
+    from legmanip.tasks import episodes
+
+    env = LegManipEnv(EnvConfig(task="box-flip-push", fidelity="proxy", legs=("FL", "FR")))
+    assert env.executor.controller_config.approach_clearance == pytest.approx(0.035)
+    if clearance is not None:
+        env.executor.controller_config = dataclasses.replace(env.executor.controller_config,
+                                                             approach_clearance=clearance)
+    episode = episodes(env.task, 1, 0)[0]
+    obs, _ = env.reset(seed=0, options={"episode": episode})
+    start = env.scene.object_pose()
+    action = make_policy("planning", "box-flip-push", None, 0, env.config.executor.motion_scale_m).act(
+        pcpolicy.Observation.from_dict(obs))
+    assert abs(action.motion[1]) > 0.9  # a sideways push
+    _, _, _, _, info = env.step(pcpolicy.spaces.encode_action(action, env.config.legs))
+    assert not info["unreachable"] and not info["fell"]
+    face, goal_face, start_face = _up_axis(env.scene.object_pose()), _up_axis(env.scene.goal_pose), _up_axis(start)
+    got = "goal" if face == goal_face else "start" if face == start_face else "other"
+    assert got == expected, (got, face, goal_face)
+    env.close()
+
+
+def test_tasks_set_their_executor_and_unknown_settings_are_named():
+    from legmanip.env import executor_config_for
+    from legmanip.executor import ExecutorConfig
+    from legmanip.tasks import task_config
+
+    flip = LegManipEnv(EnvConfig(task="box-flip-push", fidelity="proxy"))
+    push = LegManipEnv(EnvConfig(task="box-push-random", fidelity="proxy"))
+    assert flip.executor_config.approach_clearance_m == pytest.approx(0.035)
+    assert flip.executor_config.primitive_timeout_s == pytest.approx(8.0)
+    assert push.executor.controller_config.approach_clearance == 0.0  # the push policies' straight approach
+    assert push.executor_config == ExecutorConfig()
+    with pytest.raises(ValueError, match="unknown executor settings.*'lift_speed'"):
+        executor_config_for(ExecutorConfig(), task_config("box-push-fixed", executor_overrides=(("lift_speed", 1),)))
+    flip.close()
+    push.close()

@@ -50,6 +50,15 @@ class EnvConfig:
         return task_config(self.task, **dict(self.task_overrides))
 
 
+def executor_config_for(config: ExecutorConfig, task: TaskConfig) -> ExecutorConfig:
+    """Returns the executor configuration with the task's executor overrides applied."""
+    overrides = dict(task.executor_overrides)
+    unknown = sorted(set(overrides) - {f.name for f in dataclasses.fields(ExecutorConfig)})
+    if unknown:
+        raise ValueError(f"task {task.name!r} overrides unknown executor settings {unknown}")
+    return dataclasses.replace(config, **overrides)
+
+
 class LegManipEnv(gym.Env):
     """One Go1 in front of one object; each step is one push or flip primitive with a front leg."""
 
@@ -64,7 +73,8 @@ class LegManipEnv(gym.Env):
         n_object, n_background = self.config.perception.n_object, self.config.perception.n_background
         self.observation_space = pc_spaces.observation_space(n_object, n_background)
         self.action_space = pc_spaces.action_space(self.config.legs, n_object)
-        self.executor = make_executor(self.config.fidelity, self.config.executor)
+        self.executor_config = executor_config_for(self.config.executor, self.task)
+        self.executor = make_executor(self.config.fidelity, self.executor_config)
         self._rng = np.random.default_rng()
         self._episode_seed = 0
         self.scene: EpisodeScene | None = None

@@ -15,7 +15,11 @@ from pathlib import Path
 
 import numpy as np
 
+import legctl
+import legmanip
+import legsim
 import pcpolicy
+import ptreg
 from legmanip.env import EnvConfig, LegManipEnv
 from legmanip.methods import METHODS, RANKED_METHODS, method_legs
 from legmanip.reach_filter import ReachabilityFilter
@@ -119,6 +123,11 @@ def run_episodes(env: LegManipEnv, policy, n: int, seed: int, progress: bool = F
     return outcomes
 
 
+def component_versions() -> dict[str, str]:
+    """Returns the version of legmanip and of each component it composes (a result belongs to these)."""
+    return {module.__name__: module.__version__ for module in (legmanip, legsim, legctl, ptreg, pcpolicy)}
+
+
 def summarise(outcomes: list[EpisodeOutcome], **header) -> dict:
     """Returns the eval JSON of a list of outcomes."""
     n = len(outcomes)
@@ -185,7 +194,8 @@ def main(argv: list[str] | None = None) -> int:
                        pose_source=args.pose_source, checkpoint=str(args.checkpoint) if args.checkpoint else None,
                        bundled_checkpoint=bundled.name if bundled else None,
                        lateral_offset_m=list(args.lateral_offset) if args.lateral_offset else None,
-                       reach_filter=filtered, reach_filter_stats=policy.stats() if filtered else None)
+                       reach_filter=filtered, reach_filter_stats=policy.stats() if filtered else None,
+                       versions=component_versions())
     emit_json(result, compact=args.json, out=args.out)
     return 0
 

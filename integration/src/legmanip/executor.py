@@ -33,6 +33,10 @@ class ExecutorConfig:
     stance_kp: float = 60.0  # proxy: joint PD that holds the stance legs, N m/rad
     stance_kd: float = 2.0
     primitive_timeout_s: float = 6.0
+    # legctl's ControllerConfig.approach_clearance (m): the foot rises this far above a contact higher than the
+    # lift before it descends onto the pre-contact point. 0 is the straight approach, which the bundled push
+    # policies were trained with: they push with the foot's way in as much as with the commanded push.
+    approach_clearance_m: float = 0.0
     proxy_dt: float = 0.001  # proxy only: simulator and leg-controller period, s (the full robot runs at 1 kHz)
 
 
@@ -117,7 +121,8 @@ class ProxyExecutor(_ReachabilityMixin):
     def __init__(self, config: ExecutorConfig):
         self.config = config
         self.model = robot_model()
-        self.controller_config = dataclasses.replace(legctl.default_config(), dt=config.proxy_dt)
+        self.controller_config = dataclasses.replace(legctl.default_config(), dt=config.proxy_dt,
+                                                     approach_clearance=config.approach_clearance_m)
         self.sim_dt = config.proxy_dt
 
     def nominal_base_height(self) -> float:
@@ -228,7 +233,8 @@ class FullExecutor(_ReachabilityMixin):
     def __init__(self, config: ExecutorConfig):
         self.config = config
         self.model = robot_model()
-        self.controller_config = legctl.default_config()
+        self.controller_config = dataclasses.replace(legctl.default_config(),
+                                                     approach_clearance=config.approach_clearance_m)
         self.sim_dt = self.controller_config.dt
 
     def nominal_base_height(self) -> float:

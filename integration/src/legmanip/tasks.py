@@ -53,6 +53,8 @@ class TaskConfig:
     success_mean_flow_m: float = SUCCESS_MEAN_FLOW_M
     object_split: str = "train"  # multi-object tasks: which split of the object set
     objects_dir: str | None = None  # a directory of .obj meshes replacing the standard set
+    # ExecutorConfig fields this task sets (name, value): how its primitives run.
+    executor_overrides: tuple[tuple[str, object], ...] = ()
 
 
 def task_config(name: str, **overrides) -> TaskConfig:
@@ -63,7 +65,11 @@ def task_config(name: str, **overrides) -> TaskConfig:
         # A lateral push at a box's top edge tips it only if the ground friction exceeds about w / 2h (w its
         # lateral width, h its height); at 0.5 (x 1.0 ground) most of the 5-10 cm x 4-8 cm boxes slide instead
         # (measured: no tilt in any of 24 probe pushes), at 1.0 they tip. The paper does not give the friction.
-        "box-flip-push": dict(object_kind="box", goal="random", flip=True, object_friction=1.0),
+        # Its lateral pushes land on a box's far top edge, above the lift height: the foot must rise over the box
+        # (legctl's approach clearance) or it strikes the near top edge on the way in and tips the box forward.
+        # The longer path needs a longer primitive timeout at full fidelity.
+        "box-flip-push": dict(object_kind="box", goal="random", flip=True, object_friction=1.0,
+                              executor_overrides=(("approach_clearance_m", 0.035), ("primitive_timeout_s", 8.0))),
         "multi-push-fixed": dict(object_kind="multi", goal="fixed"),
         "multi-push-random": dict(object_kind="multi", goal="random"),
     }

@@ -381,3 +381,76 @@ def test_leg_impedance_step_joints_equals_step_for_a_held_trunk(model):
     assert np.any(np.abs(expected) > 0.1)
     with pytest.raises(ValueError, match="finite"):
         fast.step_joints(0.1, np.full(12, np.nan), np.zeros(12))
+
+
+def test_clearing_path_rises_over_a_high_contact_and_descends_onto_the_target():
+    from legctl import clearing_path
+
+    contact = np.array([0.3, 0.07, -0.20])
+    start, end = np.array([0.2, 0.13, -0.21]), np.array([0.3, 0.03, -0.20])
+    points = clearing_path(start, end, contact, 0.035)
+    np.testing.assert_allclose(points, [[0.2, 0.13, -0.165], [0.3, 0.03, -0.165], end])
+    # a start already high enough, or clearance 0: straight to the target
+    np.testing.assert_allclose(clearing_path(start + [0, 0, 0.1], end, contact, 0.035), [end])
+    np.testing.assert_allclose(clearing_path(start, end, contact, 0.0), [end])
+    # a target above the clearance height needs no descent
+    high_end = np.array([0.3, 0.03, -0.15])
+    np.testing.assert_allclose(clearing_path(start, high_end, contact, 0.035), [[0.2, 0.13, -0.165], high_end])
+
+
+def _approach_samples(trajectory, t0):
+    """Foot positions (N, 3) sampled every 5 ms from the end of the lift to the start of the touch."""
+    t, bounds = t0, {}
+    for seg in trajectory.segments:
+        bounds.setdefault(seg.label, [t, t])[1] = t + seg.duration
+        t += seg.duration
+    times = np.arange(bounds["lift"][1], bounds["touch"][0], 0.005)
+    return np.array([trajectory.sample(s)[0] for s in times])
+
+
+@pytest.mark.parametrize("planner", ["fsm", "proxy"])
+def test_approach_to_a_top_edge_contact_stays_above_it_until_over_the_precontact_point(model, planner):
+    """A lateral push on the far top edge of a box (contact above the lift height): the foot travels at the
+    clearance height over the contact and descends only over the pre-contact point, in both planners; a low
+    contact keeps the straight approach."""
+    from legctl import LegImpedanceExecutor
+
+    cfg = dataclasses.replace(default_config(), **FAST, approach_clearance=0.035)
+    contact_b, motion_b = np.array([0.3, 0.08, -0.19]), np.array([0.0, 0.08, 0.0])
+    precontact_b = contact_b - cfg.precontact_offset * np.array([0.0, 1.0, 0.0])
+    plant = KinematicPlant(model)
+
+    def plan(contact):
+        """Returns the planned foot trajectory and the robot state the contact's base frame belongs to."""
+        if planner == "proxy":
+            executor = LegImpedanceExecutor(model, cfg)
+            state = plant.state()
+            assert executor.manipulate(state, "FL", contact, motion_b)
+            return executor._traj, state
+        ctl = LocoManipController(model, cfg)
+        _run(plant, ctl, 0.05)
+        state = plant.state()
+        assert ctl.manipulate("FL", contact, motion_b)
+        _run(plant, ctl, 3.0, until=lambda c: c.fsm_state == "manipulation")
+        return ctl._foot_traj, state
+
+    trajectory, state = plan(contact_b)
+    to_base = lambda p: state.rotation.T @ (p - state.base_pos)  # noqa: E731
+    samples = np.array([to_base(p) for p in _approach_samples(trajectory, trajectory.start_time)])
+    # Away from the lifted point and the pre-contact point (it rises and descends there), the foot is high.
+    over = ((np.linalg.norm(samples[:, :2] - precontact_b[:2], axis=1) > 1e-3)
+            & (np.linalg.norm(samples[:, :2] - samples[0, :2], axis=1) > 1e-3))
+    assert over.sum() > 10 and np.all(samples[over, 2] >= contact_b[2] + cfg.approach_clearance - 2e-3)
+    np.testing.assert_allclose(samples[-1], precontact_b, atol=2e-3)
+    labels = [s.label for s in trajectory.segments]
+    assert labels.count("approach") == 3  # rise, across, descend
+    if planner == "proxy":
+        assert labels.count("return") >= 2  # home at the clearance height, then down onto the lifted point
+
+    low = contact_b - np.array([0.0, 0.0, 0.06])
+    trajectory, _ = plan(low)
+    assert [s.label for s in trajectory.segments].count("approach") == 1
+    # the default (0) keeps the straight approach for the high contact too
+    cfg = dataclasses.replace(cfg, approach_clearance=0.0)
+    trajectory, _ = plan(contact_b)
+    assert [s.label for s in trajectory.segments].count("approach") == 1

@@ -62,6 +62,11 @@ class ControllerConfig:
     lift_time: float = 0.4  # s
     precontact_offset: float = 0.04  # m, pre-contact point before the contact along the approach
     approach_speed: float = 0.4  # m/s, lifted point -> pre-contact
+    # m: when > 0, the lifted foot travels at least this far above the contact (e.g. 0.035, the foot radius plus
+    # 1.5 cm) before it descends onto the pre-contact point, and again on the way home; a contact on an object's
+    # top edge, above the lift height, otherwise has the foot strike the object's near top edge on the way in.
+    # 0 (default, as before 0.1.4): a straight line from the lifted point to the pre-contact point.
+    approach_clearance: float = 0.0
     touch_time: float = 0.25  # s, pre-contact -> contact
     push_speed: float = 0.15  # m/s along the motion vector
     push_hold_time: float = 0.3  # s at the end of the push
@@ -151,6 +156,23 @@ def _approach_points_world(state: RobotState, contact_b: np.ndarray, motion_b: n
     motion_w = state.rotation @ motion_b
     precontact_w = contact_w - precontact_offset * motion_w / np.linalg.norm(motion_w)
     return [precontact_w, contact_w]
+
+
+def clearing_path(start: np.ndarray, end: np.ndarray, contact: np.ndarray, clearance: float) -> list[np.ndarray]:
+    """Returns the points (each (3,), the frame of the inputs, z up, m) a foot moving from `start` to `end` goes
+    through, `end` last, so that it stays at least `clearance` m above `contact` until it is over `end`: just
+    [end] when `start` is already that high or clearance is 0; else `start` raised to that height, the point at
+    that height above `end` (when `end` is lower) and `end`."""
+    if clearance <= 0.0:
+        return [np.asarray(end, dtype=np.float64)]
+    height = float(contact[2]) + clearance
+    if start[2] >= height:
+        return [np.asarray(end, dtype=np.float64)]
+    points = [np.array([start[0], start[1], height])]
+    if end[2] < height:
+        points.append(np.array([end[0], end[1], height]))
+    points.append(np.asarray(end, dtype=np.float64))
+    return points
 
 
 def reachable_contacts(model: RobotModel, config: ControllerConfig, state: RobotState, leg: str,
@@ -531,6 +553,7 @@ class LocoManipController:
         self._manip_home = feet_w[li].copy()
         self._manip_home[2] = min(self._manip_home[2], cfg.foot_radius + 0.005)
         self._manip_command = command
+        self._manip_contact = contact_w if motion_b is not None else None
         lift_w = feet_w[li] + np.array([0.0, 0.0, cfg.lift_height])
         segments = [Segment(start=feet_w[li], end=lift_w, duration=cfg.lift_time, label="lift")]
         if motion_b is None:
@@ -541,8 +564,14 @@ class LocoManipController:
             self._holding = True
         else:
             precontact_w, motion_w = approach[0], rot0 @ motion_b
-            segments.append(Segment(start=lift_w, end=precontact_w,
-                                    duration=self._move_time(lift_w, precontact_w), label="approach"))
+            # Over a high contact the lifted foot rises further, then descends onto the pre-contact point;
+            # via points out of reach are clamped to the workspace, as the push samples are.
+            start = lift_w
+            for p in clearing_path(lift_w, precontact_w, contact_w, cfg.approach_clearance):
+                if p is not precontact_w and not np.allclose(p, precontact_w):
+                    p = from_shift_base(self.model.inverse_kinematics(leg, to_shift_base(p), q_init=pose.q).foot_pos)
+                segments.append(Segment(start=start, end=p, duration=self._move_time(start, p), label="approach"))
+                start = p
             segments.append(Segment(start=precontact_w, end=contact_w, duration=cfg.touch_time, label="touch"))
             # The push: straight line at constant speed, clamped sample by sample to the reachable workspace.
             n_samples = max(2, int(np.ceil(np.linalg.norm(motion_w) / 0.01)))
@@ -595,10 +624,14 @@ class LocoManipController:
                 direction = first_touch[0].end - first_touch[0].start
                 direction = direction / max(np.linalg.norm(direction), 1e-9)
                 back = now_w - cfg.precontact_offset * direction + np.array([0.0, 0.0, 0.03])
-        segments = [Segment(start=now_w, end=back, duration=cfg.retract_time / 2, label="retract"),
-                    Segment(start=back, end=above_home, duration=self._move_time(back, above_home),
-                            label="return"),
-                    Segment(start=above_home, end=self._manip_home, duration=cfg.lift_time, label="lower")]
+        segments = [Segment(start=now_w, end=back, duration=cfg.retract_time / 2, label="retract")]
+        start = back
+        # Home over the object as the approach came: at the approach height until over the lifted point.
+        clearance = cfg.approach_clearance if self._manip_contact is not None else 0.0
+        for p in clearing_path(back, above_home, self._manip_contact, clearance):
+            segments.append(Segment(start=start, end=p, duration=self._move_time(start, p), label="return"))
+            start = p
+        segments.append(Segment(start=above_home, end=self._manip_home, duration=cfg.lift_time, label="lower"))
         self._foot_traj = FootTrajectory(segments, self._time)
         self._set_state("manipulation", "retract")
 
@@ -925,19 +958,27 @@ class LegImpedanceExecutor:
         for s in np.linspace(0.0, 1.0, n_samples + 1)[1:]:
             res = self.model.inverse_kinematics(leg, contact_b + s * motion_b, q_init=state.q)
             path.append(res.foot_pos)
-        segs = [Segment(start=foot_b, end=lift_b, duration=cfg.lift_time, label="lift"),
-                Segment(start=lift_b, end=pre_b, duration=max(0.3, np.linalg.norm(pre_b - lift_b)
-                                                              / cfg.approach_speed), label="approach"),
-                Segment(start=pre_b, end=contact_b, duration=cfg.touch_time, label="touch")]
+        move_time = lambda a, b: max(0.3, float(np.linalg.norm(b - a)) / cfg.approach_speed)  # noqa: E731
+        segs = [Segment(start=foot_b, end=lift_b, duration=cfg.lift_time, label="lift")]
+        start = lift_b
+        # Over a high contact the lifted foot rises further, then descends onto the pre-contact point (as the FSM).
+        for p in clearing_path(lift_b, pre_b, contact_b, cfg.approach_clearance):
+            if p is not pre_b and not np.allclose(p, pre_b):
+                p = self.model.inverse_kinematics(leg, p, q_init=state.q).foot_pos
+            segs.append(Segment(start=start, end=p, duration=move_time(start, p), label="approach"))
+            start = p
+        segs.append(Segment(start=pre_b, end=contact_b, duration=cfg.touch_time, label="touch"))
         for a, b in zip(path[:-1], path[1:], strict=True):
             if np.linalg.norm(b - a) > 1e-6:
                 segs.append(Segment(start=a, end=b, duration=np.linalg.norm(b - a) / cfg.push_speed,
                                     profile="linear", label="push"))
         back = path[-1] - cfg.precontact_offset * direction + np.array([0.0, 0.0, 0.03])
         segs += [Segment(start=path[-1], end=path[-1], duration=cfg.push_hold_time, label="hold"),
-                 Segment(start=path[-1], end=back, duration=cfg.retract_time / 2, label="retract"),
-                 Segment(start=back, end=lift_b, duration=max(0.3, np.linalg.norm(lift_b - back)
-                                                              / cfg.approach_speed), label="return")]
+                 Segment(start=path[-1], end=back, duration=cfg.retract_time / 2, label="retract")]
+        start = back
+        for p in clearing_path(back, lift_b, contact_b, cfg.approach_clearance):
+            segs.append(Segment(start=start, end=p, duration=move_time(start, p), label="return"))
+            start = p
         # Paths are planned in the base frame and stored in the world of the (held) trunk at planning time.
         self._traj = FootTrajectory([dataclasses.replace(s, start=to_world(s.start), end=to_world(s.end))
                                      for s in segs], state.time)
