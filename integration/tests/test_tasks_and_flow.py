@@ -142,6 +142,8 @@ def test_report_tags_checkpoints_and_lateral_offsets(tmp_path):
             "ci95": report.wilson_interval(round(40 * rate), 40)}))
     table = report.markdown_table(report.load_results([tmp_path]))
     assert "| box-push-random | mujoco | full | ours | 40 | 85.0 %" in table
+    assert table.splitlines()[2].endswith("| ≤ 0.1.3 |")  # no recorded versions: before legmanip 0.1.10
+    assert report.controller_version(base | {"versions": {"legctl": "0.1.4"}}) == "0.1.4"
     assert "| box-push-random | mujoco | full | ours [mpr_ours_9600_policy] | 40 | 50.0 %" in table
     assert "| box-push-random (lateral -20 to -10 cm) | mujoco | full | ours-left-leg [left] | 40 | 10.0 %" in table
     assert "| box-push-random (lateral -20 to -10 cm) | mujoco | full | ours | 40 | 60.0 %" in table

@@ -76,20 +76,28 @@ def task_label(result: dict) -> str:
     return f"{result['task']} (lateral {lo:+.0f} to {hi:+.0f} cm)"
 
 
+def controller_version(result: dict) -> str:
+    """Returns the legctl version a result was measured with. Results from before legmanip 0.1.10 do not record
+    it; they ran legctl 0.1.3 or earlier, whose manipulation approach is the straight one."""
+    return result.get("versions", {}).get("legctl", "≤ 0.1.3")
+
+
 def markdown_table(results: list[dict]) -> str:
     """Returns a Markdown table: one row per (task, sim, fidelity, method) with success and 95 % interval."""
     rows = sorted(results, key=lambda r: (task_label(r), r.get("sim", ""), r.get("fidelity", ""),
                                           _method_rank(r["method"]), method_label(r)))
     lines = [
-        "| task | sim | fidelity | method | episodes | success | 95 % CI | mean final flow (m) | falls | unreachable |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| task | sim | fidelity | method | episodes | success | 95 % CI | mean final flow (m) | falls | unreachable "
+        "| legctl |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lo, hi = r.get("ci95", (float("nan"), float("nan")))
         lines.append(
             f"| {task_label(r)} | {r.get('sim', '')} | {r.get('fidelity', '')} | {method_label(r)} | {r['episodes']} | "
             f"{100 * r['success_rate']:.1f} % | {100 * lo:.0f}–{100 * hi:.0f} % | "
-            f"{r.get('mean_final_flow_m', float('nan')):.3f} | {r.get('falls', 0)} | {r.get('unreachable', 0)} |")
+            f"{r.get('mean_final_flow_m', float('nan')):.3f} | {r.get('falls', 0)} | {r.get('unreachable', 0)} | "
+            f"{controller_version(r)} |")
     return "\n".join(lines) + "\n"
 
 
