@@ -251,6 +251,7 @@ class LocoManipController:
         self._yaw_rate_ref = 0.0
         self._stance = np.ones(4, bool)
         self._manip_leg: str | None = None
+        self._manip_contact: np.ndarray | None = None  # world contact of the current manipulation (None: lift_leg)
         self._foot_traj: FootTrajectory | None = None
         self._hold_targets: deque = deque()
         self._holding = False
