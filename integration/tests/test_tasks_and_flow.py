@@ -171,6 +171,10 @@ def test_report_coverage_names_every_missing_cell_and_ignores_ablations_and_prox
     assert ("| box-push-random | mujoco | 85.0 %; 55.0 % [bpr_prior_7600_policy] | missing | missing | missing |"
             in table)
     assert "| multi-push-random | pybullet | missing | missing | 30.0 % | missing |" in table
+    flip_planning = base | {"method": "planning", "task": "box-flip-push", "success_rate": 0.275,
+                            "versions": {"legctl": "0.1.4"}}
+    assert "| box-flip-push | mujoco | missing | missing | missing | 27.5 % (legctl 0.1.4) |" in report.coverage_table(
+        [flip_planning])
     assert "Missing cells: 38 of 40:" in table
     assert "- box-flip-push, mujoco, ours" in table and "- box-push-random, mujoco, flow" in table
     assert "- multi-push-random, pybullet, flow" not in table

@@ -114,9 +114,15 @@ def coverage(results: list[dict]) -> dict[tuple[str, str, str], list[dict]]:
     return cells
 
 
+def _version_note(result: dict) -> str:
+    """Returns " (legctl V)" for a result that records its versions (legmanip >= 0.1.10), else ""."""
+    return f" (legctl {result['versions']['legctl']})" if "legctl" in result.get("versions", {}) else ""
+
+
 def coverage_table(results: list[dict]) -> str:
     """Returns a Markdown matrix of the comparison's cells: each cell's full-fidelity success rates (policy tag in
-    brackets where it was not the bundled policy), or "missing"; then the list of missing cells."""
+    brackets where it was not the bundled policy; the legctl version where the result records it), or "missing";
+    then the list of missing cells."""
     cells = coverage(results)
     lines = ["| task | sim | " + " | ".join(COVERAGE_METHODS) + " |", "|---|---|" + "---|" * len(COVERAGE_METHODS)]
     for task in TASK_NAMES:
@@ -125,7 +131,8 @@ def coverage_table(results: list[dict]) -> str:
             for method in COVERAGE_METHODS:
                 rows = sorted(cells[task, sim, method], key=method_label)
                 entries.append("; ".join(
-                    f"{100 * r['success_rate']:.1f} %{method_label(r)[len(method):]}" for r in rows) or "missing")
+                    f"{100 * r['success_rate']:.1f} %{method_label(r)[len(method):]}{_version_note(r)}" for r in rows)
+                    or "missing")
             lines.append(f"| {task} | {sim} | " + " | ".join(entries) + " |")
     missing = [key for key, rows in cells.items() if not rows]
     lines.append("")
