@@ -48,6 +48,18 @@ def face_label(pose: np.ndarray, start: np.ndarray, goal: np.ndarray) -> str:
     return "other"
 
 
+def flip_env_and_policy(method: str, checkpoint: str | None, fidelity: str, approach_clearance: float | None):
+    """Returns the box-flip-push env (MuJoCo) and the method's policy behind the reachability filter, as
+    `legmanip eval` runs them; `approach_clearance` (m) replaces the task's legctl approach clearance (None keeps
+    it; 0 is the straight approach)."""
+    env = LegManipEnv(EnvConfig(task="box-flip-push", sim="mujoco", fidelity=fidelity, legs=method_legs(method)))
+    if approach_clearance is not None:
+        env.executor.controller_config = dataclasses.replace(env.executor.controller_config,
+                                                             approach_clearance=approach_clearance)
+    policy = make_policy(method, "box-flip-push", checkpoint, 0, env.config.executor.motion_scale_m)
+    return env, with_reach_filter(policy, method, env, enabled=True)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--method", default="ours")
@@ -58,13 +70,7 @@ def main() -> int:
                         help="override legctl's ControllerConfig.approach_clearance (m); 0 = straight approach")
     args = parser.parse_args()
 
-    env = LegManipEnv(EnvConfig(task="box-flip-push", sim="mujoco", fidelity=args.fidelity,
-                                legs=method_legs(args.method)))
-    if args.approach_clearance is not None:
-        env.executor.controller_config = dataclasses.replace(env.executor.controller_config,
-                                                             approach_clearance=args.approach_clearance)
-    policy = make_policy(args.method, "box-flip-push", args.checkpoint, 0, env.config.executor.motion_scale_m)
-    policy = with_reach_filter(policy, args.method, env, enabled=True)
+    env, policy = flip_env_and_policy(args.method, args.checkpoint, args.fidelity, args.approach_clearance)
     rows = []
     for i, episode in enumerate(episodes(env.task, args.episodes, 0)):
         obs, info = env.reset(seed=i, options={"episode": episode})

@@ -16,7 +16,6 @@ A summary line counts the steps by the face they left and gives the median onset
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import sys
 from pathlib import Path
@@ -24,14 +23,12 @@ from pathlib import Path
 import numpy as np
 
 import pcpolicy
-from legmanip.env import EnvConfig, LegManipEnv
-from legmanip.evaluate import make_policy, with_reach_filter
+from legmanip.env import LegManipEnv
 from legmanip.geometry import quat_to_matrix
-from legmanip.methods import method_legs
 from legmanip.tasks import episodes
 
 sys.path.insert(0, str(Path(__file__).parent))
-from flip_breakdown import face_label  # noqa: E402
+from flip_breakdown import face_label, flip_env_and_policy  # noqa: E402
 
 
 def rotation_axis(rotation: np.ndarray) -> np.ndarray:
@@ -76,13 +73,8 @@ def main() -> int:
                         help="override legctl's ControllerConfig.approach_clearance (m); 0 = straight approach")
     args = parser.parse_args()
 
-    env = LegManipEnv(EnvConfig(task="box-flip-push", sim="mujoco", fidelity="proxy", legs=method_legs(args.method)))
+    env, policy = flip_env_and_policy(args.method, args.checkpoint, "proxy", args.approach_clearance)
     executor = env.executor
-    if args.approach_clearance is not None:
-        executor.controller_config = dataclasses.replace(executor.controller_config,
-                                                         approach_clearance=args.approach_clearance)
-    policy = make_policy(args.method, "box-flip-push", args.checkpoint, 0, env.config.executor.motion_scale_m)
-    policy = with_reach_filter(policy, args.method, env, enabled=True)
     rows = []
     for i, episode in enumerate(episodes(env.task, args.episodes, 0)):
         obs, info = env.reset(seed=i, options={"episode": episode})

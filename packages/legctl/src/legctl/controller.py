@@ -567,12 +567,11 @@ class LocoManipController:
             precontact_w, motion_w = approach[0], rot0 @ motion_b
             # Over a high contact the lifted foot rises further, then descends onto the pre-contact point;
             # via points out of reach are clamped to the workspace, as the push samples are.
-            start = lift_w
-            for p in clearing_path(lift_w, precontact_w, contact_w, cfg.approach_clearance):
-                if p is not precontact_w and not np.allclose(p, precontact_w):
-                    p = from_shift_base(self.model.inverse_kinematics(leg, to_shift_base(p), q_init=pose.q).foot_pos)
-                segments.append(Segment(start=start, end=p, duration=self._move_time(start, p), label="approach"))
-                start = p
+            *vias, _ = clearing_path(lift_w, precontact_w, contact_w, cfg.approach_clearance)
+            vias = [from_shift_base(self.model.inverse_kinematics(leg, to_shift_base(p), q_init=pose.q).foot_pos)
+                    for p in vias]
+            for a, b in zip([lift_w, *vias], [*vias, precontact_w], strict=True):
+                segments.append(Segment(start=a, end=b, duration=self._move_time(a, b), label="approach"))
             segments.append(Segment(start=precontact_w, end=contact_w, duration=cfg.touch_time, label="touch"))
             # The push: straight line at constant speed, clamped sample by sample to the reachable workspace.
             n_samples = max(2, int(np.ceil(np.linalg.norm(motion_w) / 0.01)))
@@ -961,13 +960,11 @@ class LegImpedanceExecutor:
             path.append(res.foot_pos)
         move_time = lambda a, b: max(0.3, float(np.linalg.norm(b - a)) / cfg.approach_speed)  # noqa: E731
         segs = [Segment(start=foot_b, end=lift_b, duration=cfg.lift_time, label="lift")]
-        start = lift_b
         # Over a high contact the lifted foot rises further, then descends onto the pre-contact point (as the FSM).
-        for p in clearing_path(lift_b, pre_b, contact_b, cfg.approach_clearance):
-            if p is not pre_b and not np.allclose(p, pre_b):
-                p = self.model.inverse_kinematics(leg, p, q_init=state.q).foot_pos
-            segs.append(Segment(start=start, end=p, duration=move_time(start, p), label="approach"))
-            start = p
+        *vias, _ = clearing_path(lift_b, pre_b, contact_b, cfg.approach_clearance)
+        vias = [self.model.inverse_kinematics(leg, p, q_init=state.q).foot_pos for p in vias]
+        for a, b in zip([lift_b, *vias], [*vias, pre_b], strict=True):
+            segs.append(Segment(start=a, end=b, duration=move_time(a, b), label="approach"))
         segs.append(Segment(start=pre_b, end=contact_b, duration=cfg.touch_time, label="touch"))
         for a, b in zip(path[:-1], path[1:], strict=True):
             if np.linalg.norm(b - a) > 1e-6:
