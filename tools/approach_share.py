@@ -20,7 +20,6 @@ from pathlib import Path
 
 import numpy as np
 
-import legctl
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
 from legmanip.evaluate import bundled_checkpoint, make_policy, with_reach_filter
@@ -31,16 +30,6 @@ sys.path.insert(0, str(Path(__file__).parent))
 from tip_onset import step_sampled  # noqa: E402
 
 
-def touch_start_time(executor: legctl.LegImpedanceExecutor) -> float:
-    """Returns the simulator time (s) at which the executor's planned touch segment begins."""
-    t = executor._traj.start_time
-    for segment in executor._traj.segments:
-        if segment.label == "touch":
-            return t
-        t += segment.duration
-    raise ValueError("the planned foot path has no touch segment")
-
-
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--task", default="box-push-random")
@@ -49,18 +38,9 @@ def main() -> int:
     parser.add_argument("--episodes", type=int, default=10)
     args = parser.parse_args()
 
-    # The proxy executor builds one LegImpedanceExecutor per primitive: keep the last one to read its plan.
-    planned: list[legctl.LegImpedanceExecutor] = []
-    plain_manipulate = legctl.LegImpedanceExecutor.manipulate
-
-    def recording_manipulate(self, *arguments, **keywords):
-        planned.append(self)
-        return plain_manipulate(self, *arguments, **keywords)
-
-    legctl.LegImpedanceExecutor.manipulate = recording_manipulate
     env = LegManipEnv(EnvConfig(task=args.task, sim="mujoco", fidelity="proxy", legs=method_legs(args.method)))
     checkpoint = args.checkpoint or (bundled_checkpoint(args.task, args.method) if args.method != "planning" else None)
-    policy = make_policy(args.method, args.task, checkpoint, 0, env.config.executor.motion_scale_m)
+    policy = make_policy(args.method, args.task, checkpoint, 0, env.executor_config.motion_scale_m)
     policy = with_reach_filter(policy, args.method, env, enabled=True)
     before_touch, whole = [], []
     for i, episode in enumerate(episodes(env.task, args.episodes, 0)):
@@ -69,24 +49,23 @@ def main() -> int:
         while not done:
             action = policy.act(pcpolicy.Observation.from_dict(obs))
             start = env.scene.sim.object_pose(env.scene.object_name)
-            planned.clear()
+            t0 = env.scene.sim.time
             (obs, _, terminated, truncated, info), samples = step_sampled(env, action)
             done = terminated or truncated
-            if info["unreachable"] or not planned or not samples:
+            if info["unreachable"] or not samples:
                 continue
-            t_touch = touch_start_time(planned[-1])
+            t_touch = t0 + info["primitive"]["phase_start_s"]["touch"]  # when the foot began its touch segment
             at_touch = [pose for t, pose, _ in samples if t <= t_touch]
             pose_touch = at_touch[-1] if at_touch else start
             end = env.scene.sim.object_pose(env.scene.object_name)
             before_touch.append(float(np.linalg.norm(pose_touch[:2, 3] - start[:2, 3])))
             whole.append(float(np.linalg.norm(end[:2, 3] - start[:2, 3])))
     env.close()
-    legctl.LegImpedanceExecutor.manipulate = plain_manipulate
     moving = [(b, w) for b, w in zip(before_touch, whole, strict=True) if w > 0.005]
     print(json.dumps({
         "task": args.task, "method": args.method, "checkpoint": str(checkpoint) if checkpoint else None,
         "episodes": args.episodes, "primitives": len(whole),
-        "approach_clearance_m": env.executor.controller_config.approach_clearance,
+        "approach_clearance_m": env.executor_config.approach_clearance_m,
         "median_move_before_touch_cm": round(100 * float(np.median(before_touch)), 2) if whole else None,
         "median_move_cm": round(100 * float(np.median(whole)), 2) if whole else None,
         "moving_primitives": len(moving),

@@ -17,7 +17,6 @@ from the start face, by the face they left up: the median contact height, the me
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 
 import numpy as np
@@ -52,11 +51,10 @@ def flip_env_and_policy(method: str, checkpoint: str | None, fidelity: str, appr
     """Returns the box-flip-push env (MuJoCo) and the method's policy behind the reachability filter, as
     `legmanip eval` runs them; `approach_clearance` (m) replaces the task's legctl approach clearance (None keeps
     it; 0 is the straight approach)."""
-    env = LegManipEnv(EnvConfig(task="box-flip-push", sim="mujoco", fidelity=fidelity, legs=method_legs(method)))
-    if approach_clearance is not None:
-        env.executor.controller_config = dataclasses.replace(env.executor.controller_config,
-                                                             approach_clearance=approach_clearance)
-    policy = make_policy(method, "box-flip-push", checkpoint, 0, env.config.executor.motion_scale_m)
+    overrides = () if approach_clearance is None else (("approach_clearance_m", approach_clearance),)
+    env = LegManipEnv(EnvConfig(task="box-flip-push", sim="mujoco", fidelity=fidelity, legs=method_legs(method),
+                                executor_overrides=overrides))
+    policy = make_policy(method, "box-flip-push", checkpoint, 0, env.executor_config.motion_scale_m)
     return env, with_reach_filter(policy, method, env, enabled=True)
 
 

@@ -45,3 +45,23 @@ def test_eval_writes_the_issue_json_with_one_line_per_episode(tmp_path):
     import legctl
     assert result["versions"]["legctl"] == legctl.__version__ and set(result["versions"]) == {
         "legmanip", "legsim", "legctl", "ptreg", "pcpolicy"}
+    assert result["executor_overrides"] is None and result["executor"]["approach_clearance_m"] == 0.0
+
+
+def test_eval_executor_overrides_are_applied_recorded_and_checked(tmp_path, capsys):
+    """`legmanip eval --executor NAME=VALUE` changes the executor after the task's settings, and the JSON says so;
+    a bad item stops the command before any episode runs, naming it."""
+    import json
+
+    from legmanip import evaluate
+
+    out = tmp_path / "eval.json"
+    assert evaluate.main(["--task", "box-flip-push", "--method", "planning", "--fidelity", "proxy", "--episodes",
+                          "1", "--executor", "approach_clearance_m=0", "--json", "--out", str(out)]) == 0
+    result = json.loads(out.read_text())
+    assert result["executor_overrides"] == {"approach_clearance_m": 0.0}
+    assert result["executor"]["approach_clearance_m"] == 0.0
+    assert result["executor"]["primitive_timeout_s"] == 8.0  # the task's own setting
+    with pytest.raises(SystemExit):
+        evaluate.main(["--task", "box-push-fixed", "--method", "planning", "--executor", "clearance=0"])
+    assert "executor override 'clearance=0'" in capsys.readouterr().err

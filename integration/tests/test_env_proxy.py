@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pytest
 
@@ -96,11 +94,10 @@ def test_the_planners_top_edge_push_flips_sideways_only_when_the_foot_rises_over
     from legmanip.evaluate import make_policy
     from legmanip.tasks import episodes
 
-    env = LegManipEnv(EnvConfig(task="box-flip-push", fidelity="proxy", legs=("FL", "FR")))
-    assert env.executor.controller_config.approach_clearance == pytest.approx(0.035)
-    if clearance is not None:
-        env.executor.controller_config = dataclasses.replace(env.executor.controller_config,
-                                                             approach_clearance=clearance)
+    overrides = () if clearance is None else (("approach_clearance_m", clearance),)
+    env = LegManipEnv(EnvConfig(task="box-flip-push", fidelity="proxy", legs=("FL", "FR"),
+                                executor_overrides=overrides))
+    assert env.executor.controller_config.approach_clearance == pytest.approx(0.035 if clearance is None else 0.0)
     episode = episodes(env.task, 1, 0)[0]
     obs, _ = env.reset(seed=0, options={"episode": episode})
     start = env.scene.object_pose()
@@ -109,6 +106,10 @@ def test_the_planners_top_edge_push_flips_sideways_only_when_the_foot_rises_over
     assert abs(action.motion[1]) > 0.9  # a sideways push
     _, _, _, _, info = env.step(pcpolicy.spaces.encode_action(action, env.config.legs))
     assert not info["unreachable"] and not info["fell"]
+    # The step reports when each part of the primitive began, in the order the foot path runs them.
+    phases = info["primitive"]["phase_start_s"]
+    order = ["lift", "approach", "touch", "push", "hold", "retract", "return"]
+    assert list(phases) == order and all(phases[a] < phases[b] for a, b in zip(order[:-1], order[1:], strict=True))
     face, goal_face, start_face = _up_axis(env.scene.object_pose()), _up_axis(env.scene.goal_pose), _up_axis(start)
     got = "goal" if face == goal_face else "start" if face == start_face else "other"
     assert got == expected, (got, face, goal_face)
@@ -130,3 +131,24 @@ def test_tasks_set_their_executor_and_unknown_settings_are_named():
         executor_config_for(ExecutorConfig(), task_config("box-push-fixed", executor_overrides=(("lift_speed", 1),)))
     flip.close()
     push.close()
+
+
+def test_env_executor_overrides_win_over_the_tasks_and_are_checked():
+    """A caller's executor_overrides apply after the task's: box-flip-push's clearance can be switched off and a
+    push task's switched on; unknown names and bad command-line values are named."""
+    from legmanip.env import executor_config_for, parse_executor_overrides
+    from legmanip.executor import ExecutorConfig
+
+    straight = LegManipEnv(EnvConfig(task="box-flip-push", fidelity="proxy",
+                                     executor_overrides=(("approach_clearance_m", 0.0),)))
+    assert straight.executor.controller_config.approach_clearance == 0.0
+    assert straight.executor_config.primitive_timeout_s == pytest.approx(8.0)  # the task's other setting stays
+    raised = EnvConfig(task="box-push-random", executor_overrides=parse_executor_overrides(
+        ["approach_clearance_m=0.035", "primitive_timeout_s=7"])).executor_config()
+    assert (raised.approach_clearance_m, raised.primitive_timeout_s) == (pytest.approx(0.035), pytest.approx(7.0))
+    with pytest.raises(ValueError, match="executor_overrides overrides unknown executor settings.*'lift'"):
+        executor_config_for(ExecutorConfig(), straight.task, (("lift", 0.1),))
+    for bad in ("approach_clearance_m", "lift=0.1", "approach_clearance_m=high", "settle_s=nan"):
+        with pytest.raises(ValueError, match="executor override"):
+            parse_executor_overrides([bad])
+    straight.close()

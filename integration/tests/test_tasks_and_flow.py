@@ -150,6 +150,8 @@ def test_report_tags_checkpoints_and_lateral_offsets(tmp_path):
     variant = base | {"method": "ours", "bundled_checkpoint": "box-push-random__ours__lateral.pt", "success_rate": 0.8}
     assert report.method_label(variant) == "ours [lateral]"
     assert report.method_label(base | {"method": "ours", "bundled_checkpoint": "box-push-random__ours.pt"}) == "ours"
+    assert report.method_label(base | {"method": "planning", "executor_overrides": {"approach_clearance_m": 0.0}}) \
+        == "planning (approach_clearance_m=0)"
     # Distinct checkpoints are distinct bars, not one overwriting the other.
     assert report.main([str(tmp_path), "--out", str(tmp_path / "out")]) == 0
 

@@ -43,20 +43,50 @@ class EnvConfig:
     unreachable_penalty: float = 0.05  # subtracted from the reward when the contact is out of reach
     fall_penalty: float = 1.0
     task_overrides: tuple[tuple[str, object], ...] = ()
+    # ExecutorConfig fields (name, value) applied after the task's own executor_overrides, so that a caller can
+    # change a setting a task fixes (e.g. ("approach_clearance_m", 0.0) for the straight approach on box-flip-push).
+    executor_overrides: tuple[tuple[str, object], ...] = ()
     pose_source: str = "ground_truth"  # or "registration[:<ptreg method>]": goal flow from the camera alone
 
     def task_config(self) -> TaskConfig:
         """Returns the task configuration with this env's overrides applied."""
         return task_config(self.task, **dict(self.task_overrides))
 
+    def executor_config(self) -> ExecutorConfig:
+        """Returns the executor configuration the env runs: `executor`, then the task's overrides, then this
+        env's `executor_overrides`."""
+        return executor_config_for(self.executor, self.task_config(), self.executor_overrides)
 
-def executor_config_for(config: ExecutorConfig, task: TaskConfig) -> ExecutorConfig:
-    """Returns the executor configuration with the task's executor overrides applied."""
-    overrides = dict(task.executor_overrides)
-    unknown = sorted(set(overrides) - {f.name for f in dataclasses.fields(ExecutorConfig)})
-    if unknown:
-        raise ValueError(f"task {task.name!r} overrides unknown executor settings {unknown}")
-    return dataclasses.replace(config, **overrides)
+
+def executor_config_for(config: ExecutorConfig, task: TaskConfig,
+                        overrides: tuple[tuple[str, object], ...] = ()) -> ExecutorConfig:
+    """Returns `config` with the task's executor overrides applied, then `overrides` (the caller's, which win)."""
+    known = {f.name for f in dataclasses.fields(ExecutorConfig)}
+    for source, settings in ((f"task {task.name!r}", task.executor_overrides), ("executor_overrides", overrides)):
+        unknown = sorted(set(dict(settings)) - known)
+        if unknown:
+            raise ValueError(f"{source} overrides unknown executor settings {unknown}; known: {sorted(known)}")
+        config = dataclasses.replace(config, **dict(settings))
+    return config
+
+
+def parse_executor_overrides(items: list[str] | None) -> tuple[tuple[str, object], ...]:
+    """Returns ((name, value), ...) from command-line items 'NAME=VALUE', each value converted to the type of
+    that ExecutorConfig field; ValueError naming the item for an unknown field or a bad value."""
+    types = {f.name: type(getattr(ExecutorConfig(), f.name)) for f in dataclasses.fields(ExecutorConfig)}
+    parsed = []
+    for item in items or ():
+        name, sep, text = item.partition("=")
+        if not sep or name not in types:
+            raise ValueError(f"executor override {item!r} must be NAME=VALUE with NAME one of {sorted(types)}")
+        try:
+            value = types[name](text)
+        except ValueError as error:
+            raise ValueError(f"executor override {item!r}: {error}") from None
+        if isinstance(value, float) and not np.isfinite(value):
+            raise ValueError(f"executor override {item!r} must be finite")
+        parsed.append((name, value))
+    return tuple(parsed)
 
 
 class LegManipEnv(gym.Env):
@@ -73,7 +103,7 @@ class LegManipEnv(gym.Env):
         n_object, n_background = self.config.perception.n_object, self.config.perception.n_background
         self.observation_space = pc_spaces.observation_space(n_object, n_background)
         self.action_space = pc_spaces.action_space(self.config.legs, n_object)
-        self.executor_config = executor_config_for(self.config.executor, self.task)
+        self.executor_config = self.config.executor_config()
         self.executor = make_executor(self.config.fidelity, self.executor_config)
         self._rng = np.random.default_rng()
         self._episode_seed = 0

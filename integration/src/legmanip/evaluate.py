@@ -7,6 +7,7 @@ on identical objects, goals and start poses.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 import time
@@ -20,7 +21,7 @@ import legmanip
 import legsim
 import pcpolicy
 import ptreg
-from legmanip.env import EnvConfig, LegManipEnv
+from legmanip.env import EnvConfig, LegManipEnv, parse_executor_overrides
 from legmanip.methods import METHODS, RANKED_METHODS, method_legs
 from legmanip.reach_filter import ReachabilityFilter
 from legmanip.report import wilson_interval
@@ -167,6 +168,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--no-reach-filter", action="store_true",
                         help="act on the critic map's top pair even when the leg cannot reach it "
                              "(default for ours/ours-left-leg/flow: the best reachable pair)")
+    parser.add_argument("--executor", action="append", default=None, metavar="NAME=VALUE",
+                        help="override an ExecutorConfig setting after the task's own (repeatable), e.g. "
+                             "approach_clearance_m=0 for the straight approach; recorded in the JSON")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
     parser.add_argument("--progress", action="store_true")
@@ -177,14 +181,19 @@ def main(argv: list[str] | None = None) -> int:
         overrides["objects_dir"] = args.objects
     if args.lateral_offset:
         overrides["lateral_offset_m"] = tuple(args.lateral_offset)
+    try:
+        executor_overrides = parse_executor_overrides(args.executor)
+    except ValueError as error:
+        parser.error(str(error))
     config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(args.method),
-                       task_overrides=tuple(overrides.items()), pose_source=args.pose_source)
+                       task_overrides=tuple(overrides.items()), executor_overrides=executor_overrides,
+                       pose_source=args.pose_source)
     env = LegManipEnv(config)
     # With a lateral offset, the policy trained with lateral offsets (where one ships) acts.
     bundled = (bundled_checkpoint(args.task, args.method, LATERAL_VARIANT if args.lateral_offset else None)
                if args.checkpoint is None and args.method != "planning" else None)
     policy = make_policy(args.method, args.task, args.checkpoint or bundled, args.seed,
-                         config.executor.motion_scale_m)
+                         env.executor_config.motion_scale_m)
     policy = with_reach_filter(policy, args.method, env, enabled=not args.no_reach_filter)
     outcomes = run_episodes(env, policy, args.episodes, args.seed, progress=args.progress)
     env.close()
@@ -195,7 +204,8 @@ def main(argv: list[str] | None = None) -> int:
                        bundled_checkpoint=bundled.name if bundled else None,
                        lateral_offset_m=list(args.lateral_offset) if args.lateral_offset else None,
                        reach_filter=filtered, reach_filter_stats=policy.stats() if filtered else None,
-                       versions=component_versions())
+                       executor_overrides=dict(executor_overrides) or None,
+                       executor=dataclasses.asdict(env.executor_config), versions=component_versions())
     emit_json(result, compact=args.json, out=args.out)
     return 0
 

@@ -54,6 +54,9 @@ class PrimitiveResult:
     wall_time_s: float = 0.0
     contact_error_m: float = float("nan")  # closest approach of the foot to the commanded contact point, m
     foot_path_world: np.ndarray | None = None  # (K, 3) foot positions sampled during the primitive
+    # First time (s since the primitive began) each controller phase was active: lift, approach, touch, push,
+    # hold, retract, return (proxy) or the FSM's com_shift ... post_com_shift (full).
+    phase_start_s: dict[str, float] = dataclasses.field(default_factory=dict)
     reason: str = ""
 
     def summary(self) -> dict:
@@ -62,6 +65,7 @@ class PrimitiveResult:
             "leg": self.leg, "unreachable": self.unreachable, "fell": self.fell, "timed_out": self.timed_out,
             "sim_time_s": round(self.sim_time_s, 4), "wall_time_s": round(self.wall_time_s, 4),
             "contact_error_m": None if np.isnan(self.contact_error_m) else round(float(self.contact_error_m), 5),
+            "phase_start_s": {phase: round(t, 4) for phase, t in self.phase_start_s.items()},
             "reason": self.reason,
         }
 
@@ -185,11 +189,13 @@ class ProxyExecutor(_ReachabilityMixin):
             self._return_to_stand(scene)
             return result(unreachable=True, reason=event.detail if event else "unreachable")
         li = self.model.leg_index(leg)
-        path, contact_error = [], float("nan")
+        path, contact_error, phase_start = [], float("nan"), {}
         # The trunk is held still at the shifted pose: each tick needs only the joints (no RobotState built).
         for k in range(int(round(config.primitive_timeout_s / sim.dt))):
             q, dq = sim.joint_state()
             sim.step(leg_controller.step_joints(sim.time, q, dq))
+            if phase := leg_controller.phase:
+                phase_start.setdefault(phase, sim.time - t0)
             if k % 10 == 0:
                 path.append(self.model.foot_positions_world(shifted.base_pos, shifted.base_quat, q)[li])
             if k % 5 == 0:  # closest approach of the foot to the commanded contact point
@@ -201,11 +207,12 @@ class ProxyExecutor(_ReachabilityMixin):
                 break
         else:
             self._return_to_stand(scene)
-            return result(timed_out=True, contact_error_m=contact_error, foot_path_world=np.array(path))
+            return result(timed_out=True, contact_error_m=contact_error, foot_path_world=np.array(path),
+                          phase_start_s=phase_start)
 
         # Post-act: back to the four-leg stand; the object settles
         self._return_to_stand(scene)
-        return result(contact_error_m=contact_error, foot_path_world=np.array(path))
+        return result(contact_error_m=contact_error, foot_path_world=np.array(path), phase_start_s=phase_start)
 
     def _return_to_stand(self, scene) -> None:
         sim = scene.sim
@@ -269,12 +276,13 @@ class FullExecutor(_ReachabilityMixin):
         contact_world = base_pose[:3, :3] @ contact_base + base_pose[:3, 3]
         controller.manipulate(leg, contact_base, push)
         li = self.model.leg_index(leg)
-        path, contact_error = [], float("nan")
+        path, contact_error, phase_start = [], float("nan"), {}
         fell = unreachable = timed_out = finished = False
         detail = ""
         n_max = int(round(config.primitive_timeout_s / sim.dt))
         for k in range(n_max):
             self._control_step(scene, controller)
+            phase_start.setdefault(controller.phase or controller.fsm_state, sim.time - t0)
             if k % 10 == 0:
                 state = sim.state()
                 foot = self.model.foot_positions_world(state.base_pos, state.base_quat, state.q)[li]
@@ -304,4 +312,4 @@ class FullExecutor(_ReachabilityMixin):
             leg=leg, contact_base=contact_base, motion_base=push, unreachable=outcome == "unreachable",
             fell=outcome == "fell", timed_out=outcome == "timeout", sim_time_s=sim.time - t0,
             wall_time_s=time.perf_counter() - started, contact_error_m=contact_error,
-            foot_path_world=np.array(path), reason=detail)
+            foot_path_world=np.array(path), phase_start_s=phase_start, reason=detail)

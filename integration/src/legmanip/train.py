@@ -9,6 +9,7 @@ OUT/policies/policy_<steps>.pt, to choose among after the run.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import functools
 import json
 import os
@@ -24,7 +25,7 @@ from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
 import pcpolicy
-from legmanip.env import EnvConfig, LegManipEnv
+from legmanip.env import EnvConfig, LegManipEnv, parse_executor_overrides
 from legmanip.evaluate import bundled_checkpoint, make_policy, run_episodes, summarise
 from legmanip.executor import ExecutorConfig
 from legmanip.methods import RANKED_METHODS, TRAINABLE_METHODS, method_legs
@@ -256,10 +257,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--prior-fraction", type=float, default=0.25)
     parser.add_argument("--prior-checkpoint", type=Path, default=None, metavar="POLICY_PT",
                         help="the flow baseline that --prior flow acts with (default: the task's bundled one)")
+    parser.add_argument("--executor", action="append", default=None, metavar="NAME=VALUE",
+                        help="override an ExecutorConfig setting after the task's own (repeatable), e.g. "
+                             "approach_clearance_m=0.035 to train a push policy with the raised approach")
     parser.add_argument("--learner-threads", type=int, default=None,
                         help="torch threads for the gradient updates (default: every core; SB3 alternates "
                              "collecting and updating, so the env workers, one thread each, are idle then)")
     args = parser.parse_args(argv)
+    try:
+        executor_overrides = parse_executor_overrides(args.executor)
+    except ValueError as error:
+        parser.error(str(error))
     if not 0.0 <= args.prior_fraction <= 1.0:
         parser.error(f"--prior-fraction must be in [0, 1], got {args.prior_fraction}")
     if args.prior_checkpoint is not None and args.prior != "flow":
@@ -271,7 +279,9 @@ def main(argv: list[str] | None = None) -> int:
     legs = method_legs(args.method)
     overrides = {"lateral_offset_m": tuple(args.lateral_offset)} if args.lateral_offset else {}
     env_config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=legs,
-                           executor=ExecutorConfig(proxy_dt=args.proxy_dt), task_overrides=tuple(overrides.items()))
+                           executor=ExecutorConfig(proxy_dt=args.proxy_dt), task_overrides=tuple(overrides.items()),
+                           executor_overrides=executor_overrides)
+    motion_scale_m = env_config.executor_config().motion_scale_m
     prior, prior_checkpoint = None, None
     if args.prior is not None:  # refused before any environment starts
         if args.method not in ("ours", "ours-left-leg"):  # the baselines would stop being themselves
@@ -279,7 +289,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.prior == "flow":  # resolved once: the policy loaded is the one recorded
             prior_checkpoint = args.prior_checkpoint or bundled_checkpoint(args.task, "flow")
         prior = make_prior(args.prior, args.task, legs, prior_checkpoint, args.seed,
-                           env_config.executor.motion_scale_m)
+                           motion_scale_m)
     env = make_vec_env(env_config, args.n_envs, args.seed)
     args.out.mkdir(parents=True, exist_ok=True)
 
@@ -306,7 +316,7 @@ def main(argv: list[str] | None = None) -> int:
         # to the run rather than to SB3's 1M default, which would not fit in memory.
         agent_config = pcpolicy.default_config(legs=legs, scale=args.network, learning_starts=learning_starts,
                                                buffer_size=max(args.buffer_size or args.steps, 1),
-                                               **method_overrides(args.method, env_config.executor.motion_scale_m))
+                                               **method_overrides(args.method, motion_scale_m))
         model = pcpolicy.HybridTD3("PointCloudPolicy", env, agent_config, seed=args.seed)
         if args.init_from is not None:
             model.init_from_policy(pcpolicy.Policy.from_checkpoint(args.init_from))
@@ -316,6 +326,8 @@ def main(argv: list[str] | None = None) -> int:
             "task": args.task, "method": args.method, "fidelity": args.fidelity, "sim": args.sim,
             "seed": args.seed, "steps": args.steps, "n_envs": args.n_envs, "network": args.network,
             "proxy_dt": args.proxy_dt, "lateral_offset_m": args.lateral_offset,
+            "executor_overrides": dict(executor_overrides) or None,
+            "executor": dataclasses.asdict(env_config.executor_config()),
             "learning_starts": learning_starts, "legmanip": _versions(),
             "prior": args.prior, "prior_fraction": args.prior_fraction if args.prior else None,
             "prior_checkpoint": None if prior_checkpoint is None else {

@@ -454,3 +454,22 @@ def test_approach_to_a_top_edge_contact_stays_above_it_until_over_the_precontact
     cfg = dataclasses.replace(cfg, approach_clearance=0.0)
     trajectory, _ = plan(contact_b)
     assert [s.label for s in trajectory.segments].count("approach") == 1
+
+
+def test_leg_impedance_executor_reports_its_phase_in_path_order(model):
+    """The proxy executor's phase follows its foot path (as the FSM's does) and is '' once finished, so that a
+    caller can time each part of a primitive without reading the plan."""
+    from legctl import LegImpedanceExecutor
+
+    executor = LegImpedanceExecutor(model, dataclasses.replace(default_config(), **FAST))
+    assert executor.phase == ""  # idle
+    state = KinematicPlant(model).state()
+    assert executor.manipulate(state, "FL", np.array([0.3, 0.08, -0.2]), np.array([0.06, 0.0, 0.0]))
+    seen = []
+    for t in np.arange(state.time, state.time + 30.0, 0.01):
+        executor.step_joints(t, state.q, np.zeros(12))
+        if not seen or seen[-1] != executor.phase:
+            seen.append(executor.phase)
+        if executor.done:
+            break
+    assert seen == ["lift", "approach", "touch", "push", "hold", "retract", "return", ""]

@@ -914,6 +914,14 @@ class LegImpedanceExecutor:
         """Whether the current primitive has finished (True when idle)."""
         return self._traj is None or self._traj.finished(self._time)
 
+    @property
+    def phase(self) -> str:
+        """Label of the foot-path segment active at the last tick (lift, approach, touch, push, hold, retract,
+        return, as the FSM's phases), or '' when idle or finished."""
+        if self.done:
+            return ""
+        return self._traj.segment_at(self._time).label
+
     def poll_event(self) -> ControllerEvent | None:
         """The oldest unread event, or None."""
         return self._events.popleft() if self._events else None
