@@ -22,7 +22,7 @@ import numpy as np
 
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
-from legmanip.evaluate import bundled_checkpoint, make_policy, with_reach_filter
+from legmanip.evaluate import bundled_checkpoint, make_policy, reset_seed, with_reach_filter
 from legmanip.methods import method_legs
 from legmanip.tasks import episodes
 
@@ -44,7 +44,7 @@ def main() -> int:
     policy = with_reach_filter(policy, args.method, env, enabled=True)
     before_touch, whole = [], []
     for i, episode in enumerate(episodes(env.task, args.episodes, 0)):
-        obs, info = env.reset(seed=i, options={"episode": episode})
+        obs, info = env.reset(seed=reset_seed(0, i), options={"episode": episode})
         done = info["is_success"]
         while not done:
             action = policy.act(pcpolicy.Observation.from_dict(obs))

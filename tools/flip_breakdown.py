@@ -23,7 +23,7 @@ import numpy as np
 
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
-from legmanip.evaluate import make_policy, with_reach_filter
+from legmanip.evaluate import make_policy, reset_seed, with_reach_filter
 from legmanip.methods import method_legs
 from legmanip.tasks import episodes
 from ptreg.metrics import rotation_error_deg
@@ -71,7 +71,7 @@ def main() -> int:
     env, policy = flip_env_and_policy(args.method, args.checkpoint, args.fidelity, args.approach_clearance)
     rows = []
     for i, episode in enumerate(episodes(env.task, args.episodes, 0)):
-        obs, info = env.reset(seed=i, options={"episode": episode})
+        obs, info = env.reset(seed=reset_seed(0, i), options={"episode": episode})
         scene = env.scene
         start = scene.sim.object_pose(scene.object_name)
         done, faces, heights, motions = info["is_success"], [], [], []

@@ -16,7 +16,7 @@ import numpy as np
 
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
-from legmanip.evaluate import make_policy, with_reach_filter
+from legmanip.evaluate import make_policy, reset_seed, with_reach_filter
 from legmanip.methods import method_legs
 from legmanip.tasks import episodes
 from ptreg.metrics import rotation_error_deg
@@ -36,7 +36,7 @@ def main() -> int:
     policy = make_policy(args.method, args.task, args.checkpoint, 0, env.config.executor.motion_scale_m)
     policy = with_reach_filter(policy, args.method, env, enabled=True)
     for i, episode in enumerate(episodes(env.task, args.episodes, 0, object_names=env._object_names())):
-        obs, info = env.reset(seed=i, options={"episode": episode})
+        obs, info = env.reset(seed=reset_seed(0, i), options={"episode": episode})
         done, steps = info["is_success"], 0
         while not done:
             action = policy.act(pcpolicy.Observation.from_dict(obs))

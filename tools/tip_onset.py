@@ -24,6 +24,7 @@ import numpy as np
 
 import pcpolicy
 from legmanip.env import LegManipEnv
+from legmanip.evaluate import reset_seed
 from legmanip.geometry import quat_to_matrix
 from legmanip.tasks import episodes
 
@@ -77,7 +78,7 @@ def main() -> int:
     executor = env.executor
     rows = []
     for i, episode in enumerate(episodes(env.task, args.episodes, 0)):
-        obs, info = env.reset(seed=i, options={"episode": episode})
+        obs, info = env.reset(seed=reset_seed(0, i), options={"episode": episode})
         scene, sim = env.scene, env.scene.sim
         start = sim.object_pose(scene.object_name)
         done, step_index = info["is_success"], 0

@@ -95,13 +95,19 @@ class EpisodeOutcome:
     wall_s: float
 
 
+def reset_seed(seed: int, index: int) -> int:
+    """Returns the env.reset seed of episode `index` of an evaluation with `seed` (camera noise and any other
+    randomness of the reset), so that a diagnostic replays exactly the episodes `legmanip eval` ran."""
+    return seed * 100_003 + index
+
+
 def run_episodes(env: LegManipEnv, policy, n: int, seed: int, progress: bool = False) -> list[EpisodeOutcome]:
     """Returns the outcomes of `n` episodes of `env` under `policy` (episode i drawn from (seed, i))."""
     drawn = episodes(env.task, n, seed, object_names=env._object_names())
     outcomes = []
     for i, episode in enumerate(drawn):
         started = time.perf_counter()
-        obs, info = env.reset(seed=seed * 100_003 + i, options={"episode": episode})
+        obs, info = env.reset(seed=reset_seed(seed, i), options={"episode": episode})
         falls = unreachable = steps = 0
         done = info["is_success"]
         while not done:
