@@ -33,7 +33,7 @@ def main() -> int:
 
     env = LegManipEnv(EnvConfig(task=args.task, sim="mujoco", fidelity=args.fidelity, legs=method_legs(args.method),
                                 task_overrides=(("object_split", "test"),)))
-    policy = make_policy(args.method, args.task, args.checkpoint, 0, env.config.executor.motion_scale_m)
+    policy = make_policy(args.method, args.task, args.checkpoint, 0, env.executor_config.motion_scale_m)
     policy = with_reach_filter(policy, args.method, env, enabled=True)
     for i, episode in enumerate(episodes(env.task, args.episodes, 0, object_names=env._object_names())):
         obs, info = env.reset(seed=reset_seed(0, i), options={"episode": episode})

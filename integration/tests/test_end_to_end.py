@@ -22,7 +22,7 @@ def test_one_planning_primitive_per_task(task, fidelity, sim):
     assert env.observation_space.contains(obs)
     start_flow = info["mean_flow_m"]
     assert 0.05 < start_flow < 0.3
-    policy = pcpolicy.PlanningPolicy(legs=config.legs, motion_scale=config.executor.motion_scale_m)
+    policy = pcpolicy.PlanningPolicy(legs=config.legs, motion_scale=config.executor_config().motion_scale_m)
     action = policy.act(pcpolicy.Observation.from_dict(obs))
     obs, reward, terminated, truncated, info = env.step(pcpolicy.spaces.encode_action(action, config.legs))
     assert np.isfinite(reward) and reward <= 0

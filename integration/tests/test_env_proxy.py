@@ -101,7 +101,7 @@ def test_the_planners_top_edge_push_flips_sideways_only_when_the_foot_rises_over
     episode = episodes(env.task, 1, 0)[0]
     obs, _ = env.reset(seed=0, options={"episode": episode})
     start = env.scene.object_pose()
-    action = make_policy("planning", "box-flip-push", None, 0, env.config.executor.motion_scale_m).act(
+    action = make_policy("planning", "box-flip-push", None, 0, env.executor_config.motion_scale_m).act(
         pcpolicy.Observation.from_dict(obs))
     assert abs(action.motion[1]) > 0.9  # a sideways push
     _, _, _, _, info = env.step(pcpolicy.spaces.encode_action(action, env.config.legs))

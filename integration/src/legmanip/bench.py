@@ -17,7 +17,7 @@ from legmanip.executor import ExecutorConfig
 
 def _planning_steps(env: LegManipEnv, n_steps: int, seed: int) -> tuple[float, float, int]:
     """Runs planning-baseline primitives; returns (seconds in step(), seconds in reset(), steps done)."""
-    policy = pcpolicy.PlanningPolicy(legs=env.config.legs, motion_scale=env.config.executor.motion_scale_m)
+    policy = pcpolicy.PlanningPolicy(legs=env.config.legs, motion_scale=env.executor_config.motion_scale_m)
     step_s = reset_s = step_cpu_s = 0.0
     done, steps, episode = True, 0, 0
     while steps < n_steps:

@@ -99,7 +99,7 @@ def main(argv: list[str] | None = None) -> int:
             "no learned policy is bundled for this task yet: running the planning baseline through the same "
             "camera, perception and controller loop")
     config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(method))
-    learned = make_policy(method, args.task, checkpoint, args.seed, config.executor.motion_scale_m)
+    learned = make_policy(method, args.task, checkpoint, args.seed, config.executor_config().motion_scale_m)
 
     # One episode, recording frames during every primitive
     env = LegManipEnv(config, render_mode="rgb_array")
@@ -115,7 +115,7 @@ def main(argv: list[str] | None = None) -> int:
         if figure is None:
             q_map = learned.critic_map(observation) if hasattr(learned, "critic_map") else None
             figure = critic_map_figure(observation, action, args.out / "critic_map.png", q_map,
-                                       config.executor.motion_scale_m,
+                                       config.executor_config().motion_scale_m,
                                        f"{args.task}, step 1: {method} ({args.sim}, {args.fidelity})")
         obs, _, terminated, truncated, info = env.step(pcpolicy.spaces.encode_action(action, config.legs))
         frames.extend(env.frames)

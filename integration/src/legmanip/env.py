@@ -139,7 +139,7 @@ class LegManipEnv(gym.Env):
             raise ValueError(f"leg {leg!r} is not one of this env's legs {self.config.legs}")
         indices = np.asarray(point_indices, dtype=np.int64)
         contacts = self._observation.object_points[indices].astype(np.float64)
-        pushes = np.asarray(motions, dtype=np.float64) * self.config.executor.motion_scale_m
+        pushes = np.asarray(motions, dtype=np.float64) * self.executor_config.motion_scale_m
         return self.executor.reachable(self.scene, leg, contacts, pushes)
 
     def mean_flow(self) -> float:
