@@ -55,7 +55,7 @@ class PrimitiveResult:
     contact_error_m: float = float("nan")  # closest approach of the foot to the commanded contact point, m
     foot_path_world: np.ndarray | None = None  # (K, 3) foot positions sampled during the primitive
     # First time (s since the primitive began) each controller phase was active: lift, approach, touch, push,
-    # hold, retract, return (proxy) or the FSM's com_shift ... post_com_shift (full).
+    # hold, retract, return (proxy, sampled every 5 ticks) or the FSM's com_shift ... post_com_shift (full).
     phase_start_s: dict[str, float] = dataclasses.field(default_factory=dict)
     reason: str = ""
 
@@ -194,7 +194,8 @@ class ProxyExecutor(_ReachabilityMixin):
         for k in range(int(round(config.primitive_timeout_s / sim.dt))):
             q, dq = sim.joint_state()
             sim.step(leg_controller.step_joints(sim.time, q, dq))
-            if phase := leg_controller.phase:
+            # Read every 5 ticks: every tick would add 1-3 % to the proxy tick (legctl bench, proxy_phase_us).
+            if k % 5 == 0 and (phase := leg_controller.phase):
                 phase_start.setdefault(phase, sim.time - t0)
             if k % 10 == 0:
                 path.append(self.model.foot_positions_world(shifted.base_pos, shifted.base_quat, q)[li])

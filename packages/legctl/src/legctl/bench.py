@@ -11,7 +11,7 @@ import time
 
 import numpy as np
 
-from .controller import LocoManipController, default_config
+from .controller import LegImpedanceExecutor, LocoManipController, default_config
 from .impedance import ImpedanceGains, impedance_torques
 from .model import RobotModel
 from .mpc import GRAVITY, ConvexMPC
@@ -94,10 +94,24 @@ def run_benchmarks(urdf_path: str, n: int = 300, seed: int = 0) -> dict:
     result["ik_reachable_us"] = _time_us(lambda: model.inverse_kinematics("FL", target, q_init=stand_q), n)
     far = kin.foot_pos[0] + np.array([0.4, 0.0, 0.3])
     result["ik_unreachable_us"] = _time_us(lambda: model.inverse_kinematics("FL", far, q_init=stand_q), n // 3)
-    controller = LocoManipController(model, cfg)
     state = RobotState(time=0.0, base_pos=np.array([0.0, 0.0, 0.28]), base_quat=np.array([1.0, 0, 0, 0]),
                        base_lin_vel=np.zeros(3), base_ang_vel=np.zeros(3), q=stand_q, dq=np.zeros(12),
                        foot_contact=np.ones(4, bool))
+    # Proxy fidelity's per-tick work, as legmanip's ProxyExecutor runs it: the torques from the joints alone, and
+    # the phase it records.
+    proxy = LegImpedanceExecutor(model, cfg)
+    if not proxy.manipulate(state, "FL", target, np.array([0.04, 0.0, 0.0])):
+        raise RuntimeError("the benchmark's proxy primitive is out of reach")
+    ticks = [0]
+
+    def proxy_tick():
+        ticks[0] += 1
+        proxy.step_joints(ticks[0] * cfg.dt, stand_q, np.zeros(12))
+        return proxy.phase
+
+    result["proxy_tick_us"] = _time_us(proxy_tick, 5 * n)
+    result["proxy_phase_us"] = _time_us(lambda: proxy.phase, 5 * n)
+    controller = LocoManipController(model, cfg)
     steps = [0]
 
     def control_step():
