@@ -148,6 +148,8 @@ def test_env_executor_overrides_win_over_the_tasks_and_are_checked():
     assert (raised.approach_clearance_m, raised.primitive_timeout_s) == (pytest.approx(0.035), pytest.approx(7.0))
     with pytest.raises(ValueError, match="executor_overrides overrides unknown executor settings.*'lift'"):
         executor_config_for(ExecutorConfig(), straight.task, (("lift", 0.1),))
+    with pytest.raises(ValueError, match=r"\['settle_s'\] to values that are not finite numbers"):
+        LegManipEnv(EnvConfig(task="box-push-random", executor_overrides=(("settle_s", float("nan")),)))
     for bad in ("approach_clearance_m", "lift=0.1", "approach_clearance_m=high", "settle_s=nan"):
         with pytest.raises(ValueError, match="executor override"):
             parse_executor_overrides([bad])

@@ -66,6 +66,10 @@ def executor_config_for(config: ExecutorConfig, task: TaskConfig,
         unknown = sorted(set(dict(settings)) - known)
         if unknown:
             raise ValueError(f"{source} overrides unknown executor settings {unknown}; known: {sorted(known)}")
+        bad = sorted(name for name, value in settings if not (isinstance(value, (int, float))
+                                                             and not isinstance(value, bool) and np.isfinite(value)))
+        if bad:  # every ExecutorConfig field is a number
+            raise ValueError(f"{source} sets executor settings {bad} to values that are not finite numbers")
         config = dataclasses.replace(config, **dict(settings))
     return config
 
