@@ -180,3 +180,27 @@ def test_report_coverage_names_every_missing_cell_and_ignores_ablations_and_prox
     assert "Missing cells: 38 of 40:" in table
     assert "- box-flip-push, mujoco, ours" in table and "- box-push-random, mujoco, flow" in table
     assert "- multi-push-random, pybullet, flow" not in table
+
+
+def test_report_tallies_multi_object_results_by_object(tmp_path):
+    base = {"task": "multi-push-fixed", "sim": "mujoco", "fidelity": "full", "split": "test", "episodes": 3,
+            "mean_final_flow_m": 0.03, "falls": 0, "unreachable": 0, "reach_filter": True, "ci95": [0.1, 0.9]}
+
+    def episodes(*outcomes):
+        return [{"index": i, "object": name, "success": won, "final_flow_m": 0.02 if won else 0.06, "steps": 7}
+                for i, (name, won) in enumerate(outcomes)]
+
+    ours = base | {"method": "ours", "success_rate": 2 / 3,
+                   "per_episode": episodes(("dome", True), ("blob067", False), ("dome", True))}
+    flow = base | {"method": "flow", "success_rate": 1 / 3,
+                   "per_episode": episodes(("dome", False), ("blob067", True), ("dome", False))}
+    box = base | {"task": "box-push-random", "method": "ours", "success_rate": 1.0,
+                  "per_episode": episodes(("box 5.0 x 6.0 x 4.0 cm", True))}
+    assert report.per_object(ours) == {"dome": (2, 2), "blob067": (0, 1)}
+    assert report.per_object(base | {"method": "planning"}) == {}  # results from before per-episode records
+    tables = report.per_object_tables([flow, box, ours])
+    assert "### multi-push-fixed (held-out objects), mujoco, full" in tables
+    assert "| object | ours | flow |" in tables  # methods in the table's order
+    assert "| blob067 | 0/1 | 1/1 |" in tables and "| dome | 2/2 | 0/2 |" in tables
+    assert "box 5.0" not in tables  # box tasks have no object set to break down
+    assert report.per_object_tables([box]) == ""

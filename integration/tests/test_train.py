@@ -50,6 +50,21 @@ def test_training_checkpoints_and_resumes_without_loss(tmp_path, capsys):
     assert policy.legs == ("FL",)
 
 
+def test_resume_in_another_environment_is_refused_naming_the_settings(tmp_path, capsys):
+    out = tmp_path / "run"
+    _train(out, 2)
+    before = (out / "checkpoint" / "model.zip").read_bytes()
+    with pytest.raises(SystemExit, match=r"executor\.approach_clearance_m: 0\.0 -> 0\.035"):
+        _train(out, 4, "--resume", "--executor", "approach_clearance_m=0.035")
+    with pytest.raises(SystemExit, match=r"proxy_dt: 0\.002 -> 0\.001"):
+        _train(out, 4, "--resume", "--proxy-dt", "0.001")
+    # Nothing was trained or overwritten by the refused resumes, and the run's own settings still continue it.
+    assert (out / "checkpoint" / "model.zip").read_bytes() == before
+    assert not (out / "resumes.jsonl").exists()
+    _train(out, 4, "--resume")
+    assert json.loads(capsys.readouterr().out.strip().splitlines()[-1])["env_steps"] == 4
+
+
 def test_reach_filter_trains_and_refuses_the_random_location_baseline(tmp_path, capsys):
     _train(tmp_path / "filtered", 5, "--reach-filter")
     assert json.loads(capsys.readouterr().out.strip().splitlines()[-1])["env_steps"] == 5
@@ -95,10 +110,10 @@ def test_init_from_starts_a_fresh_run_from_a_trained_policy(tmp_path, capsys):
 
 def test_planning_prior_fills_its_share_of_the_rollout_and_is_recorded(tmp_path, capsys):
     out = tmp_path / "prior"
-    _train(out, 4, "--prior", "planning", "--prior-fraction", "1.0")
+    _train(out, 4, "--prior", "planning", "--prior-fraction", "1.0", "--prior-bc-weight", "0.5")
     assert json.loads(capsys.readouterr().out.strip().splitlines()[-1])["env_steps"] == 4
     config = json.loads((out / "train_config.json").read_text())
-    assert config["prior"] == "planning" and config["prior_fraction"] == 1.0
+    assert config["prior"] == "planning" and config["prior_fraction"] == 1.0 and config["prior_bc_weight"] == 0.5
     # Every stored action is the planner's contact for its observation.
     model = pcpolicy.HybridTD3.load_training_state(out / "checkpoint", None)
     planner = pcpolicy.PlanningPolicy(legs=model.config.legs)
@@ -106,6 +121,12 @@ def test_planning_prior_fills_its_share_of_the_rollout_and_is_recorded(tmp_path,
     for t in range(buffer.pos):
         observation = pcpolicy.Observation.from_dict({k: v[t, 0] for k, v in buffer.observations.items()})
         assert int(buffer.actions[t, 0, 0]) == planner.act(observation).point_index
+    assert buffer.from_prior[: buffer.pos].all()  # and marked as the prior's, for the cloning term
+    for bad, message in ((["--prior-bc-weight", "1"], "needs --prior"),
+                         (["--prior", "planning", "--prior-bc-weight", "-1"], "finite number >= 0")):
+        with pytest.raises(SystemExit):
+            train.main(["--task", "box-push-fixed", "--steps", "2", "--out", str(tmp_path / "bad"), *bad])
+        assert message in capsys.readouterr().err
     with pytest.raises(SystemExit, match="ours"):
         train.main(["--task", "box-push-fixed", "--method", "flow", "--steps", "2", "--n-envs", "1",
                     "--out", str(tmp_path / "flow"), "--prior", "planning", "--no-progress"])

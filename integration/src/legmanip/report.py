@@ -144,6 +144,41 @@ def coverage_table(results: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def per_object(result: dict) -> dict[str, tuple[int, int]]:
+    """Returns {object name: (successes, episodes)} from a result's `per_episode` records ({} where it has none)."""
+    counts: dict[str, list[int]] = defaultdict(lambda: [0, 0])
+    for episode in result.get("per_episode", ()):
+        counts[episode["object"]][0] += int(bool(episode["success"]))
+        counts[episode["object"]][1] += 1
+    return {name: (wins, n) for name, (wins, n) in counts.items()}
+
+
+def per_object_tables(results: list[dict]) -> str:
+    """Returns, for each multi-object (task, sim, fidelity), a Markdown table of successes by object (rows) and
+    method (columns), from the results that record their episodes; "" where there are none.
+
+    The mean success of a multi-object row hides which objects fail; this shows whether a method misses on
+    every object or on a few, and how many episodes each object had (objects are drawn with replacement)."""
+    groups: dict[tuple[str, str, str], list[dict]] = defaultdict(list)
+    for r in results:
+        if r["task"].startswith("multi-") and r.get("per_episode"):
+            groups[task_label(r) + (" (held-out objects)" if r.get("split") == "test" else ""),
+                   r.get("sim", ""), r.get("fidelity", "")].append(r)
+    sections = []
+    for (task, sim, fidelity), rows in sorted(groups.items()):
+        rows = sorted(rows, key=lambda r: (_method_rank(r["method"]), method_label(r)))
+        tallies = [per_object(r) for r in rows]
+        names = sorted({name for tally in tallies for name in tally})
+        lines = [f"### {task}, {sim}, {fidelity}", "",
+                 "| object | " + " | ".join(method_label(r) for r in rows) + " |",
+                 "|---|" + "---|" * len(rows)]
+        for name in names:
+            cells = [f"{tally[name][0]}/{tally[name][1]}" if name in tally else "–" for tally in tallies]
+            lines.append(f"| {name} | " + " | ".join(cells) + " |")
+        sections.append("\n".join(lines) + "\n")
+    return "\n".join(sections)
+
+
 def _method_rank(method: str) -> int:
     return METHOD_ORDER.index(method) if method in METHOD_ORDER else len(METHOD_ORDER)
 
@@ -198,6 +233,9 @@ def main(argv: list[str] | None = None) -> int:
     results = load_results(args.inputs)
     args.out.mkdir(parents=True, exist_ok=True)
     table = markdown_table(results) + "\n## Coverage (full fidelity)\n\n" + coverage_table(results)
+    objects = per_object_tables(results)
+    if objects:
+        table += "\n## Multi-object results by object (successes / episodes)\n\n" + objects
     (args.out / "report.md").write_text(table)
     plot = bar_plot(results, args.out / "success_rates.png")
     print(table)

@@ -217,6 +217,29 @@ class TrainingCallback(BaseCallback):
         return result
 
 
+def _check_resume_matches(train_config_path: Path, settings: dict) -> None:
+    """Raises SystemExit naming every setting of `settings` that differs from the run's first command, as
+    recorded in its train_config.json: a resumed run continues the same environment. A setting the record does
+    not hold (runs from before it was recorded) is not checked."""
+    if not train_config_path.exists():
+        return
+    recorded = json.loads(train_config_path.read_text())
+    current = json.loads(json.dumps(settings))  # tuples as lists, as they were recorded
+    differing = []
+    for name, value in current.items():
+        if name not in recorded:
+            continue
+        if name == "executor" and isinstance(value, dict):
+            differing += [f"executor.{key}: {recorded[name].get(key)!r} -> {item!r}"
+                          for key, item in value.items() if key in recorded[name] and recorded[name][key] != item]
+        elif recorded[name] != value:
+            differing.append(f"{name}: {recorded[name]!r} -> {value!r}")
+    if differing:
+        raise SystemExit(f"--resume would continue {train_config_path.parent} in another environment than the one "
+                         f"it was trained in ({'; '.join(differing)}); pass the run's own settings, or train into a "
+                         "new --out")
+
+
 def main(argv: list[str] | None = None) -> int:
     """Trains (or resumes training of) a policy and writes OUT/policy.pt."""
     parser = argparse.ArgumentParser(prog="legmanip train", description=__doc__)
@@ -255,6 +278,9 @@ def main(argv: list[str] | None = None) -> int:
                              "flow baseline: learned location, goal-flow motion; --prior-checkpoint) plus the "
                              "motion noise, so that the replay buffer holds its pushes; TD3 learns off-policy")
     parser.add_argument("--prior-fraction", type=float, default=0.25)
+    parser.add_argument("--prior-bc-weight", type=float, default=0.0, metavar="W",
+                        help="weight of a behaviour-cloning term in the actor loss toward the prior's motions, on "
+                             "the prior's transitions (pcpolicy HybridTD3.prior_bc_weight); 0 (default): plain TD3")
     parser.add_argument("--prior-checkpoint", type=Path, default=None, metavar="POLICY_PT",
                         help="the flow baseline that --prior flow acts with (default: the task's bundled one)")
     parser.add_argument("--executor", action="append", default=None, metavar="NAME=VALUE",
@@ -270,6 +296,10 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(str(error))
     if not 0.0 <= args.prior_fraction <= 1.0:
         parser.error(f"--prior-fraction must be in [0, 1], got {args.prior_fraction}")
+    if not (np.isfinite(args.prior_bc_weight) and args.prior_bc_weight >= 0.0):
+        parser.error(f"--prior-bc-weight must be a finite number >= 0, got {args.prior_bc_weight}")
+    if args.prior_bc_weight > 0.0 and args.prior is None:
+        parser.error("--prior-bc-weight clones the prior's motions; it needs --prior")
     if args.prior_checkpoint is not None and args.prior != "flow":
         parser.error("--prior-checkpoint names the policy of --prior flow; it needs --prior flow")
     # 2 threads instead of 1 cut a critic update from 133 to 85 ms on this machine (pcpolicy bench).
@@ -282,6 +312,12 @@ def main(argv: list[str] | None = None) -> int:
                            executor=ExecutorConfig(proxy_dt=args.proxy_dt), task_overrides=tuple(overrides.items()),
                            executor_overrides=executor_overrides)
     motion_scale_m = env_config.executor_config().motion_scale_m
+    checkpoint = args.out / "checkpoint"
+    if args.resume and (checkpoint / "model.zip").exists():  # refused before any environment starts
+        _check_resume_matches(args.out / "train_config.json", {
+            "task": args.task, "method": args.method, "fidelity": args.fidelity, "sim": args.sim,
+            "proxy_dt": args.proxy_dt, "lateral_offset_m": args.lateral_offset,
+            "executor": dataclasses.asdict(env_config.executor_config())})
     prior, prior_checkpoint = None, None
     if args.prior is not None:  # refused before any environment starts
         if args.method not in ("ours", "ours-left-leg"):  # the baselines would stop being themselves
@@ -294,7 +330,6 @@ def main(argv: list[str] | None = None) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
 
     # Model: fresh or resumed
-    checkpoint = args.out / "checkpoint"
     if args.resume and (checkpoint / "model.zip").exists():
         model = pcpolicy.HybridTD3.load_training_state(checkpoint, env)
         model.set_logger(_logger(args.out))
@@ -330,6 +365,7 @@ def main(argv: list[str] | None = None) -> int:
             "executor": dataclasses.asdict(env_config.executor_config()),
             "learning_starts": learning_starts, "legmanip": _versions(),
             "prior": args.prior, "prior_fraction": args.prior_fraction if args.prior else None,
+            "prior_bc_weight": args.prior_bc_weight if args.prior else None,
             "prior_checkpoint": None if prior_checkpoint is None else {
                 "path": str(prior_checkpoint), "sha256": _sha256(Path(prior_checkpoint))},
             "init_from": None if args.init_from is None else {
@@ -346,6 +382,7 @@ def main(argv: list[str] | None = None) -> int:
     if prior is not None:
         model.behaviour_prior = prior
         model.prior_fraction = args.prior_fraction
+        model.prior_bc_weight = args.prior_bc_weight
     remaining = args.steps - int(model.num_timesteps)
     callback = TrainingCallback(args.out, args.checkpoint_every, args.eval_every, env_config, args.eval_episodes,
                                 args.seed)

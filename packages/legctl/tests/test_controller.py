@@ -398,6 +398,25 @@ def test_clearing_path_rises_over_a_high_contact_and_descends_onto_the_target():
     np.testing.assert_allclose(clearing_path(start, high_end, contact, 0.035), [[0.2, 0.13, -0.165], high_end])
 
 
+def test_approach_push_segments_run_unbroken_from_the_lift_to_the_hold():
+    from legctl import approach_push_segments
+
+    cfg = default_config()
+    lift, via, pre = np.array([0.2, 0.13, -0.2]), np.array([0.2, 0.13, -0.16]), np.array([0.28, 0.1, -0.2])
+    contact = np.array([0.3, 0.1, -0.2])
+    path = [contact, contact + [0.01, 0, 0], contact + [0.01, 0, 0], contact + [0.03, 0, 0]]  # one repeated sample
+    segments = approach_push_segments(lift, [via], pre, path, cfg)
+    assert [s.label for s in segments] == ["approach", "approach", "touch", "push", "push", "hold"]
+    for before, after in zip(segments[:-1], segments[1:], strict=True):  # each starts where the last one ended
+        np.testing.assert_allclose(after.start, before.end)
+    np.testing.assert_allclose(segments[0].start, lift)
+    np.testing.assert_allclose(segments[-1].end, path[-1])
+    assert segments[3].duration == pytest.approx(0.01 / cfg.push_speed)
+    assert segments[4].duration == pytest.approx(0.02 / cfg.push_speed)
+    assert segments[2].duration == cfg.touch_time and segments[-1].duration == cfg.push_hold_time
+    assert segments[0].duration >= 0.3  # a short free move still takes the minimum move time
+
+
 def _approach_samples(trajectory, t0):
     """Foot positions (N, 3) sampled every 5 ms from the end of the lift to the start of the touch."""
     t, bounds = t0, {}

@@ -331,3 +331,44 @@ def test_behaviour_prior_transitions_land_in_the_replay_buffer_with_noisy_motion
     np.testing.assert_array_equal(actions[:, :2], planned[:, :2])  # the prior's point and leg
     assert 0.0 < np.abs(actions[:, 2:] - planned[:, 2:]).mean() < 0.3  # its motion, with the rollout's noise
     assert model.prior_actions == 12
+
+
+def test_replay_buffer_marks_the_prior_transitions():
+    from pcpolicy import PlanningPolicy
+
+    model, _ = _tiny_model(n_envs=2, learning_starts=1000)
+    model.behaviour_prior, model.prior_fraction = PlanningPolicy(legs=model.config.legs), 0.5
+    model.learn(40)
+    marked = model.replay_buffer.from_prior[: model.replay_buffer.pos]
+    assert marked.sum() == model.prior_actions and 0 < model.prior_actions < 40
+    batch = model.replay_buffer.sample(64)
+    assert set(batch.from_prior.unique().tolist()) <= {0.0, 1.0}
+
+
+def test_prior_bc_weight_pulls_the_actor_toward_the_prior_motions():
+    """With the behaviour-cloning term on, actor updates bring the actor's motion at the prior's points closer to
+    the prior's motions; without it they do not have to; a bad weight is refused."""
+    from pcpolicy import PlanningPolicy
+    from pcpolicy.maps import prepare_inputs
+
+    def bc_distance(model, data):
+        with torch.no_grad():
+            motion = model.actor(prepare_inputs(data.observations, model.config.network.flow_scale), data.indices)
+            return float(model._prior_bc_loss(motion, data))
+
+    model, _ = _tiny_model(n_envs=1, learning_starts=1000, exploration_noise=0.0, learning_rate=1e-3)
+    model.behaviour_prior, model.prior_fraction = PlanningPolicy(legs=model.config.legs), 1.0
+    model.learn(24)
+    torch.manual_seed(0)
+    data = model.replay_buffer.sample(24)
+    model.prior_bc_weight = 1.0
+    before = bc_distance(model, data)
+    for _ in range(40):
+        model.actor_update(data)
+    assert bc_distance(model, data) < 0.5 * before
+    assert model._bc_losses and np.isfinite(model._bc_losses).all()
+    model.prior_bc_weight = float("nan")
+    with pytest.raises(ValueError, match="prior_bc_weight"):
+        model.actor_update(data)
+    model.prior_bc_weight = 0.0  # off: no term
+    assert model._prior_bc_loss(torch.zeros(24, model.config.n_object, 1, 3), data) is None

@@ -1,6 +1,6 @@
 """Loco-manipulation controller: kinematics, convex MPC, impedance control, gait, FSM, state estimation."""
 
-__version__ = "0.1.5"
+__version__ = "0.1.6"
 
 from . import state  # noqa: E402,F401
 from .controller import (  # noqa: E402
@@ -9,6 +9,7 @@ from .controller import (  # noqa: E402
     ControllerEvent,
     LegImpedanceExecutor,
     LocoManipController,
+    approach_push_segments,
     clearing_path,
     default_config,
     reachable_contacts,
@@ -67,6 +68,7 @@ __all__ = [
     "StandQPConfig",
     "StandQPSolution",
     "UnreachableError",
+    "approach_push_segments",
     "clearing_path",
     "reachable_contacts",
     "default_foot_frames",

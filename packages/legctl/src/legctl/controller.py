@@ -175,6 +175,29 @@ def clearing_path(start: np.ndarray, end: np.ndarray, contact: np.ndarray, clear
     return points
 
 
+def approach_push_segments(lift: np.ndarray, vias: list[np.ndarray], precontact: np.ndarray,
+                           push_path: list[np.ndarray], config: ControllerConfig) -> list[Segment]:
+    """Returns the foot-path segments of a manipulation from the lifted foot to the end of its push hold:
+    approach from `lift` through `vias` to `precontact`, touch onto `push_path[0]` (the contact), push along
+    `push_path` at the configured constant speed, and hold at its end. All points (3,) m in one frame; the FSM
+    and LegImpedanceExecutor both plan with it, so the two fidelities move the foot the same way."""
+    segments = [Segment(start=a, end=b, duration=approach_move_time(a, b, config), label="approach")
+                for a, b in zip([lift, *vias], [*vias, precontact], strict=True)]
+    segments.append(Segment(start=precontact, end=push_path[0], duration=config.touch_time, label="touch"))
+    for a, b in zip(push_path[:-1], push_path[1:], strict=True):
+        length = float(np.linalg.norm(b - a))
+        if length > 1e-6:
+            segments.append(Segment(start=a, end=b, duration=length / config.push_speed, profile="linear",
+                                    label="push"))
+    segments.append(Segment(start=push_path[-1], end=push_path[-1], duration=config.push_hold_time, label="hold"))
+    return segments
+
+
+def approach_move_time(a: np.ndarray, b: np.ndarray, config: ControllerConfig) -> float:
+    """Returns the duration (s) of a free foot move from `a` to `b` (3,) m: at the approach speed, at least 0.3 s."""
+    return max(0.3, float(np.linalg.norm(b - a)) / config.approach_speed)
+
+
 def reachable_contacts(model: RobotModel, config: ControllerConfig, state: RobotState, leg: str,
                        contacts_base: np.ndarray, motions_base: np.ndarray) -> np.ndarray:
     """Returns (K,) bool: whether `manipulate(leg, contacts_base[k], motions_base[k])` from the four-leg stand
@@ -570,9 +593,6 @@ class LocoManipController:
             *vias, _ = clearing_path(lift_w, precontact_w, contact_w, cfg.approach_clearance)
             vias = [from_shift_base(self.model.inverse_kinematics(leg, to_shift_base(p), q_init=pose.q).foot_pos)
                     for p in vias]
-            for a, b in zip([lift_w, *vias], [*vias, precontact_w], strict=True):
-                segments.append(Segment(start=a, end=b, duration=self._move_time(a, b), label="approach"))
-            segments.append(Segment(start=precontact_w, end=contact_w, duration=cfg.touch_time, label="touch"))
             # The push: straight line at constant speed, clamped sample by sample to the reachable workspace.
             n_samples = max(2, int(np.ceil(np.linalg.norm(motion_w) / 0.01)))
             path = [contact_w]
@@ -580,12 +600,7 @@ class LocoManipController:
                 p = contact_w + s * motion_w
                 res = self.model.inverse_kinematics(leg, to_shift_base(p), q_init=pose.q)
                 path.append(from_shift_base(res.foot_pos) if not res.success else p)
-            for a, b in zip(path[:-1], path[1:], strict=True):
-                length = np.linalg.norm(b - a)
-                if length > 1e-6:
-                    segments.append(Segment(start=a, end=b, duration=length / cfg.push_speed, profile="linear",
-                                            label="push"))
-            segments.append(Segment(start=path[-1], end=path[-1], duration=cfg.push_hold_time, label="hold"))
+            segments += approach_push_segments(lift_w, vias, precontact_w, path, cfg)
             self._holding = False
         self._pending_segments = segments
         self._shift_pose = pose
@@ -595,7 +610,7 @@ class LocoManipController:
         return True
 
     def _move_time(self, a: np.ndarray, b: np.ndarray) -> float:
-        return max(0.3, float(np.linalg.norm(b - a)) / self.config.approach_speed)
+        return approach_move_time(a, b, self.config)
 
     def _queue_hold_target(self, state: RobotState, target_b: np.ndarray) -> bool:
         leg = self._manip_leg
@@ -966,24 +981,16 @@ class LegImpedanceExecutor:
         for s in np.linspace(0.0, 1.0, n_samples + 1)[1:]:
             res = self.model.inverse_kinematics(leg, contact_b + s * motion_b, q_init=state.q)
             path.append(res.foot_pos)
-        move_time = lambda a, b: max(0.3, float(np.linalg.norm(b - a)) / cfg.approach_speed)  # noqa: E731
         segs = [Segment(start=foot_b, end=lift_b, duration=cfg.lift_time, label="lift")]
         # Over a high contact the lifted foot rises further, then descends onto the pre-contact point (as the FSM).
         *vias, _ = clearing_path(lift_b, pre_b, contact_b, cfg.approach_clearance)
         vias = [self.model.inverse_kinematics(leg, p, q_init=state.q).foot_pos for p in vias]
-        for a, b in zip([lift_b, *vias], [*vias, pre_b], strict=True):
-            segs.append(Segment(start=a, end=b, duration=move_time(a, b), label="approach"))
-        segs.append(Segment(start=pre_b, end=contact_b, duration=cfg.touch_time, label="touch"))
-        for a, b in zip(path[:-1], path[1:], strict=True):
-            if np.linalg.norm(b - a) > 1e-6:
-                segs.append(Segment(start=a, end=b, duration=np.linalg.norm(b - a) / cfg.push_speed,
-                                    profile="linear", label="push"))
+        segs += approach_push_segments(lift_b, vias, pre_b, path, cfg)
         back = path[-1] - cfg.precontact_offset * direction + np.array([0.0, 0.0, 0.03])
-        segs += [Segment(start=path[-1], end=path[-1], duration=cfg.push_hold_time, label="hold"),
-                 Segment(start=path[-1], end=back, duration=cfg.retract_time / 2, label="retract")]
+        segs.append(Segment(start=path[-1], end=back, duration=cfg.retract_time / 2, label="retract"))
         start = back
         for p in clearing_path(back, lift_b, contact_b, cfg.approach_clearance):
-            segs.append(Segment(start=start, end=p, duration=move_time(start, p), label="return"))
+            segs.append(Segment(start=start, end=p, duration=approach_move_time(start, p, cfg), label="return"))
             start = p
         # Paths are planned in the base frame and stored in the world of the (held) trunk at planning time.
         self._traj = FootTrajectory([dataclasses.replace(s, start=to_world(s.start), end=to_world(s.end))

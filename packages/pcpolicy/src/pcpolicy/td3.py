@@ -8,6 +8,8 @@ overridden extension points:
   uniform location and motion before ``learning_starts``; Gaussian noise on the motion after warm-up.
 * ``behaviour_prior`` (optional, not saved): a fraction ``prior_fraction`` of rollout steps, warm-up included,
   act with another policy (e.g. the scripted planner) plus the motion noise; off-policy TD3 learns from them.
+* ``prior_bc_weight`` (optional, not saved): adds behaviour cloning toward the prior's motions, on the prior's
+  transitions (the replay buffer marks them), to the actor loss.
 * ``_store_transition``: stores the PointNet++ sampling indices of both observations with the transition
   (each observation's indices are computed exactly once), and the real terminal observation of each episode.
 * ``train``: critic target = r + γ(1 - done) Σ softmax(min(Q1', Q2')/β) · min(Q1', Q2') over points and legs
@@ -105,6 +107,8 @@ class HybridReplayBufferSamples(NamedTuple):
     indices: dict[str, torch.Tensor]
     next_indices: dict[str, torch.Tensor]
     discounts: torch.Tensor | None = None
+    #: (B,) 1.0 where the behaviour prior chose the action, else 0.0 (None from buffers written before 0.1.5).
+    from_prior: torch.Tensor | None = None
 
 
 class HybridReplayBuffer(DictReplayBuffer):
@@ -151,6 +155,7 @@ class HybridReplayBuffer(DictReplayBuffer):
 
         self.indices = allocate()
         self.next_indices = allocate()
+        self.from_prior = np.zeros((self.buffer_size, self.n_envs), dtype=bool)
 
     def add(  # type: ignore[override]
         self,
@@ -162,13 +167,18 @@ class HybridReplayBuffer(DictReplayBuffer):
         infos: list[dict[str, Any]],
         obs_indices: IndexArrays | None = None,
         next_obs_indices: IndexArrays | None = None,
+        from_prior: np.ndarray | None = None,
     ) -> None:
-        """Add one vector step (n_envs transitions) with the sampling indices of obs and next_obs."""
+        """Add one vector step (n_envs transitions) with the sampling indices of obs and next_obs, and which of
+        its actions (n_envs,) bool the behaviour prior chose (default none)."""
         if obs_indices is None or next_obs_indices is None:
             raise ValueError("HybridReplayBuffer.add needs obs_indices and next_obs_indices")
         for name in self.index_shapes:
             self.indices[name][self.pos] = obs_indices[name]
             self.next_indices[name][self.pos] = next_obs_indices[name]
+        if not hasattr(self, "from_prior"):  # a buffer saved before pcpolicy 0.1.5: its transitions are unmarked
+            self.from_prior = np.zeros((self.buffer_size, self.n_envs), dtype=bool)
+        self.from_prior[self.pos] = False if from_prior is None else np.asarray(from_prior, dtype=bool)
         super().add(obs, next_obs, action, reward, done, infos)
 
     def _get_samples(self, batch_inds: np.ndarray, env: Any = None) -> HybridReplayBufferSamples:  # type: ignore[override]
@@ -195,6 +205,8 @@ class HybridReplayBuffer(DictReplayBuffer):
             rewards=self.to_torch(self.rewards[batch_inds, env_indices]),
             indices=index_tensors(self.indices),
             next_indices=index_tensors(self.next_indices),
+            from_prior=(self.to_torch(self.from_prior[batch_inds, env_indices].astype(np.float32))
+                        if hasattr(self, "from_prior") else None),
         )
 
 
@@ -367,6 +379,12 @@ class HybridTD3(TD3):
         self.behaviour_prior: Any = None
         self.prior_fraction = 0.0
         self.prior_actions = 0
+        #: Weight of a behaviour-cloning term in the actor loss: the mean squared distance, over the prior's
+        #: transitions in the batch, between the actor's motion at the stored point and leg and the motion the
+        #: prior executed (as DDPG from demonstrations adds to its actor). 0 (default) is plain TD3. Not saved.
+        self.prior_bc_weight = 0.0
+        self._last_from_prior: np.ndarray | None = None
+        self._bc_losses: list[float] = []
         if _init_setup_model:  # (SB3's load() passes False and checks the saved spaces itself)
             if env is not None:
                 self._check_spaces()
@@ -485,6 +503,7 @@ class HybridTD3(TD3):
             vectors = encode_choice(choice)
             if self.action_filter is not None:
                 vectors = np.asarray(self.action_filter(vectors, choice), dtype=np.float32)
+        self._last_from_prior = np.zeros(n_envs, dtype=bool)
         if self.behaviour_prior is not None and self.prior_fraction > 0.0:
             vectors = self._prior_actions(observations, vectors)  # type: ignore[arg-type]
         return vectors, vectors.copy()
@@ -503,6 +522,8 @@ class HybridTD3(TD3):
                 vector[MOTION_SLOTS] = np.clip(vector[MOTION_SLOTS] + noise, -1.0, 1.0)
             vectors[i] = vector
             self.prior_actions += 1
+            if self._last_from_prior is not None and i < len(self._last_from_prior):
+                self._last_from_prior[i] = True
         return vectors
 
     def _store_transition(
@@ -545,7 +566,9 @@ class HybridTD3(TD3):
             infos,
             obs_indices=self._last_obs_indices,
             next_obs_indices=next_indices,
+            from_prior=self._last_from_prior,
         )
+        self._last_from_prior = None
         self._last_obs = new_obs
         self._last_original_obs = new_obs
         self._last_obs_indices = new_indices
@@ -578,6 +601,7 @@ class HybridTD3(TD3):
         actor_per_critic = cfg.actor_updates_per_env_step / cfg.critic_updates_per_env_step
         target_per_critic = cfg.target_updates_per_env_step / cfg.critic_updates_per_env_step
         critic_losses, actor_losses = [], []
+        self._bc_losses: list[float] = []
         for _ in range(n_critic):
             data = self.replay_buffer.sample(batch_size)
             critic_losses.append(self.critic_update(data))
@@ -595,6 +619,8 @@ class HybridTD3(TD3):
             self.logger.record("train/critic_loss", float(np.mean(critic_losses)))
         if actor_losses:
             self.logger.record("train/actor_loss", float(np.mean(actor_losses)))
+        if self._bc_losses:
+            self.logger.record("train/prior_bc_loss", float(np.mean(self._bc_losses)))
 
     def critic_update(self, data: HybridReplayBufferSamples) -> float:
         """One twin-critic gradient step; returns the loss."""
@@ -650,6 +676,10 @@ class HybridTD3(TD3):
         else:
             weights = location_probabilities(q1.detach(), self.beta)
         loss = -(weights * q1.reshape(q1.shape[0], -1)).sum(dim=1).mean()
+        bc_loss = self._prior_bc_loss(motion, data)
+        if bc_loss is not None:
+            loss = loss + self.prior_bc_weight * bc_loss
+            self._bc_losses.append(float(bc_loss.item()))
         self.actor.optimizer.zero_grad()
         loss.backward()
         self.actor.optimizer.step()
@@ -658,6 +688,23 @@ class HybridTD3(TD3):
         )  # drop the head gradients the actor loss left behind
         self._n_actor_updates += 1
         return float(loss.item())
+
+    def _prior_bc_loss(self, motion: torch.Tensor, data: HybridReplayBufferSamples) -> torch.Tensor | None:
+        """Mean squared distance (motion units) between the actor's motion map (B, N_o, L, 3) at each prior
+        transition's stored point and leg and the motion stored there; None when the term is off or the batch
+        holds no prior transition."""
+        if not np.isfinite(self.prior_bc_weight) or self.prior_bc_weight < 0.0:
+            raise ValueError(f"prior_bc_weight must be a finite number >= 0, got {self.prior_bc_weight}")
+        if self.prior_bc_weight == 0.0 or data.from_prior is None:
+            return None
+        mask = data.from_prior.reshape(-1) > 0.5
+        if not bool(mask.any()):
+            return None
+        rows = torch.arange(motion.shape[0], device=motion.device)[mask]
+        point = data.actions[mask, POINT_INDEX_SLOT].round().long()
+        leg = data.actions[mask, LEG_INDEX_SLOT].round().long()
+        chosen = motion[rows, point, leg]
+        return ((chosen - data.actions[mask][:, MOTION_SLOTS]) ** 2).sum(dim=1).mean()
 
     def target_update(self) -> None:
         """Polyak-average both targets."""
@@ -668,7 +715,9 @@ class HybridTD3(TD3):
     # -- persistence ----------------------------------------------------------------------------------------
 
     def _excluded_save_params(self) -> list[str]:
-        return [*super()._excluded_save_params(), "_last_obs_indices", "action_filter"]
+        # The rollout hooks and the prior's settings belong to a run, not to the model: set them after loading.
+        return [*super()._excluded_save_params(), "_last_obs_indices", "action_filter", "behaviour_prior",
+                "prior_bc_weight", "_last_from_prior", "_bc_losses"]
 
     def to_policy(self) -> Any:
         """Inference :class:`pcpolicy.Policy` with a copy of the current actor and critic."""
