@@ -110,10 +110,12 @@ def test_init_from_starts_a_fresh_run_from_a_trained_policy(tmp_path, capsys):
 
 def test_planning_prior_fills_its_share_of_the_rollout_and_is_recorded(tmp_path, capsys):
     out = tmp_path / "prior"
-    _train(out, 4, "--prior", "planning", "--prior-fraction", "1.0", "--prior-bc-weight", "0.5")
+    _train(out, 4, "--prior", "planning", "--prior-fraction", "1.0", "--prior-bc-weight", "0.5",
+           "--prior-margin-weight", "1.0")
     assert json.loads(capsys.readouterr().out.strip().splitlines()[-1])["env_steps"] == 4
     config = json.loads((out / "train_config.json").read_text())
     assert config["prior"] == "planning" and config["prior_fraction"] == 1.0 and config["prior_bc_weight"] == 0.5
+    assert config["prior_margin_weight"] == 1.0 and config["prior_margin"] == 0.1
     # Every stored action is the planner's contact for its observation.
     model = pcpolicy.HybridTD3.load_training_state(out / "checkpoint", None)
     planner = pcpolicy.PlanningPolicy(legs=model.config.legs)
@@ -123,7 +125,9 @@ def test_planning_prior_fills_its_share_of_the_rollout_and_is_recorded(tmp_path,
         assert int(buffer.actions[t, 0, 0]) == planner.act(observation).point_index
     assert buffer.from_prior[: buffer.pos].all()  # and marked as the prior's, for the cloning term
     for bad, message in ((["--prior-bc-weight", "1"], "needs --prior"),
-                         (["--prior", "planning", "--prior-bc-weight", "-1"], "finite number >= 0")):
+                         (["--prior", "planning", "--prior-bc-weight", "-1"], "finite number >= 0"),
+                         (["--prior-margin-weight", "1"], "needs --prior"),
+                         (["--prior", "planning", "--prior-margin", "nan"], "--prior-margin must be")):
         with pytest.raises(SystemExit):
             train.main(["--task", "box-push-fixed", "--steps", "2", "--out", str(tmp_path / "bad"), *bad])
         assert message in capsys.readouterr().err

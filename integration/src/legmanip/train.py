@@ -281,6 +281,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--prior-bc-weight", type=float, default=0.0, metavar="W",
                         help="weight of a behaviour-cloning term in the actor loss toward the prior's motions, on "
                              "the prior's transitions (pcpolicy HybridTD3.prior_bc_weight); 0 (default): plain TD3")
+    parser.add_argument("--prior-margin-weight", type=float, default=0.0, metavar="W",
+                        help="weight of DQfD's large-margin term in the critic loss, so that the critic ranks the "
+                             "prior's contact locations first on its transitions (pcpolicy "
+                             "HybridTD3.prior_margin_weight); 0 (default): plain TD3")
+    parser.add_argument("--prior-margin", type=float, default=0.1, metavar="Q",
+                        help="the margin (in Q units) of --prior-margin-weight")
     parser.add_argument("--prior-checkpoint", type=Path, default=None, metavar="POLICY_PT",
                         help="the flow baseline that --prior flow acts with (default: the task's bundled one)")
     parser.add_argument("--executor", action="append", default=None, metavar="NAME=VALUE",
@@ -300,6 +306,11 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"--prior-bc-weight must be a finite number >= 0, got {args.prior_bc_weight}")
     if args.prior_bc_weight > 0.0 and args.prior is None:
         parser.error("--prior-bc-weight clones the prior's motions; it needs --prior")
+    for flag, value in (("--prior-margin-weight", args.prior_margin_weight), ("--prior-margin", args.prior_margin)):
+        if not (np.isfinite(value) and value >= 0.0):
+            parser.error(f"{flag} must be a finite number >= 0, got {value}")
+    if args.prior_margin_weight > 0.0 and args.prior is None:
+        parser.error("--prior-margin-weight ranks the prior's locations first; it needs --prior")
     if args.prior_checkpoint is not None and args.prior != "flow":
         parser.error("--prior-checkpoint names the policy of --prior flow; it needs --prior flow")
     # 2 threads instead of 1 cut a critic update from 133 to 85 ms on this machine (pcpolicy bench).
@@ -366,6 +377,8 @@ def main(argv: list[str] | None = None) -> int:
             "learning_starts": learning_starts, "legmanip": _versions(),
             "prior": args.prior, "prior_fraction": args.prior_fraction if args.prior else None,
             "prior_bc_weight": args.prior_bc_weight if args.prior else None,
+            "prior_margin_weight": args.prior_margin_weight if args.prior else None,
+            "prior_margin": args.prior_margin if args.prior else None,
             "prior_checkpoint": None if prior_checkpoint is None else {
                 "path": str(prior_checkpoint), "sha256": _sha256(Path(prior_checkpoint))},
             "init_from": None if args.init_from is None else {
@@ -383,6 +396,7 @@ def main(argv: list[str] | None = None) -> int:
         model.behaviour_prior = prior
         model.prior_fraction = args.prior_fraction
         model.prior_bc_weight = args.prior_bc_weight
+        model.prior_margin_weight, model.prior_margin = args.prior_margin_weight, args.prior_margin
     remaining = args.steps - int(model.num_timesteps)
     callback = TrainingCallback(args.out, args.checkpoint_every, args.eval_every, env_config, args.eval_episodes,
                                 args.seed)

@@ -372,3 +372,38 @@ def test_prior_bc_weight_pulls_the_actor_toward_the_prior_motions():
         model.actor_update(data)
     model.prior_bc_weight = 0.0  # off: no term
     assert model._prior_bc_loss(torch.zeros(24, model.config.n_object, 1, 3), data) is None
+
+
+def test_prior_margin_makes_the_critic_rank_the_prior_locations_first():
+    """DQfD's large-margin term: critic updates with it bring the prior's (point, leg) to the top of Q1's map on
+    the prior's transitions; the loss is never negative; a bad setting is refused."""
+    from pcpolicy import PlanningPolicy
+    from pcpolicy.maps import prepare_inputs
+
+    def prior_ranked_first(model, data):
+        """Share of the batch where Q1 of the prior's action beats Q1 of every other location at the actor's motion."""
+        with torch.no_grad():
+            motion = model.actor(prepare_inputs(data.observations, model.config.network.flow_scale), data.indices)
+            features = model.critic.point_features(data.observations, data.indices)
+            q1 = model.critic.q_maps(features, motion)[0]
+            rows = torch.arange(q1.shape[0])
+            point, leg = data.actions[:, 0].round().long(), data.actions[:, 1].round().long()
+            prior_q = model.critic.q_at(features[rows, point], data.actions[:, 2:], leg)[0]
+            q1[rows, point, leg] = -float("inf")
+        return float((prior_q > q1.reshape(q1.shape[0], -1).max(dim=1).values).float().mean())
+
+    model, _ = _tiny_model(n_envs=1, learning_starts=1000, exploration_noise=0.0, learning_rate=1e-3)
+    model.behaviour_prior, model.prior_fraction = PlanningPolicy(legs=model.config.legs), 1.0
+    model.learn(24)
+    torch.manual_seed(0)
+    data = model.replay_buffer.sample(24)
+    before = prior_ranked_first(model, data)
+    model.prior_margin_weight, model.prior_margin = 1.0, 0.1
+    assert float(model._prior_margin_loss(data).detach()) >= 0.0
+    for _ in range(60):
+        model.critic_update(data)
+    assert prior_ranked_first(model, data) >= max(0.8, before + 0.3)
+    assert model._margin_losses and min(model._margin_losses) >= 0.0
+    model.prior_margin = -0.1
+    with pytest.raises(ValueError, match="prior_margin"):
+        model.critic_update(data)

@@ -9,7 +9,8 @@ overridden extension points:
 * ``behaviour_prior`` (optional, not saved): a fraction ``prior_fraction`` of rollout steps, warm-up included,
   act with another policy (e.g. the scripted planner) plus the motion noise; off-policy TD3 learns from them.
 * ``prior_bc_weight`` (optional, not saved): adds behaviour cloning toward the prior's motions, on the prior's
-  transitions (the replay buffer marks them), to the actor loss.
+  transitions (the replay buffer marks them), to the actor loss; ``prior_margin_weight`` adds DQfD's large-margin
+  loss over locations to the critic loss, so that the critic ranks the prior's contacts first.
 * ``_store_transition``: stores the PointNet++ sampling indices of both observations with the transition
   (each observation's indices are computed exactly once), and the real terminal observation of each episode.
 * ``train``: critic target = r + γ(1 - done) Σ softmax(min(Q1', Q2')/β) · min(Q1', Q2') over points and legs
@@ -383,8 +384,15 @@ class HybridTD3(TD3):
         #: transitions in the batch, between the actor's motion at the stored point and leg and the motion the
         #: prior executed (as DDPG from demonstrations adds to its actor). 0 (default) is plain TD3. Not saved.
         self.prior_bc_weight = 0.0
+        #: Weight of a large-margin term in the critic loss (DQfD's supervised loss, over locations): on the
+        #: prior's transitions, max over (point, leg) of [Q(s, point, leg) + ``prior_margin`` off the prior's
+        #: location] - Q(s, prior's action), so the critic ranks the prior's contacts above its other locations
+        #: by at least ``prior_margin``. 0 (default) is plain TD3. Not saved.
+        self.prior_margin_weight = 0.0
+        self.prior_margin = 0.1
         self._last_from_prior: np.ndarray | None = None
         self._bc_losses: list[float] = []
+        self._margin_losses: list[float] = []
         if _init_setup_model:  # (SB3's load() passes False and checks the saved spaces itself)
             if env is not None:
                 self._check_spaces()
@@ -602,6 +610,7 @@ class HybridTD3(TD3):
         target_per_critic = cfg.target_updates_per_env_step / cfg.critic_updates_per_env_step
         critic_losses, actor_losses = [], []
         self._bc_losses: list[float] = []
+        self._margin_losses: list[float] = []
         for _ in range(n_critic):
             data = self.replay_buffer.sample(batch_size)
             critic_losses.append(self.critic_update(data))
@@ -621,6 +630,8 @@ class HybridTD3(TD3):
             self.logger.record("train/actor_loss", float(np.mean(actor_losses)))
         if self._bc_losses:
             self.logger.record("train/prior_bc_loss", float(np.mean(self._bc_losses)))
+        if self._margin_losses:
+            self.logger.record("train/prior_margin_loss", float(np.mean(self._margin_losses)))
 
     def critic_update(self, data: HybridReplayBufferSamples) -> float:
         """One twin-critic gradient step; returns the loss."""
@@ -657,6 +668,10 @@ class HybridTD3(TD3):
         ]
         current = self.critic.q_at(features, motion, leg)
         loss = sum(F.mse_loss(q, target) for q in current)
+        margin_loss = self._prior_margin_loss(data)
+        if margin_loss is not None:
+            loss = loss + self.prior_margin_weight * margin_loss
+            self._margin_losses.append(float(margin_loss.item()))
         self.critic.optimizer.zero_grad()
         loss.backward()
         self.critic.optimizer.step()
@@ -689,6 +704,38 @@ class HybridTD3(TD3):
         self._n_actor_updates += 1
         return float(loss.item())
 
+    def _prior_margin_loss(self, data: HybridReplayBufferSamples) -> torch.Tensor | None:
+        """DQfD's large-margin loss over locations on the batch's prior transitions, summed over the critic heads
+        (each head's map at the actor's motions, the prior's location at its stored motion); None when the term is
+        off or the batch holds no prior transition."""
+        for name, value in (("prior_margin_weight", self.prior_margin_weight), ("prior_margin", self.prior_margin)):
+            if not np.isfinite(value) or value < 0.0:
+                raise ValueError(f"{name} must be a finite number >= 0, got {value}")
+        if self.prior_margin_weight == 0.0 or data.from_prior is None:
+            return None
+        mask = data.from_prior.reshape(-1) > 0.5
+        if not bool(mask.any()):
+            return None
+        observations = {key: value[mask] for key, value in data.observations.items()}
+        indices = {key: value[mask] for key, value in data.indices.items()}
+        with torch.no_grad():  # the margin ranks locations; the motions are the actor's, not trained here
+            if self.config.motion_policy == "flow":
+                motion = flow_motion_map(observations["goal_flow"], len(self.config.legs),
+                                         self.config.flow_motion_scale)
+            else:
+                motion = self.actor(prepare_inputs(observations, self.config.network.flow_scale), indices)
+        features = self.critic.point_features(observations, indices)
+        rows = torch.arange(features.shape[0], device=features.device)
+        point = data.actions[mask, POINT_INDEX_SLOT].round().long()
+        leg = data.actions[mask, LEG_INDEX_SLOT].round().long()
+        prior_q = self.critic.q_at(features[rows, point], data.actions[mask][:, MOTION_SLOTS], leg)
+        total = torch.zeros((), device=features.device)
+        for q_map, q_prior in zip(self.critic.q_maps(features, motion), prior_q, strict=True):
+            candidates = (q_map + self.prior_margin).clone()
+            candidates[rows, point, leg] = q_prior  # the prior's own location carries no margin
+            total = total + (candidates.reshape(len(rows), -1).max(dim=1).values - q_prior).mean()
+        return total
+
     def _prior_bc_loss(self, motion: torch.Tensor, data: HybridReplayBufferSamples) -> torch.Tensor | None:
         """Mean squared distance (motion units) between the actor's motion map (B, N_o, L, 3) at each prior
         transition's stored point and leg and the motion stored there; None when the term is off or the batch
@@ -717,7 +764,8 @@ class HybridTD3(TD3):
     def _excluded_save_params(self) -> list[str]:
         # The rollout hooks and the prior's settings belong to a run, not to the model: set them after loading.
         return [*super()._excluded_save_params(), "_last_obs_indices", "action_filter", "behaviour_prior",
-                "prior_bc_weight", "_last_from_prior", "_bc_losses"]
+                "prior_bc_weight", "prior_margin_weight", "prior_margin", "_last_from_prior", "_bc_losses",
+                "_margin_losses"]
 
     def to_policy(self) -> Any:
         """Inference :class:`pcpolicy.Policy` with a copy of the current actor and critic."""
