@@ -407,3 +407,18 @@ def test_prior_margin_makes_the_critic_rank_the_prior_locations_first():
     model.prior_margin = -0.1
     with pytest.raises(ValueError, match="prior_margin"):
         model.critic_update(data)
+
+
+def test_a_buffer_pickled_without_prior_marks_loads_unmarked():
+    import pickle
+
+    model, _ = _tiny_model(n_envs=2, learning_starts=1000)
+    model.learn(6)
+    old = model.replay_buffer
+    state = dict(old.__dict__)
+    del state["from_prior"]  # as pcpolicy 0.1.4 pickled it
+    legacy = object.__new__(type(old))
+    legacy.__dict__.update(state)
+    loaded = pickle.loads(pickle.dumps(legacy))
+    assert loaded.from_prior.shape == (old.buffer_size, old.n_envs) and not loaded.from_prior.any()
+    assert loaded.sample(4).from_prior.tolist() == [0.0] * 4

@@ -108,7 +108,7 @@ class HybridReplayBufferSamples(NamedTuple):
     indices: dict[str, torch.Tensor]
     next_indices: dict[str, torch.Tensor]
     discounts: torch.Tensor | None = None
-    #: (B,) 1.0 where the behaviour prior chose the action, else 0.0 (None from buffers written before 0.1.5).
+    #: (B,) 1.0 where the behaviour prior chose the action, else 0.0 (None: no prior transitions to tell).
     from_prior: torch.Tensor | None = None
 
 
@@ -177,10 +177,13 @@ class HybridReplayBuffer(DictReplayBuffer):
         for name in self.index_shapes:
             self.indices[name][self.pos] = obs_indices[name]
             self.next_indices[name][self.pos] = next_obs_indices[name]
-        if not hasattr(self, "from_prior"):  # a buffer saved before pcpolicy 0.1.5: its transitions are unmarked
-            self.from_prior = np.zeros((self.buffer_size, self.n_envs), dtype=bool)
         self.from_prior[self.pos] = False if from_prior is None else np.asarray(from_prior, dtype=bool)
         super().add(obs, next_obs, action, reward, done, infos)
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        if "from_prior" not in state:  # a buffer saved before pcpolicy 0.1.5: its transitions are unmarked
+            self.from_prior = np.zeros((self.buffer_size, self.n_envs), dtype=bool)
 
     def _get_samples(self, batch_inds: np.ndarray, env: Any = None) -> HybridReplayBufferSamples:  # type: ignore[override]
         if env is not None:
@@ -206,8 +209,7 @@ class HybridReplayBuffer(DictReplayBuffer):
             rewards=self.to_torch(self.rewards[batch_inds, env_indices]),
             indices=index_tensors(self.indices),
             next_indices=index_tensors(self.next_indices),
-            from_prior=(self.to_torch(self.from_prior[batch_inds, env_indices].astype(np.float32))
-                        if hasattr(self, "from_prior") else None),
+            from_prior=self.to_torch(self.from_prior[batch_inds, env_indices].astype(np.float32)),
         )
 
 
@@ -513,15 +515,19 @@ class HybridTD3(TD3):
                 vectors = np.asarray(self.action_filter(vectors, choice), dtype=np.float32)
         self._last_from_prior = np.zeros(n_envs, dtype=bool)
         if self.behaviour_prior is not None and self.prior_fraction > 0.0:
-            vectors = self._prior_actions(observations, vectors)  # type: ignore[arg-type]
+            vectors, self._last_from_prior = self._prior_actions(observations, vectors)  # type: ignore[arg-type]
         return vectors, vectors.copy()
 
-    def _prior_actions(self, observations: dict[str, np.ndarray], vectors: np.ndarray) -> np.ndarray:
-        """Replaces each env's action by the behaviour prior's with probability ``prior_fraction``."""
+    def _prior_actions(
+        self, observations: dict[str, np.ndarray], vectors: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Replaces each env's action by the behaviour prior's with probability ``prior_fraction``; returns the
+        action vectors and which of them (n_envs,) bool the prior chose."""
         if not 0.0 <= self.prior_fraction <= 1.0:
             raise ValueError(f"prior_fraction must be in [0, 1], got {self.prior_fraction}")
         vectors = vectors.copy()
-        for i in np.flatnonzero(self._rng.random(len(vectors)) < self.prior_fraction):
+        chosen = self._rng.random(len(vectors)) < self.prior_fraction
+        for i in np.flatnonzero(chosen):
             observation = Observation.from_dict({key: np.asarray(value)[i] for key, value in observations.items()})
             action = self.behaviour_prior.act(observation)
             vector = encode_action(action, self.config.legs, self.config.n_object)  # unknown legs raise
@@ -530,9 +536,7 @@ class HybridTD3(TD3):
                 vector[MOTION_SLOTS] = np.clip(vector[MOTION_SLOTS] + noise, -1.0, 1.0)
             vectors[i] = vector
             self.prior_actions += 1
-            if self._last_from_prior is not None and i < len(self._last_from_prior):
-                self._last_from_prior[i] = True
-        return vectors
+        return vectors, chosen
 
     def _store_transition(
         self,
@@ -609,8 +613,7 @@ class HybridTD3(TD3):
         actor_per_critic = cfg.actor_updates_per_env_step / cfg.critic_updates_per_env_step
         target_per_critic = cfg.target_updates_per_env_step / cfg.critic_updates_per_env_step
         critic_losses, actor_losses = [], []
-        self._bc_losses: list[float] = []
-        self._margin_losses: list[float] = []
+        self._bc_losses, self._margin_losses = [], []
         for _ in range(n_critic):
             data = self.replay_buffer.sample(batch_size)
             critic_losses.append(self.critic_update(data))
