@@ -2,7 +2,8 @@
 
     python tools/push_motion.py --task multi-push-fixed --method planning --episodes 40
 
-Runs `--episodes` episodes of seed 0 (MuJoCo, `--fidelity`, the held-out split for multi-object tasks) as
+Runs `--episodes` episodes of seed 0 (`--sim`, default MuJoCo; `--fidelity`; the held-out split for multi-object
+tasks; `--only` keeps the episodes of the named objects) as
 `legmanip eval` does, the policy behind the reachability filter. After every step it records the object's tilt
 (deg: the angle between its start and current up axes, so a roll onto another face shows as a large tilt), its
 turn about the vertical (deg), its planar travel (cm), the mean flow (cm) and whether the contact was
@@ -43,15 +44,23 @@ def main() -> int:
     parser.add_argument("--fidelity", default="proxy", choices=("proxy", "full"))
     parser.add_argument("--episodes", type=int, default=40)
     parser.add_argument("--tipped-deg", type=float, default=20.0)
+    parser.add_argument("--sim", default="mujoco", choices=("mujoco", "pybullet"))
+    parser.add_argument("--only", default="", help="comma-separated object names: run only their episodes")
     args = parser.parse_args()
 
     split = (("object_split", "test"),) if args.task.startswith("multi-") else ()
-    env = LegManipEnv(EnvConfig(task=args.task, sim="mujoco", fidelity=args.fidelity, legs=method_legs(args.method),
+    env = LegManipEnv(EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(args.method),
                                 task_overrides=split))
     policy = make_policy(args.method, args.task, args.checkpoint, 0, env.executor_config.motion_scale_m)
     policy = with_reach_filter(policy, args.method, env, enabled=True)
+    only = {name for name in args.only.split(",") if name}
+    unknown = only - set(env._object_names())
+    if unknown:
+        parser.error(f"--only names unknown objects {sorted(unknown)}; known: {sorted(env._object_names())}")
     by_object: dict[str, list[dict]] = defaultdict(list)
     for i, episode in enumerate(episodes(env.task, args.episodes, 0, object_names=env._object_names())):
+        if only and episode.obj.name not in only:
+            continue
         obs, info = env.reset(seed=reset_seed(0, i), options={"episode": episode})
         start = env.scene.start_pose
         done, steps = info["is_success"], []

@@ -200,7 +200,7 @@ def test_report_tallies_multi_object_results_by_object(tmp_path):
     assert report.per_object(base | {"method": "planning"}) == {}  # results from before per-episode records
     tables = report.per_object_tables([flow, box, ours])
     assert "### multi-push-fixed (held-out objects), mujoco, full" in tables
-    assert "| object | ours | flow |" in tables  # methods in the table's order
-    assert "| blob067 | 0/1 | 1/1 |" in tables and "| dome | 2/2 | 0/2 |" in tables
+    assert "| object | ours | flow | resting tip margin (cm) |" in tables  # methods in the table's order
+    assert "| blob067 | 0/1 | 1/1 | 0.73 |" in tables and "| dome | 2/2 | 0/2 | 3.06 |" in tables
     assert "box 5.0" not in tables  # box tasks have no object set to break down
     assert report.per_object_tables([box]) == ""

@@ -158,25 +158,36 @@ def per_object_tables(results: list[dict]) -> str:
     method (columns), from the results that record their episodes; "" where there are none.
 
     The mean success of a multi-object row hides which objects fail; this shows whether a method misses on
-    every object or on a few, and how many episodes each object had (objects are drawn with replacement)."""
+    every object or on a few, and how many episodes each object had (objects are drawn with replacement). The
+    last column is the tipping margin each object of legsim's multi set rests with
+    (:func:`legsim.objects.resting_tip_margin`): the objects a push rolls over are those with little."""
     groups: dict[tuple[str, str, str], list[dict]] = defaultdict(list)
     for r in results:
         if r["task"].startswith("multi-") and r.get("per_episode"):
             groups[task_label(r) + (" (held-out objects)" if r.get("split") == "test" else ""),
                    r.get("sim", ""), r.get("fidelity", "")].append(r)
     sections = []
+    margins = _multi_set_margins() if groups else {}
     for (task, sim, fidelity), rows in sorted(groups.items()):
         rows = sorted(rows, key=lambda r: (_method_rank(r["method"]), method_label(r)))
         tallies = [per_object(r) for r in rows]
         names = sorted({name for tally in tallies for name in tally})
         lines = [f"### {task}, {sim}, {fidelity}", "",
-                 "| object | " + " | ".join(method_label(r) for r in rows) + " |",
-                 "|---|" + "---|" * len(rows)]
+                 "| object | " + " | ".join(method_label(r) for r in rows) + " | resting tip margin (cm) |",
+                 "|---|" + "---|" * (len(rows) + 1)]
         for name in names:
             cells = [f"{tally[name][0]}/{tally[name][1]}" if name in tally else "–" for tally in tallies]
-            lines.append(f"| {name} | " + " | ".join(cells) + " |")
+            margin = f"{100 * margins[name]:.2f}" if name in margins else "–"
+            lines.append(f"| {name} | " + " | ".join(cells) + f" | {margin} |")
         sections.append("\n".join(lines) + "\n")
     return "\n".join(sections)
+
+
+def _multi_set_margins() -> dict[str, float]:
+    """Returns the resting tipping margin (m) of every object of legsim's multi set, by name."""
+    from legsim.objects import object_set, resting_tip_margin
+
+    return {obj.name: resting_tip_margin(obj) for obj in object_set("multi", "all")}
 
 
 def _method_rank(method: str) -> int:

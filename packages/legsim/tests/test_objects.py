@@ -1,11 +1,13 @@
 """Object sets and scenes."""
 
+import json
+
 import numpy as np
 import pytest
 
 import legsim
-from legsim.objects import MULTI_MESH_IDS, multi_test_names, multi_train_names, with_pose
-from legsim.scene import convex_hull_mesh, polyhedron_inertia
+from legsim.objects import MULTI_MESH_IDS, multi_test_names, multi_train_names, resting_tip_margin, with_pose
+from legsim.scene import convex_hull_mesh, mesh_object_from_points, polyhedron_inertia
 
 
 @pytest.fixture(scope="module")
@@ -104,3 +106,63 @@ def test_all_37_objects_rest_upright_where_placed(multi, backend):
         assert np.linalg.norm(T[:2, 3] - np.asarray(obj.position[:2])) < 3e-3, obj.name
         assert T[2, 2] > np.cos(np.radians(3.0)), obj.name  # did not tip over
     sim.close()
+
+
+def _prism(section_yz, length_x):
+    """Points of the prism that extrudes the (y, z) polygon ``section_yz`` along x over ``length_x``."""
+    return np.array([(sx * length_x / 2, y, z) for sx in (-1.0, 1.0) for y, z in section_yz])
+
+
+def test_resting_tip_margin_of_a_box_is_half_its_narrower_side():
+    box = mesh_object_from_points(_prism([(0, 0), (0.06, 0), (0.06, 0.05), (0, 0.05)], 0.08), name="box")
+    assert resting_tip_margin(box) == pytest.approx(0.03, abs=1e-9)
+
+
+def test_a_leaning_prism_rolls_onto_its_side_and_rests_with_that_sides_margin():
+    # Trapezoid section: a 2 cm base under a body that leans to +y, so its centre of mass projects off the
+    # base and it rolls over the base's +y edge onto the slanted side from (0.02, 0) to (0.10, 0.05).
+    section = np.array([(0.0, 0.0), (0.02, 0.0), (0.10, 0.05), (0.06, 0.05)])
+    obj = mesh_object_from_points(_prism(section, 0.20), name="leaning")
+    # Centroid of the section by the shoelace formula, in the frame of the points given.
+    y, z = section[:, 0], section[:, 1]
+    cross = y * np.roll(z, -1) - np.roll(y, -1) * z
+    area = cross.sum() / 2
+    centroid = np.array([((y + np.roll(y, -1)) * cross).sum(), ((z + np.roll(z, -1)) * cross).sum()]) / (6 * area)
+    assert not 0.0 <= centroid[0] <= 0.02  # off the base: it must roll
+    side = section[2] - section[1]
+    along = float((centroid - section[1]) @ side / np.linalg.norm(side))
+    expected = min(along, np.linalg.norm(side) - along, 0.10)
+    assert resting_tip_margin(obj) == pytest.approx(expected, abs=1e-9)
+
+
+def test_resting_tip_margin_matches_the_contacts_mujoco_settles_on(multi):
+    import mujoco
+    from scipy.spatial import ConvexHull
+
+    from legsim.backend_mujoco import scene_mjcf
+    from legsim.scene import SceneConfig
+
+    _, test = multi
+    for obj in (o for o in test if o.name in ("blob062", "blob063", "blob077")):
+        placed = with_pose(obj, (1.0, 0.0, obj.half_height() + 0.0005))
+        model = mujoco.MjModel.from_xml_string(scene_mjcf(SceneConfig(name="settle", objects=(placed,))))
+        data = mujoco.MjData(model)
+        address = model.joint(f"{obj.name}_free").qposadr[0]
+        data.qpos[address:address + 7] = (*placed.position, 1.0, 0.0, 0.0, 0.0)
+        body, ground = model.body(obj.name).id, model.geom("ground").id
+        for _ in range(500):
+            mujoco.mj_step(model, data)
+        contacts = np.array([c.pos[:2] for c in data.contact[:data.ncon]
+                             if ground in (c.geom1, c.geom2) and body in model.geom_bodyid[[c.geom1, c.geom2]]])
+        margin = float(np.min(-ConvexHull(contacts - data.xipos[body][:2]).equations[:, 2]))
+        assert margin == pytest.approx(resting_tip_margin(obj), abs=1e-3), obj.name
+
+
+def test_objects_command_lists_every_multi_object_with_its_resting_margin(capsys):
+    from legsim.__main__ import main
+
+    assert main(["objects", "--json"]) == 0
+    rows = {row["name"]: row for row in json.loads(capsys.readouterr().out)["objects"]}
+    assert len(rows) == 37 and sum(row["split"] == "test" for row in rows.values()) == 10
+    assert rows["blob062"]["resting_tip_margin_cm"] == pytest.approx(0.22, abs=0.01)
+    assert all(np.isfinite(row["resting_tip_margin_cm"]) and row["resting_tip_margin_cm"] > 0 for row in rows.values())

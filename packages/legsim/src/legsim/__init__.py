@@ -5,7 +5,7 @@ simulator of either backend for a :class:`SceneConfig`; ``capture`` gives depth,
 labelled point cloud in the robot's base frame.
 """
 
-__version__ = "0.1.1"
+__version__ = "0.1.2"
 
 import os as _os
 
@@ -15,7 +15,7 @@ _os.environ.setdefault("MUJOCO_GL", "egl")
 from .camera import HEAD_CAMERA, CameraConfig, CameraFrame, DepthNoise
 from .factory import BACKENDS, make
 from .generate import mjcf_path, urdf_path
-from .objects import ObjectSet, load_object_dir, object_set
+from .objects import ObjectSet, load_object_dir, object_set, resting_tip_margin
 from .robot import FOOT_NAMES, GO1, JOINT_NAMES, LEG_NAMES, RobotDescription
 from .scene import BoxObject, MeshObject, SceneConfig, box_scene, mesh_object_from_obj, named_scene
 from .sim import RobotState, Simulator, pose_matrix
@@ -46,5 +46,6 @@ __all__ = [
     "named_scene",
     "object_set",
     "pose_matrix",
+    "resting_tip_margin",
     "urdf_path",
 ]

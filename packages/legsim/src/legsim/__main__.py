@@ -1,4 +1,4 @@
-"""Command line: ``python -m legsim {generate,info,crosscheck,bench} [--json]``."""
+"""Command line: ``python -m legsim {generate,info,objects,crosscheck,bench} [--json]``."""
 
 from __future__ import annotations
 
@@ -6,6 +6,8 @@ import argparse
 import json
 import os
 import sys
+
+import numpy as np
 
 
 def info() -> dict:
@@ -29,6 +31,28 @@ def info() -> dict:
     }
 
 
+def objects(name: str = "multi") -> dict:
+    """Per object of set ``name``: split, extent (cm), mass (kg), centre-of-mass height (cm) and the tipping
+    margin it rests with (cm, :func:`legsim.objects.resting_tip_margin`)."""
+    from .objects import object_set, resting_tip_margin
+    from .scene import polyhedron_inertia
+
+    test = {o.name for o in object_set(name, "test")} if name == "multi" else set()
+    rows = []
+    for obj in object_set(name, "all"):
+        verts = obj.vertex_array
+        com, _ = polyhedron_inertia(verts, obj.face_array, obj.mass)
+        rows.append({
+            "name": obj.name,
+            "split": ("test" if obj.name in test else "train") if name == "multi" else "all",
+            "extent_cm": [round(100 * float(e), 2) for e in np.ptp(verts, axis=0)],
+            "mass_kg": round(float(obj.mass), 4),
+            "com_height_cm": round(100 * float(com[2] - verts[:, 2].min()), 2),
+            "resting_tip_margin_cm": round(100 * resting_tip_margin(obj), 2),
+        })
+    return {"set": name, "objects": rows}
+
+
 def _print(result: dict, as_json: bool) -> None:
     if as_json:
         print(json.dumps(result, indent=2))
@@ -45,10 +69,12 @@ def main(argv: list[str] | None = None) -> int:
     gen = sub.add_parser("generate", help="regenerate the shipped go1.urdf / go1.xml from legsim.GO1")
     gen.add_argument("--out", default=None, help="directory (default: the package's assets)")
     for name, text in (("info", "version, backends, robot, object sets"),
+                       ("objects", "per object: size, mass, centre-of-mass height, resting tipping margin"),
                        ("crosscheck", "MuJoCo vs PyBullet agreement checks"),
                        ("bench", "step / capture cost per backend")):
         p = sub.add_parser(name, help=text)
         p.add_argument("--json", action="store_true", help="print JSON")
+    sub.choices["objects"].add_argument("--set", default="multi", help="'multi' or a directory of .obj meshes")
     args = parser.parse_args(argv)
     if args.command == "generate":
         from .generate import write_assets
@@ -58,6 +84,14 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     if args.command == "info":
         _print(info(), args.json)
+        return 0
+    if args.command == "objects":
+        result = objects(args.set)
+        if args.json:
+            print(json.dumps(result, indent=2))
+        else:
+            for row in result["objects"]:
+                print(" ".join(f"{key}={value}" for key, value in row.items()))
         return 0
     if args.command == "crosscheck":
         from .crosscheck import run_crosscheck

@@ -6,6 +6,11 @@ object is the convex hull of its mesh, scaled so that its largest extent lies in
 that it rests on its most stable hull face (largest tipping margin), with uniform density; both
 backends get the same hull and the same inertia. The split is fixed: :func:`multi_train_names` and
 :func:`multi_test_names` list the names.
+
+The rest rule scores a group of hull triangles whose normals agree within 0.8 degrees as one face, but a
+rigid body stands on the vertices of one exact facet, so an object can rest with a smaller tipping
+margin than the one that chose its face (blob062: 0.22 cm against 1.48 cm). :func:`resting_tip_margin`
+gives the margin an object really has.
 """
 
 from __future__ import annotations
@@ -231,6 +236,50 @@ def load_object_dir(directory: str | Path, *, scale: float = 1.0, mass: float | 
                                       friction=friction, source=str(path))
         objects.append(obj)
     return tuple(objects)
+
+
+def resting_tip_margin(obj: MeshObject, *, max_rolls: int = 100) -> float:
+    """Returns the tipping margin (m) with which ``obj``, set down in its object frame, comes to rest.
+
+    A rigid convex body stands on one exact hull facet. Starting from the lowest facet, while the centre
+    of mass projects outside the facet it rolls over the edge it projects beyond onto the neighbouring
+    facet (quasi-statically, as a slightly tilted base settles). The margin is the distance from the
+    centre of mass's projection to the nearest edge of the facet it settles on: the lever arm with which
+    gravity resists a tipping push. The facet need not be the lowest one in the object frame, so the
+    object may settle a little tilted (under a degree for the multi set's near-flat bases).
+    """
+    from scipy.spatial import ConvexHull
+
+    verts, faces = obj.vertex_array, obj.face_array
+    com, _ = polyhedron_inertia(verts, faces, obj.mass)
+    a, b, c = verts[faces[:, 0]], verts[faces[:, 1]], verts[faces[:, 2]]
+    normals = np.cross(b - a, c - a)
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    offsets = np.einsum("ij,ij->i", normals, a)
+    by_edge: dict[tuple[int, int], list[int]] = {}
+    for i, tri in enumerate(faces):
+        for u, v in ((tri[0], tri[1]), (tri[1], tri[2]), (tri[2], tri[0])):
+            by_edge.setdefault((min(u, v), max(u, v)), []).append(i)
+    scale = float(np.ptp(verts, axis=0).max())
+    facet = int(np.argmin(normals[:, 2]))  # the outward normal closest to straight down
+    for _ in range(max_rolls):
+        n = normals[facet]
+        on = np.flatnonzero(np.abs(verts @ n - offsets[facet]) <= 1e-9 * scale)  # the whole planar facet
+        e1 = np.cross(n, [1.0, 0.0, 0.0] if abs(n[0]) < 0.9 else [0.0, 1.0, 0.0])
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(n, e1)
+        flat = np.stack([(verts[on] - com) @ e1, (verts[on] - com) @ e2], axis=1)
+        polygon = ConvexHull(flat)
+        inside = -polygon.equations[:, 2]  # signed distance of the centre of mass to each edge line
+        worst = int(np.argmin(inside))
+        if inside[worst] >= 0.0:
+            return float(inside.min())
+        u, v = on[polygon.simplices[worst]]
+        across = [t for t in by_edge[(min(u, v), max(u, v))] if normals[t] @ n < 1.0 - 1e-9]
+        if not across:
+            raise RuntimeError(f"{obj.name}: no facet across hull edge ({u}, {v}); is the mesh a closed hull?")
+        facet = across[0]
+    raise RuntimeError(f"{obj.name}: still rolling after {max_rolls} facets")
 
 
 def with_pose(obj: MeshObject, position, quat=(1.0, 0.0, 0.0, 0.0)) -> MeshObject:
