@@ -8,10 +8,12 @@ reachability filter, as `legmanip eval` does. After every step it records which 
 wrong way, or on past the goal face), or another (it tipped forward or backward), and the height of the chosen
 contact above the lowest observed object point (cm) and the push (the action's motion, base frame, in [-1, 1]).
 Prints one JSON line per episode, then a summary line with the counts; for the episodes that end goal face up,
-the median planar position error (cm) and rotation error (deg) left to the goal pose; and, for the steps taken
-from the start face, by the face they left up: the median contact height, the median lateral share of the push
-(|y| / (|x| + |y|)), and how many pushed toward the side that the goal turns the box's top to. A goal rotation of
-+90 deg about the robot's x axis (`flip_rad` > 0, which `legmanip.tasks` calls a left flip) takes the top to -y.
+the median planar position error (cm) and rotation error (deg) left to the goal pose; the median rotation error
+just after the step that first brings the goal face up (with that face up, it is mostly the turn about the vertical
+that the flip left); and, for the steps taken from the start face, by the face they left up: the median contact
+height, the median lateral share of the push (|y| / (|x| + |y|)), and how many pushed toward the side that the
+goal turns the box's top to. A goal rotation of +90 deg about the robot's x axis (`flip_rad` > 0, which
+`legmanip.tasks` calls a left flip) takes the top to -y.
 """
 
 from __future__ import annotations
@@ -74,7 +76,7 @@ def main() -> int:
         obs, info = env.reset(seed=reset_seed(0, i), options={"episode": episode})
         scene = env.scene
         start = scene.sim.object_pose(scene.object_name)
-        done, faces, heights, motions = info["is_success"], [], [], []
+        done, faces, heights, motions, turns = info["is_success"], [], [], [], []
         while not done:
             observation = pcpolicy.Observation.from_dict(obs)
             action = policy.act(observation)
@@ -82,7 +84,9 @@ def main() -> int:
             heights.append(float(points[action.point_index, 2] - points[:, 2].min()))
             motions.append([round(float(m), 2) for m in action.motion])
             obs, _, terminated, truncated, info = env.step(pcpolicy.spaces.encode_action(action, env.config.legs))
-            faces.append(face_label(scene.sim.object_pose(scene.object_name), start, scene.goal_pose))
+            now = scene.sim.object_pose(scene.object_name)
+            faces.append(face_label(now, start, scene.goal_pose))
+            turns.append(round(float(rotation_error_deg(now[:3, :3], scene.goal_pose[:3, :3])), 1))
             done = terminated or truncated
         pose = scene.sim.object_pose(scene.object_name)
         rows.append({
@@ -91,10 +95,12 @@ def main() -> int:
             "contact_height_cm": [round(100 * h, 1) for h in heights], "motion": motions,
             "position_error_cm": round(100 * float(np.linalg.norm(pose[:2, 3] - scene.goal_pose[:2, 3])), 1),
             "rotation_error_deg": round(float(rotation_error_deg(pose[:3, :3], scene.goal_pose[:3, :3])), 1),
+            "rotation_error_deg_by_step": turns,
         })
         print(json.dumps(rows[-1]), flush=True)
 
     on_goal_face = [r for r in rows if r["faces"][-1] == "goal"]
+    first_up = [r["rotation_error_deg_by_step"][r["faces"].index("goal")] for r in rows if "goal" in r["faces"]]
     labels = ("goal", "start", "opposite", "other")
     from_start: dict[str, list[float]] = {label: [] for label in labels}
     lateral_share: dict[str, list[float]] = {label: [] for label in labels}
@@ -121,6 +127,7 @@ def main() -> int:
         if on_goal_face else None,
         "goal_face_median_rotation_error_deg": float(np.median([r["rotation_error_deg"] for r in on_goal_face]))
         if on_goal_face else None,
+        "median_rotation_error_deg_when_goal_face_first_up": float(np.median(first_up)) if first_up else None,
         "steps_from_start_face": {label: len(h) for label, h in from_start.items()},
         "from_start_face_median_contact_height_cm": {label: float(np.median(h)) if h else None
                                                      for label, h in from_start.items()},
