@@ -46,6 +46,7 @@ def test_eval_writes_the_issue_json_with_one_line_per_episode(tmp_path):
     assert result["versions"]["legctl"] == legctl.__version__ and set(result["versions"]) == {
         "legmanip", "legsim", "legctl", "ptreg", "pcpolicy"}
     assert result["executor_overrides"] is None and result["executor"]["approach_clearance_m"] == 0.0
+    assert result["objects_dir"] is None  # the standard object set
 
 
 def test_eval_executor_overrides_are_applied_recorded_and_checked(tmp_path, capsys):

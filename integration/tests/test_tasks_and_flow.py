@@ -203,4 +203,9 @@ def test_report_tallies_multi_object_results_by_object(tmp_path):
     assert "| object | ours | flow | resting tip margin (cm) |" in tables  # methods in the table's order
     assert "| blob067 | 0/1 | 1/1 | 0.73 |" in tables and "| dome | 2/2 | 0/2 | 3.06 |" in tables
     assert "box 5.0" not in tables  # box tasks have no object set to break down
+    # A result on another object directory gets its own table, and the multi set's margins do not apply to it.
+    own = ours | {"objects_dir": "my_meshes", "per_episode": episodes(("dome", True))}
+    tables = report.per_object_tables([ours, own])
+    assert "### multi-push-fixed (objects: my_meshes) (held-out objects), mujoco, full" in tables
+    assert "| dome | 2/2 | 3.06 |" in tables and "| dome | 1/1 | – |" in tables
     assert report.per_object_tables([box]) == ""

@@ -206,6 +206,7 @@ def main(argv: list[str] | None = None) -> int:
     filtered = isinstance(policy, ReachabilityFilter)
     result = summarise(outcomes, task=args.task, method=args.method, sim=args.sim, fidelity=args.fidelity,
                        seed=args.seed, split=args.split if "multi" in args.task else None,
+                       objects_dir=str(args.objects) if args.objects else None,
                        pose_source=args.pose_source, checkpoint=str(args.checkpoint) if args.checkpoint else None,
                        bundled_checkpoint=bundled.name if bundled else None,
                        lateral_offset_m=list(args.lateral_offset) if args.lateral_offset else None,

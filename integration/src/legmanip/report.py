@@ -71,12 +71,16 @@ def checkpoint_tag(path: str) -> str:
 
 
 def task_label(result: dict) -> str:
-    """Returns the task name, with the leg-selection ablation's lateral object offset (cm) where one was set."""
+    """Returns the task name, with the leg-selection ablation's lateral object offset (cm) and the object
+    directory that replaced the standard set (`legmanip eval --objects`) where one was set."""
+    label = result["task"]
     offset = result.get("lateral_offset_m")
-    if not offset:
-        return result["task"]
-    lo, hi = (100 * float(v) for v in offset)
-    return f"{result['task']} (lateral {lo:+.0f} to {hi:+.0f} cm)"
+    if offset:
+        lo, hi = (100 * float(v) for v in offset)
+        label += f" (lateral {lo:+.0f} to {hi:+.0f} cm)"
+    if result.get("objects_dir"):
+        label += f" (objects: {result['objects_dir']})"
+    return label
 
 
 def controller_version(result: dict) -> str:
@@ -160,15 +164,17 @@ def per_object_tables(results: list[dict]) -> str:
     The mean success of a multi-object row hides which objects fail; this shows whether a method misses on
     every object or on a few, and how many episodes each object had (objects are drawn with replacement). The
     last column is the tipping margin each object of legsim's multi set rests with
-    (:func:`legsim.objects.resting_tip_margin`): the objects a push rolls over are those with little."""
+    (:func:`legsim.objects.resting_tip_margin`): the objects a push rolls over are those with little. Results on
+    another object directory (`objects_dir`) get their own tables, without margins."""
     groups: dict[tuple[str, str, str], list[dict]] = defaultdict(list)
     for r in results:
         if r["task"].startswith("multi-") and r.get("per_episode"):
             groups[task_label(r) + (" (held-out objects)" if r.get("split") == "test" else ""),
                    r.get("sim", ""), r.get("fidelity", "")].append(r)
     sections = []
-    margins = _multi_set_margins() if groups else {}
+    standard = _multi_set_margins() if any(not r.get("objects_dir") for rows in groups.values() for r in rows) else {}
     for (task, sim, fidelity), rows in sorted(groups.items()):
+        margins = {} if rows[0].get("objects_dir") else standard  # task_label keeps object directories apart
         rows = sorted(rows, key=lambda r: (_method_rank(r["method"]), method_label(r)))
         tallies = [per_object(r) for r in rows]
         names = sorted({name for tally in tallies for name in tally})
