@@ -27,7 +27,7 @@ import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
 from legmanip.evaluate import make_policy, reset_seed, with_reach_filter
 from legmanip.methods import method_legs
-from legmanip.tasks import episodes
+from legmanip.tasks import episodes, parse_task_overrides
 from ptreg.metrics import rotation_error_deg
 
 
@@ -49,13 +49,14 @@ def face_label(pose: np.ndarray, start: np.ndarray, goal: np.ndarray) -> str:
     return "other"
 
 
-def flip_env_and_policy(method: str, checkpoint: str | None, fidelity: str, approach_clearance: float | None):
+def flip_env_and_policy(method: str, checkpoint: str | None, fidelity: str, approach_clearance: float | None,
+                        task_overrides: tuple = ()):
     """Returns the box-flip-push env (MuJoCo) and the method's policy behind the reachability filter, as
     `legmanip eval` runs them; `approach_clearance` (m) replaces the task's legctl approach clearance (None keeps
-    it; 0 is the straight approach)."""
+    it; 0 is the straight approach); `task_overrides` ((name, value), ...) change task settings."""
     overrides = () if approach_clearance is None else (("approach_clearance_m", approach_clearance),)
     env = LegManipEnv(EnvConfig(task="box-flip-push", sim="mujoco", fidelity=fidelity, legs=method_legs(method),
-                                executor_overrides=overrides))
+                                executor_overrides=overrides, task_overrides=task_overrides))
     policy = make_policy(method, "box-flip-push", checkpoint, 0, env.executor_config.motion_scale_m)
     return env, with_reach_filter(policy, method, env, enabled=True)
 
@@ -68,9 +69,16 @@ def main() -> int:
     parser.add_argument("--episodes", type=int, default=20)
     parser.add_argument("--approach-clearance", type=float, default=None,
                         help="override legctl's ControllerConfig.approach_clearance (m); 0 = straight approach")
+    parser.add_argument("--task-set", action="append", default=None, metavar="NAME=VALUE",
+                        help="override a task setting, as `legmanip eval --task-set` (e.g. object_friction=0.7)")
     args = parser.parse_args()
+    try:
+        task_overrides = parse_task_overrides(args.task_set)
+    except ValueError as error:
+        parser.error(str(error))
 
-    env, policy = flip_env_and_policy(args.method, args.checkpoint, args.fidelity, args.approach_clearance)
+    env, policy = flip_env_and_policy(args.method, args.checkpoint, args.fidelity, args.approach_clearance,
+                                      task_overrides)
     rows = []
     for i, episode in enumerate(episodes(env.task, args.episodes, 0)):
         obs, info = env.reset(seed=reset_seed(0, i), options={"episode": episode})
@@ -117,6 +125,7 @@ def main() -> int:
     print(json.dumps({
         "method": args.method, "checkpoint": args.checkpoint, "fidelity": args.fidelity, "episodes": len(rows),
         "approach_clearance_m": env.executor.controller_config.approach_clearance,
+        "task_overrides": {name: list(v) if isinstance(v, tuple) else v for name, v in task_overrides} or None,
         "success": sum(r["success"] for r in rows),
         "ever_goal_face_up": sum("goal" in r["faces"] for r in rows),
         "ever_opposite_face_up": sum("opposite" in r["faces"] for r in rows),

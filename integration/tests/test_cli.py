@@ -47,6 +47,7 @@ def test_eval_writes_the_issue_json_with_one_line_per_episode(tmp_path):
         "legmanip", "legsim", "legctl", "ptreg", "pcpolicy"}
     assert result["executor_overrides"] is None and result["executor"]["approach_clearance_m"] == 0.0
     assert result["objects_dir"] is None  # the standard object set
+    assert result["task_overrides"] is None  # the task as defined
 
 
 def test_eval_executor_overrides_are_applied_recorded_and_checked(tmp_path, capsys):
@@ -66,3 +67,24 @@ def test_eval_executor_overrides_are_applied_recorded_and_checked(tmp_path, caps
     with pytest.raises(SystemExit):
         evaluate.main(["--task", "box-push-fixed", "--method", "planning", "--executor", "clearance=0"])
     assert "executor override 'clearance=0'" in capsys.readouterr().err
+
+
+def test_eval_task_settings_change_the_episodes_and_are_recorded(tmp_path, capsys):
+    """`legmanip eval --task-set NAME=VALUE` changes what the task draws (here the box's size range, which the
+    per-episode object names show), the JSON records it, and a bad item stops the command naming it."""
+    import json
+
+    from legmanip import evaluate
+
+    out = tmp_path / "eval.json"
+    assert evaluate.main(["--task", "box-push-fixed", "--method", "planning", "--fidelity", "proxy", "--episodes",
+                          "1", "--task-set", "box_height=0.09,0.09", "--task-set", "object_friction=0.7", "--json",
+                          "--out", str(out)]) == 0
+    result = json.loads(out.read_text())
+    assert result["task_overrides"] == {"box_height": [0.09, 0.09], "object_friction": 0.7}
+    assert result["per_episode"][0]["object"].endswith("x 9.0 cm")
+    for bad, message in (("box_height=0.09", "two comma-separated numbers"), ("goal=fixed", "NAME one of"),
+                         ("lateral_offset_m=0,0.1", "its own flag, --lateral-offset")):
+        with pytest.raises(SystemExit):
+            evaluate.main(["--task", "box-push-fixed", "--method", "planning", "--task-set", bad])
+        assert message in capsys.readouterr().err

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -152,6 +153,8 @@ def test_report_tags_checkpoints_and_lateral_offsets(tmp_path):
     assert report.method_label(base | {"method": "ours", "bundled_checkpoint": "box-push-random__ours.pt"}) == "ours"
     assert report.method_label(base | {"method": "planning", "executor_overrides": {"approach_clearance_m": 0.0}}) \
         == "planning (approach_clearance_m=0)"
+    changed = base | {"task_overrides": {"object_friction": 1.0, "box_height": [0.05, 0.1]}}
+    assert report.task_label(changed) == "box-push-random (box_height=0.05,0.1, object_friction=1)"
     # Distinct checkpoints are distinct bars, not one overwriting the other.
     assert report.main([str(tmp_path), "--out", str(tmp_path / "out")]) == 0
 
@@ -162,7 +165,9 @@ def test_report_coverage_names_every_missing_cell_and_ignores_ablations_and_prox
     rows = [base | {"success_rate": 0.85},
             base | {"success_rate": 0.55, "checkpoint": "runs/bpr_prior_7600_policy.pt"},
             base | {"success_rate": 0.6, "lateral_offset_m": [-0.2, -0.1], "task": "box-flip-push"},
-            base | {"success_rate": 0.8, "fidelity": "proxy", "task": "multi-push-fixed"}]
+            base | {"success_rate": 0.8, "fidelity": "proxy", "task": "multi-push-fixed"},
+            base | {"success_rate": 0.2, "task": "box-flip-push", "task_overrides": {"object_friction": 0.7}},
+            base | {"success_rate": 0.7, "task": "multi-push-fixed", "split": "test", "objects_dir": "my_meshes"}]
     multi_flow = base | {"method": "flow", "sim": "pybullet", "task": "multi-push-random"}
     rows += [multi_flow | {"success_rate": 0.9, "split": "train"}, multi_flow | {"success_rate": 0.3, "split": "test"}]
     cells = report.coverage(rows)
@@ -209,3 +214,21 @@ def test_report_tallies_multi_object_results_by_object(tmp_path):
     assert "### multi-push-fixed (objects: my_meshes) (held-out objects), mujoco, full" in tables
     assert "| dome | 2/2 | 3.06 |" in tables and "| dome | 1/1 | – |" in tables
     assert report.per_object_tables([box]) == ""
+
+
+def test_task_settings_parse_to_typed_values_and_bad_ones_are_named():
+    from legmanip.tasks import parse_task_overrides
+
+    parsed = parse_task_overrides(["object_friction=1", "box_width=0.04,0.08", "max_steps=5", "object_xy=0.3,-0.1"])
+    assert parsed == (("object_friction", 1.0), ("box_width", (0.04, 0.08)), ("max_steps", 5),
+                      ("object_xy", (0.3, -0.1)))
+    config = task_config("box-push-random", **dict(parsed))
+    assert config.object_friction == 1.0 and config.box_width == (0.04, 0.08) and config.max_steps == 5
+    for bad, message in (("object_friction=-0.1", ">= 0"), ("box_width=0.08,0.04", "LO <= HI"),
+                         ("box_width=0,0.04", "> 0"), ("max_steps=2.5", "max_steps=2.5"),
+                         ("object_friction=inf", "finite"), ("flip=True", "NAME one of"),
+                         ("objects_dir=x", "--objects"), ("object_friction", "NAME=VALUE")):
+        with pytest.raises(ValueError, match=re.escape(message)):
+            parse_task_overrides([bad])
+    with pytest.raises(ValueError, match="twice"):
+        parse_task_overrides(["object_friction=1", "object_friction=0.5"])

@@ -58,6 +58,8 @@ def test_resume_in_another_environment_is_refused_naming_the_settings(tmp_path, 
         _train(out, 4, "--resume", "--executor", "approach_clearance_m=0.035")
     with pytest.raises(SystemExit, match=r"proxy_dt: 0\.002 -> 0\.001"):
         _train(out, 4, "--resume", "--proxy-dt", "0.001")
+    with pytest.raises(SystemExit, match=r"task_overrides: None -> \{'object_friction': 1\.0\}"):
+        _train(out, 4, "--resume", "--task-set", "object_friction=1.0")
     # Nothing was trained or overwritten by the refused resumes, and the run's own settings still continue it.
     assert (out / "checkpoint" / "model.zip").read_bytes() == before
     assert not (out / "resumes.jsonl").exists()

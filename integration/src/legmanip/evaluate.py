@@ -25,7 +25,7 @@ from legmanip.env import EnvConfig, LegManipEnv, parse_executor_overrides
 from legmanip.methods import METHODS, RANKED_METHODS, method_legs
 from legmanip.reach_filter import ReachabilityFilter
 from legmanip.report import wilson_interval
-from legmanip.tasks import episodes
+from legmanip.tasks import episodes, parse_task_overrides
 
 CHECKPOINT_DIR = Path(__file__).parent / "checkpoints"
 
@@ -177,12 +177,19 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--executor", action="append", default=None, metavar="NAME=VALUE",
                         help="override an ExecutorConfig setting after the task's own (repeatable), e.g. "
                              "approach_clearance_m=0 for the straight approach; recorded in the JSON")
+    parser.add_argument("--task-set", action="append", default=None, metavar="NAME=VALUE",
+                        help="override a task setting (repeatable; ranges as LO,HI), e.g. object_friction=1.0; "
+                             "recorded in the JSON, and the report keeps such rows apart")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
     parser.add_argument("--progress", action="store_true")
     args = parser.parse_args(argv)
 
-    overrides = {"object_split": args.split}
+    try:
+        task_overrides = parse_task_overrides(args.task_set)
+    except ValueError as error:
+        parser.error(str(error))
+    overrides = dict(task_overrides) | {"object_split": args.split}
     if args.objects:
         overrides["objects_dir"] = args.objects
     if args.lateral_offset:
@@ -210,6 +217,8 @@ def main(argv: list[str] | None = None) -> int:
                        pose_source=args.pose_source, checkpoint=str(args.checkpoint) if args.checkpoint else None,
                        bundled_checkpoint=bundled.name if bundled else None,
                        lateral_offset_m=list(args.lateral_offset) if args.lateral_offset else None,
+                       task_overrides={name: list(value) if isinstance(value, tuple) else value
+                                       for name, value in task_overrides} or None,
                        reach_filter=filtered, reach_filter_stats=policy.stats() if filtered else None,
                        executor_overrides=dict(executor_overrides) or None,
                        executor=dataclasses.asdict(env.executor_config), versions=component_versions())

@@ -71,8 +71,9 @@ def checkpoint_tag(path: str) -> str:
 
 
 def task_label(result: dict) -> str:
-    """Returns the task name, with the leg-selection ablation's lateral object offset (cm) and the object
-    directory that replaced the standard set (`legmanip eval --objects`) where one was set."""
+    """Returns the task name, with the leg-selection ablation's lateral object offset (cm), the object
+    directory that replaced the standard set (`legmanip eval --objects`) and the task settings the run changed
+    (`legmanip eval --task-set`) where any were set."""
     label = result["task"]
     offset = result.get("lateral_offset_m")
     if offset:
@@ -80,6 +81,11 @@ def task_label(result: dict) -> str:
         label += f" (lateral {lo:+.0f} to {hi:+.0f} cm)"
     if result.get("objects_dir"):
         label += f" (objects: {result['objects_dir']})"
+    if result.get("task_overrides"):
+        settings = {name: value if isinstance(value, list) else [value]
+                    for name, value in result["task_overrides"].items()}
+        label += " (" + ", ".join(f"{name}=" + ",".join(f"{v:g}" for v in values)
+                                  for name, values in sorted(settings.items())) + ")"
     return label
 
 
@@ -109,14 +115,16 @@ def markdown_table(results: list[dict]) -> str:
 
 
 def coverage(results: list[dict]) -> dict[tuple[str, str, str], list[dict]]:
-    """Returns the full-fidelity rows of each (task, sim, method) cell of the paper's comparison, lateral-offset
-    ablations and multi-object rows not on the held-out objects left out; a cell with no row maps to []."""
+    """Returns the full-fidelity rows of each (task, sim, method) cell of the paper's comparison; a cell with no
+    row maps to []. Left out: lateral-offset ablations, multi-object rows not on the held-out objects, and rows on
+    another object directory or with changed task settings (they are not the paper's task)."""
     cells: dict[tuple[str, str, str], list[dict]] = {
         (task, sim, method): [] for task in TASK_NAMES for sim in COVERAGE_SIMS for method in COVERAGE_METHODS}
     for r in results:
         key = (r["task"], r.get("sim", "mujoco"), r["method"])
         held_out = not r["task"].startswith("multi-") or r.get("split") == "test"
-        if key in cells and r.get("fidelity", "full") == "full" and not r.get("lateral_offset_m") and held_out:
+        standard_task = not (r.get("lateral_offset_m") or r.get("objects_dir") or r.get("task_overrides"))
+        if key in cells and r.get("fidelity", "full") == "full" and standard_task and held_out:
             cells[key].append(r)
     return cells
 

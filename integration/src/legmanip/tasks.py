@@ -205,6 +205,61 @@ def with_overrides(config: TaskConfig, **overrides) -> TaskConfig:
     return dataclasses.replace(config, **overrides)
 
 
+# Fields a command line may set with `--task-set NAME=VALUE`. The others define the task (name, object kind, goal,
+# flip) or have their own flag (--split, --objects, --lateral-offset, --executor), so that each has one route.
+SETTABLE_TASK_FIELDS = (
+    "fixed_goal_xy", "random_goal_x", "random_goal_y", "box_length", "box_width", "box_height", "box_mass_kg",
+    "object_friction", "object_xy", "object_xy_jitter", "object_yaw_jitter_rad", "robot_xy_jitter",
+    "robot_yaw_jitter_rad", "max_steps", "success_mean_flow_m",
+)
+_FIELDS_WITH_A_FLAG = {"object_split": "--split", "objects_dir": "--objects", "lateral_offset_m": "--lateral-offset",
+                       "executor_overrides": "--executor"}
+_RANGE_FIELDS = ("random_goal_x", "random_goal_y", "box_length", "box_width", "box_height", "box_mass_kg")
+_POSITIVE_FIELDS = ("box_length", "box_width", "box_height", "box_mass_kg", "success_mean_flow_m", "max_steps")
+_NON_NEGATIVE_FIELDS = ("object_friction", "object_xy_jitter", "object_yaw_jitter_rad", "robot_xy_jitter",
+                        "robot_yaw_jitter_rad")
+
+
+def parse_task_overrides(items: list[str] | None) -> tuple[tuple[str, object], ...]:
+    """Returns ((name, value), ...) from command-line items 'NAME=VALUE' that set TaskConfig fields.
+
+    A pair field (a range or an xy position, m or kg) takes 'A,B'; a range needs A <= B. Lengths in m, masses in
+    kg, angles in rad. Raises ValueError naming the item for a field not in SETTABLE_TASK_FIELDS, a value of the
+    wrong form, a non-finite number, or one out of its field's domain.
+    """
+    parsed = []
+    for item in items or ():
+        name, sep, text = item.partition("=")
+        if name in _FIELDS_WITH_A_FLAG:
+            raise ValueError(f"task setting {item!r}: {name} has its own flag, {_FIELDS_WITH_A_FLAG[name]}")
+        if not sep or name not in SETTABLE_TASK_FIELDS:
+            raise ValueError(f"task setting {item!r} must be NAME=VALUE with NAME one of {list(SETTABLE_TASK_FIELDS)}")
+        default = next(f.default for f in dataclasses.fields(TaskConfig) if f.name == name)
+        try:
+            if isinstance(default, tuple):
+                value = tuple(float(part) for part in text.split(","))
+                if len(value) != 2:
+                    raise ValueError(f"expected two comma-separated numbers, got {len(value)}")
+            else:
+                value = type(default)(text)
+        except ValueError as error:
+            raise ValueError(f"task setting {item!r}: {error}") from None
+        numbers = value if isinstance(value, tuple) else (value,)
+        if not all(np.isfinite(numbers)):
+            raise ValueError(f"task setting {item!r} must be finite")
+        if name in _RANGE_FIELDS and value[0] > value[1]:
+            raise ValueError(f"task setting {item!r} is a range LO,HI and needs LO <= HI")
+        if name in _POSITIVE_FIELDS and min(numbers) <= 0:
+            raise ValueError(f"task setting {item!r} must be > 0")
+        if name in _NON_NEGATIVE_FIELDS and min(numbers) < 0:
+            raise ValueError(f"task setting {item!r} must be >= 0")
+        parsed.append((name, value))
+    names = [name for name, _ in parsed]
+    if len(set(names)) != len(names):
+        raise ValueError(f"task settings name a field twice: {sorted(n for n in set(names) if names.count(n) > 1)}")
+    return tuple(parsed)
+
+
 def flip_rest_height(size: tuple[float, float, float]) -> float:
     """Returns a box's centre height after a 90-degree flip about the robot x axis (its y extent is then up)."""
     return float(size[1]) / 2.0
@@ -219,6 +274,8 @@ __all__ = [
     "sample_episode",
     "episodes",
     "with_overrides",
+    "SETTABLE_TASK_FIELDS",
+    "parse_task_overrides",
     "flip_rest_height",
     "make_transform",
 ]

@@ -30,6 +30,7 @@ from legmanip.evaluate import bundled_checkpoint, make_policy, run_episodes, sum
 from legmanip.executor import ExecutorConfig
 from legmanip.methods import RANKED_METHODS, TRAINABLE_METHODS, method_legs
 from legmanip.reach_filter import first_reachable
+from legmanip.tasks import parse_task_overrides
 from pcpolicy import spaces as pc_spaces
 from pcpolicy.maps import location_probabilities
 
@@ -292,12 +293,16 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--executor", action="append", default=None, metavar="NAME=VALUE",
                         help="override an ExecutorConfig setting after the task's own (repeatable), e.g. "
                              "approach_clearance_m=0.035 to train a push policy with the raised approach")
+    parser.add_argument("--task-set", action="append", default=None, metavar="NAME=VALUE",
+                        help="override a task setting (repeatable; ranges as LO,HI), e.g. object_friction=1.0 or "
+                             "box_height=0.05,0.10; recorded in train_config.json and checked on --resume")
     parser.add_argument("--learner-threads", type=int, default=None,
                         help="torch threads for the gradient updates (default: every core; SB3 alternates "
                              "collecting and updating, so the env workers, one thread each, are idle then)")
     args = parser.parse_args(argv)
     try:
         executor_overrides = parse_executor_overrides(args.executor)
+        task_overrides = parse_task_overrides(args.task_set)
     except ValueError as error:
         parser.error(str(error))
     if not 0.0 <= args.prior_fraction <= 1.0:
@@ -318,7 +323,7 @@ def main(argv: list[str] | None = None) -> int:
 
     # Environments
     legs = method_legs(args.method)
-    overrides = {"lateral_offset_m": tuple(args.lateral_offset)} if args.lateral_offset else {}
+    overrides = dict(task_overrides) | ({"lateral_offset_m": tuple(args.lateral_offset)} if args.lateral_offset else {})
     env_config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=legs,
                            executor=ExecutorConfig(proxy_dt=args.proxy_dt), task_overrides=tuple(overrides.items()),
                            executor_overrides=executor_overrides)
@@ -328,6 +333,7 @@ def main(argv: list[str] | None = None) -> int:
         _check_resume_matches(args.out / "train_config.json", {
             "task": args.task, "method": args.method, "fidelity": args.fidelity, "sim": args.sim,
             "proxy_dt": args.proxy_dt, "lateral_offset_m": args.lateral_offset,
+            "task_overrides": dict(task_overrides) or None,
             "executor": dataclasses.asdict(env_config.executor_config())})
     prior, prior_checkpoint = None, None
     if args.prior is not None:  # refused before any environment starts
@@ -372,6 +378,7 @@ def main(argv: list[str] | None = None) -> int:
             "task": args.task, "method": args.method, "fidelity": args.fidelity, "sim": args.sim,
             "seed": args.seed, "steps": args.steps, "n_envs": args.n_envs, "network": args.network,
             "proxy_dt": args.proxy_dt, "lateral_offset_m": args.lateral_offset,
+            "task_overrides": dict(task_overrides) or None,
             "executor_overrides": dict(executor_overrides) or None,
             "executor": dataclasses.asdict(env_config.executor_config()),
             "learning_starts": learning_starts, "legmanip": _versions(),
