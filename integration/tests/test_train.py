@@ -65,6 +65,14 @@ def test_resume_in_another_environment_is_refused_naming_the_settings(tmp_path, 
     assert not (out / "resumes.jsonl").exists()
     _train(out, 4, "--resume")
     assert json.loads(capsys.readouterr().out.strip().splitlines()[-1])["env_steps"] == 4
+    # Task settings are recorded and must be passed again to continue.
+    changed = tmp_path / "changed"
+    _train(changed, 2, "--task-set", "object_friction=0.7")
+    assert json.loads((changed / "train_config.json").read_text())["task_overrides"] == {"object_friction": 0.7}
+    with pytest.raises(SystemExit, match=r"task_overrides: \{'object_friction': 0\.7\} -> None"):
+        _train(changed, 3, "--resume")
+    _train(changed, 3, "--resume", "--task-set", "object_friction=0.7")
+    assert json.loads(capsys.readouterr().out.strip().splitlines()[-1])["env_steps"] == 3
 
 
 def test_reach_filter_trains_and_refuses_the_random_location_baseline(tmp_path, capsys):
