@@ -180,3 +180,14 @@ def test_flow_prior_acts_with_the_trained_flow_baseline_and_is_recorded(tmp_path
         refused("--method", "ours", "--prior", "planning", "--prior-checkpoint", str(flow))
     assert "--prior-checkpoint" in capsys.readouterr().err
     assert not (tmp_path / "refused").exists()
+
+
+def test_periodic_evaluation_acts_as_legmanip_eval_does(tmp_path, capsys):
+    """The training curve's evaluations run the policy behind the reachability filter, as `legmanip eval` does by
+    default for a method that ranks locations, and say so."""
+    out = tmp_path / "run"
+    _train(out, 2, "--eval-every", "2", "--eval-episodes", "1")
+    evals = [json.loads(line) for line in (out / "evals.jsonl").read_text().splitlines()]
+    assert [e["steps"] for e in evals] == [2] and evals[0]["episodes"] == 1
+    assert evals[0]["reach_filter"] is True
+    assert 0.0 <= evals[0]["success_rate"] <= 1.0 and evals[0]["mean_steps"] >= 1

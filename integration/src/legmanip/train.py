@@ -26,10 +26,10 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv, parse_executor_overrides
-from legmanip.evaluate import bundled_checkpoint, make_policy, run_episodes, summarise
+from legmanip.evaluate import bundled_checkpoint, make_policy, run_episodes, summarise, with_reach_filter
 from legmanip.executor import ExecutorConfig
 from legmanip.methods import RANKED_METHODS, TRAINABLE_METHODS, method_legs
-from legmanip.reach_filter import first_reachable
+from legmanip.reach_filter import ReachabilityFilter, first_reachable
 from legmanip.tasks import parse_task_overrides
 from pcpolicy import spaces as pc_spaces
 from pcpolicy.maps import location_probabilities
@@ -165,12 +165,17 @@ class RolloutReachFilter:
 
 
 class TrainingCallback(BaseCallback):
-    """Checkpoints and evaluates every so many env steps; logs success to TensorBoard."""
+    """Checkpoints and evaluates every so many env steps; logs success to TensorBoard.
+
+    The periodic evaluation acts as `legmanip eval` does by default: a method that ranks contact locations acts on
+    its best pair the leg can reach (ReachabilityFilter), so that the training curve tracks the figure eval reports.
+    """
 
     def __init__(self, out: Path, checkpoint_every: int, eval_every: int, eval_env_config: EnvConfig,
-                 eval_episodes: int, seed: int):
+                 eval_episodes: int, seed: int, method: str = "ours"):
         super().__init__()
         self.out = out
+        self.method = method
         self.checkpoint_every = checkpoint_every
         self.eval_every = eval_every
         self.eval_env_config = eval_env_config
@@ -208,9 +213,10 @@ class TrainingCallback(BaseCallback):
     def evaluate(self) -> dict:
         """Runs the current policy greedily on held-out episodes and appends the result to evals.jsonl."""
         env = LegManipEnv(self.eval_env_config)
-        outcomes = run_episodes(env, self.model.to_policy(), self.eval_episodes, seed=10_000 + self.seed)
+        policy = with_reach_filter(self.model.to_policy(), self.method, env, enabled=True)
+        outcomes = run_episodes(env, policy, self.eval_episodes, seed=10_000 + self.seed)
         env.close()
-        result = summarise(outcomes, steps=int(self.num_timesteps))
+        result = summarise(outcomes, steps=int(self.num_timesteps), reach_filter=isinstance(policy, ReachabilityFilter))
         self.logger.record("eval/success_rate", result["success_rate"])
         self.logger.record("eval/mean_final_flow_m", result["mean_final_flow_m"])
         with open(self.out / "evals.jsonl", "a") as log:
@@ -406,7 +412,7 @@ def main(argv: list[str] | None = None) -> int:
         model.prior_margin_weight, model.prior_margin = args.prior_margin_weight, args.prior_margin
     remaining = args.steps - int(model.num_timesteps)
     callback = TrainingCallback(args.out, args.checkpoint_every, args.eval_every, env_config, args.eval_episodes,
-                                args.seed)
+                                args.seed, args.method)
     started = time.perf_counter()
     if remaining > 0:
         model.learn(remaining, callback=callback, reset_num_timesteps=False, progress_bar=not args.no_progress)

@@ -1,9 +1,9 @@
 """Probe (session 14): box-push-random on boxes standing on their side, the geometry a flip leaves.
 
-    python results/2026-12-17-s15/tall-box-friction/probe.py METHOD EPISODES [OBJECT_FRICTION]
+    python results/2026-12-17-s15/tall-box-friction/probe.py METHOD EPISODES [OBJECT_FRICTION] [CHECKPOINT]
 
 Session 15: as session 14's tall-box probe, with the object friction as an argument (0.5 as the push tasks;
-box-flip-push uses 1.0, which session 14's probe left out).
+box-flip-push uses 1.0, which session 14's probe left out), and the policy's checkpoint (default: the bundled one).
 
 A box flipped by 90 deg about x stands W = 5-10 cm high on an L x H base (H = 4-8 cm across): box-push-random with
 box_width (0.04, 0.08) and box_height (0.05, 0.10). MuJoCo, proxy, episodes 0..EPISODES-1 of seed 0, the method's
@@ -23,10 +23,11 @@ from legmanip.tasks import episodes
 
 method, n = sys.argv[1], int(sys.argv[2])
 friction = float(sys.argv[3]) if len(sys.argv) > 3 else 0.5
+checkpoint = sys.argv[4] if len(sys.argv) > 4 else None
 tall = (("box_width", (0.04, 0.08)), ("box_height", (0.05, 0.10)), ("object_friction", friction))
 env = LegManipEnv(EnvConfig(task="box-push-random", sim="mujoco", fidelity="proxy", legs=method_legs(method),
                             task_overrides=tall))
-policy = with_reach_filter(make_policy(method, "box-push-random", None, 0, env.executor_config.motion_scale_m),
+policy = with_reach_filter(make_policy(method, "box-push-random", checkpoint, 0, env.executor_config.motion_scale_m),
                            method, env, enabled=True)
 wins, tipped = 0, 0
 for i, episode in enumerate(episodes(env.task, n, 0)):
@@ -41,7 +42,8 @@ for i, episode in enumerate(episodes(env.task, n, 0)):
     tilt = float(np.degrees(np.arccos(np.clip(start[:3, 2] @ pose[:3, 2], -1.0, 1.0))))
     wins += bool(info["is_success"])
     tipped += tilt > 20.0
-    print(json.dumps({"episode": i, "success": bool(info["is_success"]), "final_flow_m": round(info["mean_flow_m"], 4),
-                      "final_tilt_deg": round(tilt, 1)}), flush=True)
-print(json.dumps({"method": method, "object_friction": friction, "episodes": n, "successes": wins, "ended_tipped": tipped}))
+    print(json.dumps({"episode": i, "success": bool(info["is_success"]),
+                      "final_flow_m": round(info["mean_flow_m"], 4), "final_tilt_deg": round(tilt, 1)}), flush=True)
+print(json.dumps({"method": method, "checkpoint": checkpoint, "object_friction": friction, "episodes": n,
+                  "successes": wins, "ended_tipped": tipped}))
 env.close()
