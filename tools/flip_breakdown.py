@@ -125,7 +125,7 @@ def main() -> int:
     print(json.dumps({
         "method": args.method, "checkpoint": args.checkpoint, "fidelity": args.fidelity, "episodes": len(rows),
         "approach_clearance_m": env.executor.controller_config.approach_clearance,
-        "task_overrides": {name: list(v) if isinstance(v, tuple) else v for name, v in task_overrides} or None,
+        "task_overrides": dict(task_overrides) or None,
         "success": sum(r["success"] for r in rows),
         "ever_goal_face_up": sum("goal" in r["faces"] for r in rows),
         "ever_opposite_face_up": sum("opposite" in r["faces"] for r in rows),

@@ -217,8 +217,7 @@ def main(argv: list[str] | None = None) -> int:
                        pose_source=args.pose_source, checkpoint=str(args.checkpoint) if args.checkpoint else None,
                        bundled_checkpoint=bundled.name if bundled else None,
                        lateral_offset_m=list(args.lateral_offset) if args.lateral_offset else None,
-                       task_overrides={name: list(value) if isinstance(value, tuple) else value
-                                       for name, value in task_overrides} or None,
+                       task_overrides=dict(task_overrides) or None,
                        reach_filter=filtered, reach_filter_stats=policy.stats() if filtered else None,
                        executor_overrides=dict(executor_overrides) or None,
                        executor=dataclasses.asdict(env.executor_config), versions=component_versions())

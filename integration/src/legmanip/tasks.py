@@ -225,7 +225,7 @@ def parse_task_overrides(items: list[str] | None) -> tuple[tuple[str, object], .
 
     A pair field (a range or an xy position, m or kg) takes 'A,B'; a range needs A <= B. Lengths in m, masses in
     kg, angles in rad. Raises ValueError naming the item for a field not in SETTABLE_TASK_FIELDS, a value of the
-    wrong form, a non-finite number, or one out of its field's domain.
+    wrong form, a non-finite number, or one out of its field's domain; and naming the field set twice.
     """
     parsed = []
     for item in items or ():
