@@ -88,3 +88,25 @@ def test_eval_task_settings_change_the_episodes_and_are_recorded(tmp_path, capsy
         with pytest.raises(SystemExit):
             evaluate.main(["--task", "box-push-fixed", "--method", "planning", "--task-set", bad])
         assert message in capsys.readouterr().err
+
+
+def test_eval_start_phase_counts_the_planners_flip_and_the_report_keeps_it_apart(tmp_path):
+    """`legmanip eval --start-phase planning-flip`: the planner flips first (episode 0 comes up goal face up in
+    one step), that step counts in the episode's steps, the JSON records the phase, and the report labels the
+    row and leaves it out of the paper's comparison."""
+    import json
+
+    from legmanip import evaluate, report
+
+    out = tmp_path / "eval.json"
+    assert evaluate.main(["--task", "box-flip-push", "--method", "planning", "--fidelity", "proxy", "--episodes",
+                          "1", "--start-phase", "planning-flip", "--executor", "approach_clearance_m=0",
+                          "--json", "--out", str(out)]) == 0
+    result = json.loads(out.read_text())
+    assert result["start_phase"] == "planning-flip"
+    assert result["per_episode"][0]["steps"] >= 2  # the flip, then at least one push
+    assert report.task_label(result) == "box-flip-push (planning flips first)"
+    full = result | {"fidelity": "full"}
+    assert report.coverage([full])[("box-flip-push", "mujoco", "planning")] == []
+    assert report.coverage([full | {"start_phase": None}])[("box-flip-push", "mujoco", "planning")] == [
+        full | {"start_phase": None}]

@@ -154,3 +154,52 @@ def test_env_executor_overrides_win_over_the_tasks_and_are_checked():
         with pytest.raises(ValueError, match="executor override"):
             parse_executor_overrides([bad])
     straight.close()
+
+
+def test_the_planning_flip_start_phase_begins_episodes_goal_face_up_and_counts_its_steps():
+    """start_phase='planning-flip' (the curriculum for the push after a flip): episode 0 of box-flip-push, which
+    the planner flips with the task's 3.5 cm approach clearance (above), begins goal face up after one step while
+    the env's own executor keeps the caller's straight approach; bad settings are named."""
+    from legmanip.flow import residual_tilt_deg
+    from legmanip.tasks import episodes
+
+    config = EnvConfig(task="box-flip-push", fidelity="proxy", legs=("FL", "FR"), start_phase="planning-flip",
+                       executor_overrides=(("approach_clearance_m", 0.0),))
+    env = LegManipEnv(config)
+    assert env.executor.controller_config.approach_clearance == 0.0
+    obs, info = env.reset(seed=0, options={"episode": episodes(env.task, 1, 0)[0]})
+    assert info["start_phase_ok"] and info["steps"] == 1 and not info["is_success"]
+    assert _up_axis(env.scene.object_pose()) == _up_axis(env.scene.goal_pose)
+    assert residual_tilt_deg(obs["object_points"], obs["goal_flow"]) < 30.0
+    # Drawn episodes too begin goal face up (redrawn while the flip does not come up).
+    obs, info = env.reset(seed=5)
+    assert info["start_phase_ok"] and 1 <= info["steps"] <= 2
+    assert residual_tilt_deg(obs["object_points"], obs["goal_flow"]) < 30.0
+    env.close()
+    with pytest.raises(ValueError, match="unknown start_phase 'flip'"):
+        EnvConfig(task="box-flip-push", start_phase="flip")
+    with pytest.raises(ValueError, match="needs a flip task, not 'box-push-random'"):
+        LegManipEnv(EnvConfig(task="box-push-random", start_phase="planning-flip"))
+    with pytest.raises(ValueError, match="start_tilt_deg"):
+        EnvConfig(task="box-flip-push", start_phase="planning-flip", start_tilt_deg=0.0)
+
+
+def test_the_policy_flip_start_phase_acts_at_most_its_steps_with_a_trained_policy():
+    """start_phase='policy-flip' runs a trained policy (here the bundled box-push-random policy, which pushes
+    rather than flips) behind the reachability filter: on a given episode it acts for START_PHASE_STEPS steps and
+    reports that the goal face did not come up; a checkpoint for other legs and a missing one are named."""
+    from legmanip.env import START_PHASE_STEPS
+    from legmanip.evaluate import bundled_checkpoint
+    from legmanip.tasks import episodes
+
+    push = str(bundled_checkpoint("box-push-random", "ours"))
+    env = LegManipEnv(EnvConfig(task="box-flip-push", fidelity="proxy", legs=("FL", "FR"),
+                                start_phase="policy-flip", start_checkpoint=push))
+    _, info = env.reset(seed=0, options={"episode": episodes(env.task, 1, 0)[0]})
+    assert info["steps"] == START_PHASE_STEPS and not info["start_phase_ok"]
+    assert env.executor is not env._start_executor  # the scoped swap put the env's own executor back
+    env.close()
+    with pytest.raises(ValueError, match="acts with legs"):
+        LegManipEnv(EnvConfig(task="box-flip-push", legs=("FL",), start_phase="policy-flip", start_checkpoint=push))
+    with pytest.raises(ValueError, match="needs a start_checkpoint"):
+        EnvConfig(task="box-flip-push", start_phase="policy-flip")

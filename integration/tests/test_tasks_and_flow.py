@@ -232,3 +232,19 @@ def test_task_settings_parse_to_typed_values_and_bad_ones_are_named():
             parse_task_overrides([bad])
     with pytest.raises(ValueError, match="twice"):
         parse_task_overrides(["object_friction=1", "object_friction=0.5"])
+
+
+def test_residual_tilt_is_zero_for_turns_about_the_vertical_and_ninety_for_a_flip():
+    from legmanip.flow import residual_tilt_deg
+
+    points = box_surface_points((0.08, 0.06, 0.05), n=400, seed=1)
+    yawed = make_transform(rotation_about_axis("z", 0.7), np.array([0.15, -0.04, 0.0]))
+    flipped = make_transform(rotation_about_axis("x", np.pi / 2), np.array([0.12, 0.03, 0.01]))
+    tilted = make_transform(rotation_about_axis("y", np.radians(25.0)), np.zeros(3))
+    assert residual_tilt_deg(points, goal_flow(points, yawed)) == pytest.approx(0.0, abs=1e-6)
+    assert residual_tilt_deg(points, goal_flow(points, flipped)) == pytest.approx(90.0, abs=1e-6)
+    assert residual_tilt_deg(points, goal_flow(points, tilted)) == pytest.approx(25.0, abs=1e-6)
+    with pytest.raises(ValueError, match="same shape"):
+        residual_tilt_deg(points, goal_flow(points, yawed)[:10])
+    with pytest.raises(ValueError, match="non-finite"):
+        residual_tilt_deg(points, np.full_like(points, np.nan))

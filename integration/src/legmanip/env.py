@@ -16,7 +16,7 @@ import numpy as np
 import legsim
 import pcpolicy
 from legmanip.executor import ExecutorConfig, PrimitiveResult, make_executor
-from legmanip.flow import mean_flow
+from legmanip.flow import mean_flow, residual_tilt_deg
 from legmanip.perception import (
     PerceptionConfig,
     PerceptionError,
@@ -27,6 +27,9 @@ from legmanip.perception import (
 from legmanip.scene import EpisodeScene, build_episode_scene
 from legmanip.tasks import TaskConfig, sample_episode, task_config
 from pcpolicy import spaces as pc_spaces
+
+START_PHASES = ("", "planning-flip", "policy-flip")
+START_PHASE_STEPS = 2  # flip steps a start phase may take (in the session-14 probes the goal face came up at the first)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -47,6 +50,28 @@ class EnvConfig:
     # change a setting a task fixes (e.g. ("approach_clearance_m", 0.0) for the straight approach on box-flip-push).
     executor_overrides: tuple[tuple[str, object], ...] = ()
     pose_source: str = "ground_truth"  # or "registration[:<ptreg method>]": goal flow from the camera alone
+    # A first phase for flip tasks, run by reset() before the caller acts: the flip, by another policy than the
+    # caller's push. "planning-flip": the planning baseline; "policy-flip": the trained policy `start_checkpoint`
+    # (behind the reachability filter). It acts with the task's own executor (no executor_overrides) while the
+    # residual tilt (flow.residual_tilt_deg) exceeds start_tilt_deg, for at most START_PHASE_STEPS steps, which
+    # count toward the step budget. A drawn episode in which the goal face does not come up is redrawn, up to
+    # start_redraws times (a start-state curriculum for training the push after a flip); an episode passed to
+    # reset() in `options` is never redrawn: info["start_phase_ok"] says whether its flip came up.
+    start_phase: str = ""
+    start_checkpoint: str = ""
+    start_tilt_deg: float = 30.0
+    start_redraws: int = 8
+
+    def __post_init__(self):
+        if self.start_phase not in START_PHASES:
+            raise ValueError(f"unknown start_phase {self.start_phase!r}; expected one of {START_PHASES}")
+        if not (np.isfinite(self.start_tilt_deg) and 0.0 < self.start_tilt_deg < 90.0):
+            raise ValueError(f"start_tilt_deg must be in (0, 90), got {self.start_tilt_deg}")
+        if self.start_redraws < 0:
+            raise ValueError(f"start_redraws must be >= 0, got {self.start_redraws}")
+        if (self.start_phase == "policy-flip") != bool(self.start_checkpoint):
+            raise ValueError("start_phase 'policy-flip' needs a start_checkpoint, and only it takes one; got "
+                             f"start_phase={self.start_phase!r}, start_checkpoint={self.start_checkpoint!r}")
 
     def task_config(self) -> TaskConfig:
         """Returns the task configuration with this env's overrides applied."""
@@ -109,6 +134,25 @@ class LegManipEnv(gym.Env):
         self.action_space = pc_spaces.action_space(self.config.legs, n_object)
         self.executor_config = self.config.executor_config()
         self.executor = make_executor(self.config.fidelity, self.executor_config)
+        self._start_executor = None
+        if self.config.start_phase:
+            if not self.task.flip:
+                raise ValueError(f"start_phase {self.config.start_phase!r} needs a flip task, not {self.task.name!r}")
+            self._start_executor = make_executor(self.config.fidelity,
+                                                 executor_config_for(self.config.executor, self.task))
+            if self.config.start_phase == "planning-flip":
+                self._start_policy = pcpolicy.PlanningPolicy(legs=self.config.legs,
+                                                             motion_scale=self._start_executor.config.motion_scale_m)
+            else:
+                from legmanip.reach_filter import ReachabilityFilter
+
+                flip_policy = pcpolicy.Policy.from_checkpoint(self.config.start_checkpoint)
+                if tuple(flip_policy.legs) != tuple(self.config.legs):
+                    raise ValueError(f"start_checkpoint {self.config.start_checkpoint} acts with legs "
+                                     f"{tuple(flip_policy.legs)}, this env with {tuple(self.config.legs)}")
+                self._start_policy = _ExecutorScoped(ReachabilityFilter(flip_policy, self), self, "_start_executor")
+        self._start_phase_ok: bool | None = None
+        self._start_counts = {"start_unreachable": 0, "start_falls": 0}
         self._rng = np.random.default_rng()
         self._episode_seed = 0
         self.scene: EpisodeScene | None = None
@@ -159,18 +203,21 @@ class LegManipEnv(gym.Env):
         if seed is not None:
             self._rng = np.random.default_rng(seed)
             self._episode_seed = int(seed)
-        episode = (options or {}).get("episode")
-        if episode is None:
-            episode_rng = np.random.default_rng([self._episode_seed, int(self._rng.integers(2**31))])
-            episode = sample_episode(self.task, episode_rng, seed=self._episode_seed,
-                                     object_names=self._object_names())
-        if self.scene is not None:
-            self.scene.close()
-        self.scene = build_episode_scene(episode, self.task, self.config.sim, self.executor,
-                                         seed=int(self._rng.integers(2**31)))
-        self._steps = 0
-        self.frames = []
-        self._observation = self._observe()
+        given = (options or {}).get("episode")
+        for _ in range(1 + (self.config.start_redraws if given is None else 0)):
+            episode = given if given is not None else self._draw_episode()
+            if self.scene is not None:
+                self.scene.close()
+            self.scene = build_episode_scene(episode, self.task, self.config.sim, self.executor,
+                                             seed=int(self._rng.integers(2**31)))
+            self._steps = 0
+            self.frames = []
+            self._observation = self._observe()
+            if not self.config.start_phase:
+                break
+            self._start_phase_ok = self._run_start_phase()
+            if self._start_phase_ok:
+                break
         return self._observation.to_dict(), self._info(None)
 
     def step(self, action):
@@ -215,6 +262,34 @@ class LegManipEnv(gym.Env):
             self.scene = None
 
     # ----------------------------------------------------------------- internals
+    def _draw_episode(self):
+        episode_rng = np.random.default_rng([self._episode_seed, int(self._rng.integers(2**31))])
+        return sample_episode(self.task, episode_rng, seed=self._episode_seed, object_names=self._object_names())
+
+    def _run_start_phase(self) -> bool:
+        """Lets the start policy flip with the task's executor; returns whether the goal face came up."""
+        self._start_counts = {"start_unreachable": 0, "start_falls": 0}
+        for _ in range(START_PHASE_STEPS + 1):
+            observation = self._observation
+            if residual_tilt_deg(observation.object_points, observation.goal_flow) <= self.config.start_tilt_deg:
+                return True
+            if self._steps == START_PHASE_STEPS:
+                return False
+            action = self._start_policy.act(observation)
+            contact = observation.object_points[action.point_index].astype(np.float64)
+            result = self._start_executor.execute(self.scene, action.leg, contact,
+                                                  np.asarray(action.motion, dtype=np.float64))
+            self._steps += 1
+            self._start_counts["start_unreachable"] += int(result.unreachable)
+            self._start_counts["start_falls"] += int(result.fell)
+            if result.fell:
+                return False
+            try:
+                self._observation = self._observe()
+            except PerceptionError:
+                return False
+        return False
+
     def _object_names(self) -> tuple[str, ...]:
         if self.task.object_kind != "multi":
             return ()
@@ -242,6 +317,9 @@ class LegManipEnv(gym.Env):
             "unreachable": bool(result.unreachable) if result else False,
             "fell": bool(result.fell) if result else False,
         }
+        if self.config.start_phase:
+            # what the start phase did in this episode (its steps are in "steps")
+            info |= {"start_phase_ok": bool(self._start_phase_ok)} | self._start_counts
         if result is not None:
             info["primitive"] = result.summary()
         return info
@@ -249,6 +327,21 @@ class LegManipEnv(gym.Env):
     def _require_episode(self) -> None:
         if self.scene is None:
             raise RuntimeError("call reset() before using the environment")
+
+
+class _ExecutorScoped:
+    """A policy whose reachability queries see the env's start-phase executor (the one it acts with)."""
+
+    def __init__(self, policy, env, executor_attribute: str):
+        self.policy, self.env, self.attribute = policy, env, executor_attribute
+
+    def act(self, observation):
+        main = self.env.executor
+        self.env.executor = getattr(self.env, self.attribute)
+        try:
+            return self.policy.act(observation)
+        finally:
+            self.env.executor = main
 
 
 ENV_IDS = {

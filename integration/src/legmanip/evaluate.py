@@ -21,7 +21,7 @@ import legmanip
 import legsim
 import pcpolicy
 import ptreg
-from legmanip.env import EnvConfig, LegManipEnv, parse_executor_overrides
+from legmanip.env import START_PHASES, EnvConfig, LegManipEnv, parse_executor_overrides
 from legmanip.methods import METHODS, RANKED_METHODS, method_legs
 from legmanip.reach_filter import ReachabilityFilter
 from legmanip.report import wilson_interval
@@ -108,8 +108,10 @@ def run_episodes(env: LegManipEnv, policy, n: int, seed: int, progress: bool = F
     for i, episode in enumerate(drawn):
         started = time.perf_counter()
         obs, info = env.reset(seed=reset_seed(seed, i), options={"episode": episode})
-        falls = unreachable = steps = 0
-        done = info["is_success"]
+        # A start phase (EnvConfig.start_phase) acts before the policy; its steps and failures count.
+        steps = info["steps"]
+        falls, unreachable = info.get("start_falls", 0), info.get("start_unreachable", 0)
+        done = info["is_success"] or info["fell"] or falls > 0
         while not done:
             action = policy.act(pcpolicy.Observation.from_dict(obs))
             vector = pcpolicy.spaces.encode_action(action, env.config.legs)
@@ -180,6 +182,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--task-set", action="append", default=None, metavar="NAME=VALUE",
                         help="override a task setting (repeatable; ranges as LO,HI), e.g. object_friction=1.0; "
                              "recorded in the JSON, and the report keeps such rows apart")
+    parser.add_argument("--start-checkpoint", default="", metavar="POLICY_PT",
+                        help="the trained flip policy of --start-phase policy-flip")
+    parser.add_argument("--start-phase", default="", choices=START_PHASES,
+                        help="flip tasks: 'planning-flip' lets the planning baseline flip first, 'policy-flip' the "
+                             "trained flip policy --start-checkpoint (with the task's executor), then the method "
+                             "acts (EnvConfig.start_phase); recorded in the JSON, and the report keeps such rows apart")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
     parser.add_argument("--progress", action="store_true")
@@ -200,7 +208,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(str(error))
     config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(args.method),
                        task_overrides=tuple(overrides.items()), executor_overrides=executor_overrides,
-                       pose_source=args.pose_source)
+                       pose_source=args.pose_source, start_phase=args.start_phase,
+                       start_checkpoint=args.start_checkpoint)
     env = LegManipEnv(config)
     # With a lateral offset, the policy trained with lateral offsets (where one ships) acts.
     bundled = (bundled_checkpoint(args.task, args.method, LATERAL_VARIANT if args.lateral_offset else None)
@@ -217,7 +226,8 @@ def main(argv: list[str] | None = None) -> int:
                        pose_source=args.pose_source, checkpoint=str(args.checkpoint) if args.checkpoint else None,
                        bundled_checkpoint=bundled.name if bundled else None,
                        lateral_offset_m=list(args.lateral_offset) if args.lateral_offset else None,
-                       task_overrides=dict(task_overrides) or None,
+                       task_overrides=dict(task_overrides) or None, start_phase=args.start_phase or None,
+                       start_checkpoint=args.start_checkpoint or None,
                        reach_filter=filtered, reach_filter_stats=policy.stats() if filtered else None,
                        executor_overrides=dict(executor_overrides) or None,
                        executor=dataclasses.asdict(env.executor_config), versions=component_versions())

@@ -269,6 +269,11 @@ class FullExecutor(_ReachabilityMixin):
         started = time.perf_counter()
         sim, config = scene.sim, self.config
         controller = scene.executor_state["controller"]
+        # The scene's controller was made by the executor that prepared it; this primitive runs with this
+        # executor's approach (an env's start phase flips with the task's clearance, its caller pushes with another).
+        if controller.config.approach_clearance != self.controller_config.approach_clearance:
+            controller.config = dataclasses.replace(controller.config,
+                                                    approach_clearance=self.controller_config.approach_clearance)
         t0 = sim.time
         push = np.asarray(motion, dtype=np.float64) * config.motion_scale_m
         while controller.poll_event() is not None:  # events of earlier commands (the stand) are history

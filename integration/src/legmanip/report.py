@@ -73,7 +73,8 @@ def checkpoint_tag(path: str) -> str:
 def task_label(result: dict) -> str:
     """Returns the task name, with the leg-selection ablation's lateral object offset (cm), the object
     directory that replaced the standard set (`legmanip eval --objects`) and the task settings the run changed
-    (`legmanip eval --task-set`) where any were set."""
+    (`legmanip eval --task-set`) where any were set, and a start phase in which another method acted first
+    (`legmanip eval --start-phase`)."""
     label = result["task"]
     offset = result.get("lateral_offset_m")
     if offset:
@@ -86,6 +87,10 @@ def task_label(result: dict) -> str:
                     for name, value in result["task_overrides"].items()}
         label += " (" + ", ".join(f"{name}=" + ",".join(f"{v:g}" for v in values)
                                   for name, values in sorted(settings.items())) + ")"
+    if result.get("start_phase") == "planning-flip":
+        label += " (planning flips first)"
+    elif result.get("start_phase") == "policy-flip":
+        label += f" (flip policy {Path(result.get('start_checkpoint') or '?').name} first)"
     return label
 
 
@@ -117,13 +122,15 @@ def markdown_table(results: list[dict]) -> str:
 def coverage(results: list[dict]) -> dict[tuple[str, str, str], list[dict]]:
     """Returns the full-fidelity rows of each (task, sim, method) cell of the paper's comparison; a cell with no
     row maps to []. Left out: lateral-offset ablations, multi-object rows not on the held-out objects, and rows on
-    another object directory or with changed task settings (they are not the paper's task)."""
+    another object directory or with changed task settings (they are not the paper's task), and rows with a start
+    phase (another method acted first)."""
     cells: dict[tuple[str, str, str], list[dict]] = {
         (task, sim, method): [] for task in TASK_NAMES for sim in COVERAGE_SIMS for method in COVERAGE_METHODS}
     for r in results:
         key = (r["task"], r.get("sim", "mujoco"), r["method"])
         held_out = not r["task"].startswith("multi-") or r.get("split") == "test"
-        standard_task = not (r.get("lateral_offset_m") or r.get("objects_dir") or r.get("task_overrides"))
+        standard_task = not (r.get("lateral_offset_m") or r.get("objects_dir") or r.get("task_overrides")
+                             or r.get("start_phase"))
         if key in cells and r.get("fidelity", "full") == "full" and standard_task and held_out:
             cells[key].append(r)
     return cells

@@ -25,7 +25,7 @@ from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
 import pcpolicy
-from legmanip.env import EnvConfig, LegManipEnv, parse_executor_overrides
+from legmanip.env import START_PHASES, EnvConfig, LegManipEnv, parse_executor_overrides
 from legmanip.evaluate import bundled_checkpoint, make_policy, run_episodes, summarise, with_reach_filter
 from legmanip.executor import ExecutorConfig
 from legmanip.methods import RANKED_METHODS, TRAINABLE_METHODS, method_legs
@@ -302,6 +302,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--task-set", action="append", default=None, metavar="NAME=VALUE",
                         help="override a task setting (repeatable; ranges as LO,HI), e.g. object_friction=1.0 or "
                              "box_height=0.05,0.10; recorded in train_config.json and checked on --resume")
+    parser.add_argument("--start-checkpoint", default="", metavar="POLICY_PT",
+                        help="the trained flip policy of --start-phase policy-flip")
+    parser.add_argument("--start-phase", default="", choices=START_PHASES,
+                        help="start-state curriculum for the push after a flip (flip tasks): 'planning-flip' begins "
+                             "each episode once the planning baseline's flip has brought the goal face up, "
+                             "'policy-flip' once the trained flip policy --start-checkpoint's has "
+                             "(EnvConfig.start_phase); the periodic evaluations start the same way")
     parser.add_argument("--learner-threads", type=int, default=None,
                         help="torch threads for the gradient updates (default: every core; SB3 alternates "
                              "collecting and updating, so the env workers, one thread each, are idle then)")
@@ -332,7 +339,8 @@ def main(argv: list[str] | None = None) -> int:
     overrides = dict(task_overrides) | ({"lateral_offset_m": tuple(args.lateral_offset)} if args.lateral_offset else {})
     env_config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=legs,
                            executor=ExecutorConfig(proxy_dt=args.proxy_dt), task_overrides=tuple(overrides.items()),
-                           executor_overrides=executor_overrides)
+                           executor_overrides=executor_overrides, start_phase=args.start_phase,
+                           start_checkpoint=str(args.start_checkpoint))
     motion_scale_m = env_config.executor_config().motion_scale_m
     checkpoint = args.out / "checkpoint"
     if args.resume and (checkpoint / "model.zip").exists():  # refused before any environment starts
@@ -340,6 +348,8 @@ def main(argv: list[str] | None = None) -> int:
             "task": args.task, "method": args.method, "fidelity": args.fidelity, "sim": args.sim,
             "proxy_dt": args.proxy_dt, "lateral_offset_m": args.lateral_offset,
             "task_overrides": dict(task_overrides) or None,
+            "start_phase": args.start_phase or None,
+            "start_checkpoint": _sha256(Path(args.start_checkpoint)) if args.start_checkpoint else None,
             "executor": dataclasses.asdict(env_config.executor_config())})
     prior, prior_checkpoint = None, None
     if args.prior is not None:  # refused before any environment starts
@@ -386,6 +396,8 @@ def main(argv: list[str] | None = None) -> int:
             "proxy_dt": args.proxy_dt, "lateral_offset_m": args.lateral_offset,
             "task_overrides": dict(task_overrides) or None,
             "executor_overrides": dict(executor_overrides) or None,
+            "start_phase": args.start_phase or None,
+            "start_checkpoint": _sha256(Path(args.start_checkpoint)) if args.start_checkpoint else None,
             "executor": dataclasses.asdict(env_config.executor_config()),
             "learning_starts": learning_starts, "legmanip": _versions(),
             "prior": args.prior, "prior_fraction": args.prior_fraction if args.prior else None,
