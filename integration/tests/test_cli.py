@@ -105,6 +105,7 @@ def test_eval_start_phase_counts_the_planners_flip_and_the_report_keeps_it_apart
     result = json.loads(out.read_text())
     assert result["start_phase"] == "planning-flip"
     assert result["per_episode"][0]["steps"] >= 2  # the flip, then at least one push
+    assert result["per_episode"][0]["start_phase_ok"] is True and result["start_phase_ok"] == 1
     assert report.task_label(result) == "box-flip-push (planning flips first)"
     full = result | {"fidelity": "full"}
     assert report.coverage([full])[("box-flip-push", "mujoco", "planning")] == []

@@ -191,3 +191,14 @@ def test_periodic_evaluation_acts_as_legmanip_eval_does(tmp_path, capsys):
     assert [e["steps"] for e in evals] == [2] and evals[0]["episodes"] == 1
     assert evals[0]["reach_filter"] is True
     assert 0.0 <= evals[0]["success_rate"] <= 1.0 and evals[0]["mean_steps"] >= 1
+
+
+def test_low_push_prior_is_the_planner_pushing_low_and_horizontal():
+    import pcpolicy
+    from legmanip import train
+
+    prior = train.make_prior("low-push", "box-flip-push", ("FL", "FR"), None, 0, 0.12)
+    assert isinstance(prior, pcpolicy.PlanningPolicy) and prior.legs == ("FL", "FR")
+    assert prior.contact_height == train.LOW_PUSH_HEIGHT_M == 0.03 and prior.push_down == 0.0
+    with pytest.raises(ValueError, match="unknown prior 'lowpush'"):
+        train.make_prior("lowpush", "box-flip-push", ("FL",), None, 0, 0.12)

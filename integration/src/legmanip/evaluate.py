@@ -93,6 +93,7 @@ class EpisodeOutcome:
     falls: int
     unreachable: int
     wall_s: float
+    start_phase_ok: bool | None = None  # with a start phase: whether its flip brought the goal face up
 
 
 def reset_seed(seed: int, index: int) -> int:
@@ -125,7 +126,8 @@ def run_episodes(env: LegManipEnv, policy, n: int, seed: int, progress: bool = F
         outcomes.append(EpisodeOutcome(index=i, object_name=name, success=bool(info["is_success"]),
                                        final_flow_m=info["mean_flow_m"],
                                        steps=steps, falls=falls, unreachable=unreachable,
-                                       wall_s=time.perf_counter() - started))
+                                       wall_s=time.perf_counter() - started,
+                                       start_phase_ok=info.get("start_phase_ok")))
         if progress:
             print(f"episode {i}: success={outcomes[-1].success} flow={outcomes[-1].final_flow_m:.3f} m "
                   f"steps={steps}", file=sys.stderr)
@@ -151,9 +153,14 @@ def summarise(outcomes: list[EpisodeOutcome], **header) -> dict:
         "falls": int(sum(o.falls for o in outcomes)),
         "unreachable": int(sum(o.unreachable for o in outcomes)),
         "wall_s": float(sum(o.wall_s for o in outcomes)),
+        # with a start phase: in how many episodes its flip brought the goal face up
+        "start_phase_ok": (None if all(o.start_phase_ok is None for o in outcomes)
+                           else int(sum(bool(o.start_phase_ok) for o in outcomes))),
         "per_episode": [{"index": o.index, "object": o.object_name, "success": o.success,
                          "final_flow_m": round(float(o.final_flow_m), 5), "steps": o.steps,
-                         "unreachable": o.unreachable, "falls": o.falls} for o in outcomes],
+                         "unreachable": o.unreachable, "falls": o.falls}
+                        | ({} if o.start_phase_ok is None else {"start_phase_ok": o.start_phase_ok})
+                        for o in outcomes],
     }
 
 

@@ -45,7 +45,12 @@ def method_overrides(method: str, motion_scale_m: float) -> dict:
 
 
 #: Behaviour priors `legmanip train --prior` can act with.
-PRIORS = ("planning", "flow")
+PRIORS = ("planning", "low-push", "flow")
+#: The low-push prior's contact height above the object's lowest point (m): the foot, a 2.3 cm sphere, meets an
+#: upright face no lower than its radius, and a box standing on its side at friction 1.0 slides while the contact is
+#: below about half its base (2-5 cm). Session 16's probe: after the planner's flip, 8 of 20 box-flip-push episodes
+#: succeed with these pushes against 2 of 20 with the standing-box push policy.
+LOW_PUSH_HEIGHT_M = 0.03
 
 
 def make_prior(name: str, task: str, legs: tuple[str, ...], checkpoint: Path | None, seed: int,
@@ -53,6 +58,9 @@ def make_prior(name: str, task: str, legs: tuple[str, ...], checkpoint: Path | N
     """Returns the behaviour prior `name` acting over `legs`; a flow prior with other legs, or none to load, raises."""
     if name == "planning":
         return pcpolicy.PlanningPolicy(legs=legs, motion_scale=motion_scale_m)
+    if name == "low-push":  # the planner's pushes, horizontal and low on the trailing side; its flips unchanged
+        return pcpolicy.PlanningPolicy(legs=legs, motion_scale=motion_scale_m, contact_height=LOW_PUSH_HEIGHT_M,
+                                       push_down=0.0)
     if name != "flow":
         raise ValueError(f"unknown prior {name!r}; expected one of {PRIORS}")
     try:
@@ -281,7 +289,8 @@ def main(argv: list[str] | None = None) -> int:
                              "task); the replay buffer, optimisers and counters start empty")
     parser.add_argument("--prior", default=None, choices=PRIORS,
                         help="behaviour prior: a fraction --prior-fraction of rollout steps, warm-up included, act "
-                             "with 'planning' (the scripted planner over this method's legs) or 'flow' (a trained "
+                             "with 'planning' (the scripted planner over this method's legs), 'low-push' (the "
+                             "planner pushing horizontally 3 cm above the object's lowest point) or 'flow' (a trained "
                              "flow baseline: learned location, goal-flow motion; --prior-checkpoint) plus the "
                              "motion noise, so that the replay buffer holds its pushes; TD3 learns off-policy")
     parser.add_argument("--prior-fraction", type=float, default=0.25)

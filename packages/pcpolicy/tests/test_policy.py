@@ -145,6 +145,25 @@ def test_planning_baseline_pushes_centre_of_trailing_side():
     assert env.mean_flow() < before / 2
 
 
+def test_planning_baseline_pushes_low_at_a_set_contact_height():
+    """contact_height puts the push contact that far above the lowest point, still on the trailing side's centre
+    line; bad heights are named."""
+    config = dataclasses.replace(tiny_env_config(), n_object=400, yaw_range_deg=(0.0, 0.0))
+    env = PushBoxEnv(config, seed=0)
+    obs = Observation.from_dict(env.reset(seed=0)[0])
+    centre, _ = env.box_pose
+    length, _, _ = env.box_size
+    lowest = obs.object_points[:, 2].min()
+    action = PlanningPolicy(("FL", "FR"), motion_scale=0.12, contact_height=0.01, push_down=0.0).act(obs)
+    point = obs.object_points[action.point_index]
+    assert point[2] - lowest == pytest.approx(0.01, abs=0.008)
+    assert point[0] == pytest.approx(centre[0] - length / 2, abs=0.01) and abs(point[1] - centre[1]) < 0.015
+    assert action.motion[0] > 0.5 and action.motion[2] == 0.0
+    for bad in (-0.01, float("nan")):
+        with pytest.raises(ValueError, match="contact_height"):
+            PlanningPolicy(("FL",), contact_height=bad)
+
+
 def _visible_cube_flip(half: float, seed: int, pivot, rotation, shift=(0.0, 0.0, 0.0)):
     """A cube's top, robot-facing and left faces (600 points) whose goal turns it by `rotation` about `pivot`
     and then moves it by `shift`; returns (points, observation)."""

@@ -266,6 +266,11 @@ class PlanningPolicy(PointCloudPolicy):
     fixed downward component. Flip (the goal tilts the object's up axis by more than ``flip_tilt_deg``):
     contact = midpoint of the top edge on the side opposite the flip direction, motion along the flip
     direction. The leg is the one on the contact's side (y > 0: first leg, else the last leg).
+
+    ``contact_height`` (m, default None: the paper's side centre) instead puts the push contact that far above
+    the cloud's lowest point, on the side facing away from the goal and nearest the line through the cloud's
+    centre along the goal direction: a low push slides an object that a push at mid-side would tip over (a box
+    standing on its side on a high-friction floor slides only while the contact is below about half its base).
     """
 
     def __init__(
@@ -277,15 +282,19 @@ class PlanningPolicy(PointCloudPolicy):
         push_down: float = 0.2,
         flip_tilt_deg: float = 45.0,
         side_band: float = 0.15,
+        contact_height: float | None = None,
     ):
         if motion_scale <= 0:
             raise ValueError(f"motion_scale must be > 0, got {motion_scale}")
+        if contact_height is not None and not (np.isfinite(contact_height) and contact_height >= 0.0):
+            raise ValueError(f"contact_height must be None or a finite height >= 0 (m), got {contact_height}")
         self.legs = tuple(legs)
         self.motion_scale = float(motion_scale)
         self.push_gain = float(push_gain)
         self.push_down = float(push_down)
         self.flip_tilt_deg = float(flip_tilt_deg)
         self.side_band = float(side_band)
+        self.contact_height = None if contact_height is None else float(contact_height)
 
     def _leg_for(self, point: np.ndarray) -> str:
         return self.legs[0] if point[1] >= 0.0 or len(self.legs) == 1 else self.legs[-1]
@@ -302,6 +311,18 @@ class PlanningPolicy(PointCloudPolicy):
         centre = band.mean(axis=0)
         candidates = np.flatnonzero(in_band)
         return int(candidates[np.argmin(np.linalg.norm(band - centre, axis=1))])
+
+    def _low_back_point(self, points: np.ndarray, direction: np.ndarray) -> int:
+        """Index of the point at ``contact_height`` above the lowest point (within 8 mm; all points if fewer
+        than 3 are), extreme against ``direction`` (within 1 cm) and nearest the centre line along it."""
+        centred = points - points.mean(axis=0)
+        rows = np.flatnonzero(np.abs(points[:, 2] - points[:, 2].min() - self.contact_height) < 0.008)
+        if len(rows) < 3:
+            rows = np.arange(len(points))
+        along = centred[rows] @ direction
+        back = rows[along <= along.min() + 0.01]
+        side = np.array([-direction[1], direction[0], 0.0])
+        return int(back[np.argmin(np.abs(centred[back] @ side))])
 
     def is_flip(self, observation: Observation) -> bool:
         """Whether the goal tilts the object's vertical axis by more than ``flip_tilt_deg``."""
@@ -331,7 +352,8 @@ class PlanningPolicy(PointCloudPolicy):
             horizontal = np.array([mean_flow[0], mean_flow[1], 0.0])
             distance = np.linalg.norm(horizontal)
             direction = horizontal / max(distance, 1e-9)
-            index = self._band_centre(points, direction, low_side=True)
+            index = (self._band_centre(points, direction, low_side=True) if self.contact_height is None
+                     else self._low_back_point(points, direction))
             magnitude = min(1.0, self.push_gain * distance / self.motion_scale)
             motion = direction * magnitude
             motion[2] = -self.push_down
