@@ -200,5 +200,6 @@ def test_low_push_prior_is_the_planner_pushing_low_and_horizontal():
     prior = train.make_prior("low-push", "box-flip-push", ("FL", "FR"), None, 0, 0.12)
     assert isinstance(prior, pcpolicy.PlanningPolicy) and prior.legs == ("FL", "FR")
     assert prior.contact_height == train.LOW_PUSH_HEIGHT_M == 0.03 and prior.push_down == 0.0
+    assert prior.flip_lift == train.LOW_PUSH_FLIP_LIFT == 0.55
     with pytest.raises(ValueError, match="unknown prior 'lowpush'"):
         train.make_prior("lowpush", "box-flip-push", ("FL",), None, 0, 0.12)

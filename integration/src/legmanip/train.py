@@ -51,6 +51,10 @@ PRIORS = ("planning", "low-push", "flow")
 #: below about half its base (2-5 cm). Session 16's probe: after the planner's flip, 8 of 20 box-flip-push episodes
 #: succeed with these pushes against 2 of 20 with the standing-box push policy.
 LOW_PUSH_HEIGHT_M = 0.03
+#: The low-push prior's flip lift (PlanningPolicy.flip_lift): dragged up as well as sideways, a wide flat box tips
+#: instead of sliding. Session 16's probe: one flip step brings the goal face up in 35 of 40 box-flip-push episodes,
+#: against 28 of 40 in up to two steps for the paper's horizontal flip; with the low pushes, 13 of 20 succeed.
+LOW_PUSH_FLIP_LIFT = 0.55
 
 
 def make_prior(name: str, task: str, legs: tuple[str, ...], checkpoint: Path | None, seed: int,
@@ -58,9 +62,9 @@ def make_prior(name: str, task: str, legs: tuple[str, ...], checkpoint: Path | N
     """Returns the behaviour prior `name` acting over `legs`; a flow prior with other legs, or none to load, raises."""
     if name == "planning":
         return pcpolicy.PlanningPolicy(legs=legs, motion_scale=motion_scale_m)
-    if name == "low-push":  # the planner's pushes, horizontal and low on the trailing side; its flips unchanged
+    if name == "low-push":  # the planner, pushing horizontally low on the trailing side and flipping with a lift
         return pcpolicy.PlanningPolicy(legs=legs, motion_scale=motion_scale_m, contact_height=LOW_PUSH_HEIGHT_M,
-                                       push_down=0.0)
+                                       push_down=0.0, flip_lift=LOW_PUSH_FLIP_LIFT)
     if name != "flow":
         raise ValueError(f"unknown prior {name!r}; expected one of {PRIORS}")
     try:
@@ -290,7 +294,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--prior", default=None, choices=PRIORS,
                         help="behaviour prior: a fraction --prior-fraction of rollout steps, warm-up included, act "
                              "with 'planning' (the scripted planner over this method's legs), 'low-push' (the "
-                             "planner pushing horizontally 3 cm above the object's lowest point) or 'flow' (a trained "
+                             "planner pushing horizontally 3 cm above the object's lowest point and flipping with an "
+                             "upward lift) or 'flow' (a trained "
                              "flow baseline: learned location, goal-flow motion; --prior-checkpoint) plus the "
                              "motion noise, so that the replay buffer holds its pushes; TD3 learns off-policy")
     parser.add_argument("--prior-fraction", type=float, default=0.25)

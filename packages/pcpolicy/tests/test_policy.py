@@ -190,6 +190,17 @@ def test_planning_baseline_flips_at_top_edge():
     assert action.motion[0] > 0.9
 
 
+def test_planning_flip_lift_tilts_the_flip_motion_up_and_keeps_its_direction():
+    points, obs = _visible_cube_flip(0.05, 0, pivot=[0.05, 0.0, -0.05],
+                                     rotation=[[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
+    flat, lifted = PlanningPolicy(("FL",)).act(obs), PlanningPolicy(("FL",), flip_lift=0.6).act(obs)
+    assert lifted.point_index == flat.point_index
+    np.testing.assert_allclose(lifted.motion, [0.8 * flat.motion[0], 0.8 * flat.motion[1], 0.6], atol=1e-9)
+    for bad in (1.0, -0.1, float("nan")):
+        with pytest.raises(ValueError, match="flip_lift"):
+            PlanningPolicy(("FL",), flip_lift=bad)
+
+
 def test_planning_flip_direction_ignores_the_goal_translation():
     # The box tips over its right bottom edge (+90 deg about x: the top goes to -y) and its goal is also 15 cm
     # ahead, as in box-flip-push: the push must be sideways, from the top's left edge, not forward.

@@ -271,6 +271,9 @@ class PlanningPolicy(PointCloudPolicy):
     the cloud's lowest point, on the side facing away from the goal and nearest the line through the cloud's
     centre along the goal direction: a low push slides an object that a push at mid-side would tip over (a box
     standing on its side on a high-friction floor slides only while the contact is below about half its base).
+    ``flip_lift`` (default 0, the paper's horizontal flip) gives the flip motion that upward component, the
+    horizontal part scaled to keep it a unit vector: the foot then drags the trailing top edge up as it pushes, which
+    tips a wide, flat box that a horizontal push only slides.
     """
 
     def __init__(
@@ -283,6 +286,7 @@ class PlanningPolicy(PointCloudPolicy):
         flip_tilt_deg: float = 45.0,
         side_band: float = 0.15,
         contact_height: float | None = None,
+        flip_lift: float = 0.0,
     ):
         if motion_scale <= 0:
             raise ValueError(f"motion_scale must be > 0, got {motion_scale}")
@@ -295,6 +299,9 @@ class PlanningPolicy(PointCloudPolicy):
         self.flip_tilt_deg = float(flip_tilt_deg)
         self.side_band = float(side_band)
         self.contact_height = None if contact_height is None else float(contact_height)
+        if not (np.isfinite(flip_lift) and 0.0 <= flip_lift < 1.0):
+            raise ValueError(f"flip_lift must be in [0, 1), got {flip_lift}")
+        self.flip_lift = float(flip_lift)
 
     def _leg_for(self, point: np.ndarray) -> str:
         return self.legs[0] if point[1] >= 0.0 or len(self.legs) == 1 else self.legs[-1]
@@ -346,7 +353,8 @@ class PlanningPolicy(PointCloudPolicy):
             direction = direction / max(np.linalg.norm(direction), 1e-9)
             top_indices = np.flatnonzero(top)
             index = int(top_indices[self._band_centre(points[top_indices], direction, low_side=True)])
-            motion = np.array([direction[0], direction[1], 0.0])
+            horizontal = np.sqrt(1.0 - self.flip_lift**2)
+            motion = np.array([horizontal * direction[0], horizontal * direction[1], self.flip_lift])
         else:
             mean_flow = flow.mean(axis=0)
             horizontal = np.array([mean_flow[0], mean_flow[1], 0.0])
