@@ -5,9 +5,11 @@
     python results/2026-12-17-s16/flip-probe/scripted_flip_push.py N FLIP_LIFT CONTACT_HEIGHT_M [same]
 
 With `same`, every step runs with the task's executor (the 3.5 cm clearance), as `legmanip eval` does.
+FIDELITY (env var, default proxy): proxy or full.
 """
 import dataclasses
 import json
+import os
 import sys
 
 import pcpolicy
@@ -18,12 +20,13 @@ from legmanip.tasks import episodes
 
 n, lift, height = int(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3])
 same = len(sys.argv) > 4 and sys.argv[4] == "same"
-env = LegManipEnv(EnvConfig(task="box-flip-push", fidelity="proxy", legs=("FL", "FR")))
+fidelity = os.environ.get("FIDELITY", "proxy")
+env = LegManipEnv(EnvConfig(task="box-flip-push", fidelity=fidelity, legs=("FL", "FR")))
 policy = pcpolicy.PlanningPolicy(legs=("FL", "FR"), motion_scale=env.executor_config.motion_scale_m,
                                  flip_lift=lift, contact_height=height, push_down=0.0)
 flip_executor = env.executor
 push_executor = (flip_executor if same else
-                 make_executor("proxy", dataclasses.replace(env.executor_config, approach_clearance_m=0.0)))
+                 make_executor(fidelity, dataclasses.replace(env.executor_config, approach_clearance_m=0.0)))
 outcomes = []
 for i, episode in enumerate(episodes(env.task, n, 0)):
     env.executor = flip_executor
@@ -43,6 +46,6 @@ for i, episode in enumerate(episodes(env.task, n, 0)):
                                    wall_s=0.0))
     print(json.dumps({"episode": i, "success": bool(info["is_success"]), "flow_cm": flows, "unreachable": unreachable}),
           flush=True)
-result = summarise(outcomes, flip_lift=lift, contact_height_m=height, one_executor=same)
-print(json.dumps({k: result[k] for k in ("flip_lift", "contact_height_m", "one_executor", "episodes", "success_rate", "ci95",
+result = summarise(outcomes, flip_lift=lift, contact_height_m=height, one_executor=same, fidelity=fidelity)
+print(json.dumps({k: result[k] for k in ("fidelity", "flip_lift", "contact_height_m", "one_executor", "episodes", "success_rate", "ci95",
                                          "mean_final_flow_m", "unreachable")}))
