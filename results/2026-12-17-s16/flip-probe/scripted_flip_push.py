@@ -14,7 +14,7 @@ import sys
 
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv, make_executor
-from legmanip.evaluate import reset_seed, summarise, EpisodeOutcome
+from legmanip.evaluate import EpisodeOutcome, reset_seed, summarise
 from legmanip.flow import residual_tilt_deg
 from legmanip.tasks import episodes
 

@@ -5,12 +5,16 @@ push from each start state: contact at the back face's middle at height H above 
 (X, 0, Z) * motion_scale. Prints the box's travel, tilt and the flow left.
 usage: probe.py FRICTION N  (heights and motions below)
 """
-import json, sys
+import json
+import sys
+
 import numpy as np
+
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
 from legmanip.evaluate import reset_seed
 from legmanip.tasks import episodes
+
 sys.path.insert(0, "tools")
 from push_motion import tilt_and_turn_deg
 
