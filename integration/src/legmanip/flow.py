@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+import pcpolicy
 from legmanip.geometry import invert, transform_points
 
 
@@ -57,23 +58,13 @@ def box_surface_points(size: tuple[float, float, float], n: int = 600, seed: int
     return points
 
 
-def residual_tilt_deg(object_points: np.ndarray, flow: np.ndarray) -> float:
-    """Returns the tilt (deg) still to be done: the angle by which the rotation that best carries the object
-    points onto points + goal flow (Kabsch, least squares) moves the vertical.
 
-    Near 90 before a flip's 90° turn, near 0 once the goal face is up, whatever turn about the vertical is left.
+def residual_tilt_deg(object_points: np.ndarray, flow: np.ndarray) -> float:
+    """Returns the tilt (deg) still to be done (pcpolicy.goal_tilt_deg, the test the planner flips by): the angle by
+    which the rotation that best carries the object points onto points + goal flow moves the vertical.
 
     Args:
       object_points: (N, 3) object points in the robot frame (z up), m.
       flow: (N, 3) their goal flow, same frame, m.
     """
-    p, f = np.asarray(object_points, dtype=np.float64), np.asarray(flow, dtype=np.float64)
-    if p.ndim != 2 or p.shape[1] != 3 or f.shape != p.shape or len(p) < 3:
-        raise ValueError(f"need (N >= 3, 3) points and flow of the same shape, got {p.shape} and {f.shape}")
-    q = p + f
-    if not np.all(np.isfinite(q)):
-        raise ValueError("residual_tilt_deg got non-finite points or flow")
-    u, _, vt = np.linalg.svd((p - p.mean(0)).T @ (q - q.mean(0)))
-    d = np.sign(np.linalg.det(vt.T @ u.T))
-    rotation = vt.T @ np.diag([1.0, 1.0, d]) @ u.T
-    return float(np.degrees(np.arccos(np.clip(rotation[2, 2], -1.0, 1.0))))
+    return pcpolicy.goal_tilt_deg(object_points, flow)

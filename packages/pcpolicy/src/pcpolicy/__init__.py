@@ -27,6 +27,7 @@ from .policy import (  # noqa: E402
     PointCloudPolicy,
     Policy,
     RandomLocationPolicy,
+    goal_tilt_deg,
     shipped_checkpoint,
 )
 from .spaces import Action, Observation, action_space, decode_action, encode_action, observation_space  # noqa: E402
@@ -34,6 +35,7 @@ from .td3 import HybridReplayBuffer, HybridTD3, PointCloudTD3Policy  # noqa: E40
 
 __all__ = [
     "__version__",
+    "goal_tilt_deg",
     "spaces",
     "Observation",
     "Action",

@@ -258,6 +258,24 @@ def _kabsch_rotation(source: np.ndarray, target: np.ndarray) -> np.ndarray:
     return vt.T @ np.diag([1.0, 1.0, d]) @ u.T
 
 
+def goal_tilt_deg(object_points: np.ndarray, goal_flow: np.ndarray) -> float:
+    """Returns the tilt (deg) the goal still asks for: the angle by which the rotation that best carries the points
+    onto points + flow (Kabsch, least squares) moves the vertical. ~90 before a 90° flip, ~0 once the goal face is
+    up, whatever turn about the vertical is left.
+
+    Args:
+      object_points: (N >= 3, 3) object points, z up (m).
+      goal_flow: (N, 3) their goal flow, same frame (m).
+    """
+    points, flow = np.asarray(object_points, dtype=np.float64), np.asarray(goal_flow, dtype=np.float64)
+    if points.ndim != 2 or points.shape[1] != 3 or flow.shape != points.shape or len(points) < 3:
+        raise ValueError(f"need (N >= 3, 3) points and flow of the same shape, got {points.shape} and {flow.shape}")
+    if not (np.all(np.isfinite(points)) and np.all(np.isfinite(flow))):
+        raise ValueError("goal_tilt_deg got non-finite points or flow")
+    rotation = _kabsch_rotation(points, points + flow)
+    return float(np.degrees(np.arccos(np.clip(rotation[2, 2], -1.0, 1.0))))
+
+
 class PlanningPolicy(PointCloudPolicy):
     """Scripted baseline as the paper describes it.
 
@@ -333,10 +351,7 @@ class PlanningPolicy(PointCloudPolicy):
 
     def is_flip(self, observation: Observation) -> bool:
         """Whether the goal tilts the object's vertical axis by more than ``flip_tilt_deg``."""
-        rotation = _kabsch_rotation(
-            observation.object_points, observation.object_points + observation.goal_flow
-        )
-        tilt = np.degrees(np.arccos(np.clip(rotation[2, 2], -1.0, 1.0)))
+        tilt = goal_tilt_deg(observation.object_points, observation.goal_flow)
         return bool(tilt > self.flip_tilt_deg)
 
     def act(self, observation: Observation | dict[str, Any]) -> Action:
