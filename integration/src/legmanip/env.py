@@ -150,7 +150,7 @@ class LegManipEnv(gym.Env):
                 if tuple(flip_policy.legs) != tuple(self.config.legs):
                     raise ValueError(f"start_checkpoint {self.config.start_checkpoint} acts with legs "
                                      f"{tuple(flip_policy.legs)}, this env with {tuple(self.config.legs)}")
-                self._start_policy = _ExecutorScoped(ReachabilityFilter(flip_policy, self), self, "_start_executor")
+                self._start_policy = ReachabilityFilter(flip_policy, _ReachOf(self, self._start_executor))
         self._start_phase_ok: bool | None = None
         self._start_counts = {"start_unreachable": 0, "start_falls": 0}
         self._rng = np.random.default_rng()
@@ -179,16 +179,19 @@ class LegManipEnv(gym.Env):
         self._require_episode()
         return self._observation
 
-    def reachable_actions(self, leg: str, point_indices: np.ndarray, motions: np.ndarray) -> np.ndarray:
+    def reachable_actions(self, leg: str, point_indices: np.ndarray, motions: np.ndarray,
+                          executor=None) -> np.ndarray:
         """Returns (K,) bool: whether touching object points `point_indices` (K,) of the last observation with
-        `leg` and pushing by `motions` (K, 3) in [-1, 1] would pass the controller's reachability test."""
+        `leg` and pushing by `motions` (K, 3) in [-1, 1] would pass the controller's reachability test, as
+        `executor` runs it (default: this env's; the start phase asks its own)."""
         self._require_episode()
         if leg not in self.config.legs:
             raise ValueError(f"leg {leg!r} is not one of this env's legs {self.config.legs}")
+        executor = self.executor if executor is None else executor
         indices = np.asarray(point_indices, dtype=np.int64)
         contacts = self._observation.object_points[indices].astype(np.float64)
-        pushes = np.asarray(motions, dtype=np.float64) * self.executor_config.motion_scale_m
-        return self.executor.reachable(self.scene, leg, contacts, pushes)
+        pushes = np.asarray(motions, dtype=np.float64) * executor.config.motion_scale_m
+        return executor.reachable(self.scene, leg, contacts, pushes)
 
     def mean_flow(self) -> float:
         """Returns the object's current mean flow to its goal (m), from the simulator's ground truth."""
@@ -329,19 +332,15 @@ class LegManipEnv(gym.Env):
             raise RuntimeError("call reset() before using the environment")
 
 
-class _ExecutorScoped:
-    """A policy whose reachability queries see the env's start-phase executor (the one it acts with)."""
+class _ReachOf:
+    """The env's reachability test as another executor (the start phase's) answers it, for a ReachabilityFilter."""
 
-    def __init__(self, policy, env, executor_attribute: str):
-        self.policy, self.env, self.attribute = policy, env, executor_attribute
+    def __init__(self, env, executor):
+        self.env, self.executor = env, executor
 
-    def act(self, observation):
-        main = self.env.executor
-        self.env.executor = getattr(self.env, self.attribute)
-        try:
-            return self.policy.act(observation)
-        finally:
-            self.env.executor = main
+    def reachable_actions(self, leg: str, point_indices: np.ndarray, motions: np.ndarray) -> np.ndarray:
+        """Returns (K,) bool, as LegManipEnv.reachable_actions with this executor."""
+        return self.env.reachable_actions(leg, point_indices, motions, executor=self.executor)
 
 
 ENV_IDS = {

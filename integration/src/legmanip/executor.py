@@ -38,6 +38,10 @@ class ExecutorConfig:
     # policies were trained with: they push with the foot's way in as much as with the commanded push.
     approach_clearance_m: float = 0.0
     proxy_dt: float = 0.001  # proxy only: simulator and leg-controller period, s (the full robot runs at 1 kHz)
+    # legctl's ControllerConfig.reach_crouch (m): how far the COM shift may lower the trunk when a contact is out
+    # of the level three-leg stance's reach. 0 keeps the trunk at the stand height, as the bundled push policies
+    # were trained and evaluated.
+    reach_crouch_m: float = 0.0
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -126,7 +130,8 @@ class ProxyExecutor(_ReachabilityMixin):
         self.config = config
         self.model = robot_model()
         self.controller_config = dataclasses.replace(legctl.default_config(), dt=config.proxy_dt,
-                                                     approach_clearance=config.approach_clearance_m)
+                                                     approach_clearance=config.approach_clearance_m,
+                                                     reach_crouch=config.reach_crouch_m)
         self.sim_dt = config.proxy_dt
 
     def nominal_base_height(self) -> float:
@@ -168,10 +173,12 @@ class ProxyExecutor(_ReachabilityMixin):
             return PrimitiveResult(leg=leg, contact_base=contact_base, motion_base=push, sim_time_s=sim.time - t0,
                                    wall_time_s=time.perf_counter() - started, **fields)
 
-        # COM shift: the (held) trunk moves to the three-leg pose
+        # COM shift: the (held) trunk moves to the three-leg pose, crouched as the FSM would for this contact
+        stand_state = dataclasses.replace(to_controller_state(sim.state()), base_pos=stand_pose[:3, 3].copy(),
+                                          base_quat=matrix_to_quat(stand_pose[:3, :3]), q=stand_q.copy())
         try:
-            shifted = self.model.com_shift_pose(leg, stand_pose[:3, 3], matrix_to_quat(stand_pose[:3, :3]),
-                                                stand_q, margin=self.controller_config.com_shift_margin)
+            shifted, _ = legctl.manipulation_pose(self.model, self.controller_config, stand_state, leg,
+                                                  np.asarray(contact_base, dtype=np.float64), push)
         except legctl.UnreachableError as error:
             return result(unreachable=True, reason=str(error))
         shifted_pose = make_transform(quat_to_matrix(shifted.base_quat), shifted.base_pos)
@@ -242,7 +249,8 @@ class FullExecutor(_ReachabilityMixin):
         self.config = config
         self.model = robot_model()
         self.controller_config = dataclasses.replace(legctl.default_config(),
-                                                     approach_clearance=config.approach_clearance_m)
+                                                     approach_clearance=config.approach_clearance_m,
+                                                     reach_crouch=config.reach_crouch_m)
         self.sim_dt = self.controller_config.dt
 
     def nominal_base_height(self) -> float:
@@ -270,10 +278,11 @@ class FullExecutor(_ReachabilityMixin):
         sim, config = scene.sim, self.config
         controller = scene.executor_state["controller"]
         # The scene's controller was made by the executor that prepared it; this primitive runs with this
-        # executor's approach (an env's start phase flips with the task's clearance, its caller pushes with another).
-        if controller.config.approach_clearance != self.controller_config.approach_clearance:
-            controller.config = dataclasses.replace(controller.config,
-                                                    approach_clearance=self.controller_config.approach_clearance)
+        # executor's approach and crouch (an env's start phase flips with the task's settings, its caller pushes
+        # with others).
+        own = {name: getattr(self.controller_config, name) for name in ("approach_clearance", "reach_crouch")}
+        if any(getattr(controller.config, name) != value for name, value in own.items()):
+            controller.config = dataclasses.replace(controller.config, **own)
         t0 = sim.time
         push = np.asarray(motion, dtype=np.float64) * config.motion_scale_m
         while controller.poll_event() is not None:  # events of earlier commands (the stand) are history

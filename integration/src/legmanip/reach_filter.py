@@ -18,9 +18,13 @@ from pcpolicy.policy import as_observation
 def scored_maps(policy, observation: pcpolicy.Observation) -> tuple[np.ndarray, np.ndarray]:
     """Returns a policy's scores (N_o, L) and motions (N_o, L, 3) per object point and leg.
 
-    Supports pcpolicy.Policy (critic map at the actor map) and pcpolicy.FlowPolicy (critic map at the goal
-    flow); other policies have no ranking to filter and raise TypeError.
+    Supports pcpolicy.Policy (critic map at the actor map), pcpolicy.FlowPolicy (critic map at the goal
+    flow) and wrappers with their own `scored_maps(observation)` (legmanip.tip_shield.TipShield; -inf marks
+    pairs they rule out); other policies have no ranking to filter and raise TypeError.
     """
+    own = getattr(policy, "scored_maps", None)
+    if callable(own):
+        return own(observation)
     if isinstance(policy, pcpolicy.FlowPolicy):
         motions = policy.flow_motions(observation)
         return policy.policy.critic_map_at(observation, motions), motions
@@ -42,9 +46,11 @@ def first_reachable(reachable, pairs: np.ndarray, motion_map: np.ndarray) -> int
 class ReachabilityFilter(pcpolicy.PointCloudPolicy):
     """The wrapped policy's highest-scoring (point, leg) pair that the env's controller can reach.
 
-    policy: a pcpolicy.Policy or FlowPolicy; env: the LegManipEnv it acts in (queried for reachability at
-    the current robot state); max_candidates: how many top pairs to test before giving up and returning the
-    top pair anyway (the controller then reports it unreachable); chunk: pairs tested per call.
+    policy: a pcpolicy.Policy or FlowPolicy (or a wrapper with `scored_maps`; -inf scores are never chosen);
+    env: the LegManipEnv it acts in, or anything with its `reachable_actions(leg, point_indices, motions)`
+    (queried for reachability at the current robot state); max_candidates: how many top pairs to test before
+    giving up and returning the top pair anyway (the controller then reports it unreachable); chunk: pairs tested
+    per call.
     """
 
     def __init__(self, policy, env, *, max_candidates: int = 64, chunk: int = 8):
@@ -63,9 +69,12 @@ class ReachabilityFilter(pcpolicy.PointCloudPolicy):
         """The best-scoring reachable (point, leg) and its motion; the top pair if none of the tested is."""
         obs = as_observation(observation)
         scores, motions = scored_maps(self.policy, obs)
-        if not np.all(np.isfinite(scores)):
-            raise ValueError("the policy's score map contains NaN or infinite values")
+        if np.any(np.isnan(scores)) or np.any(np.isposinf(scores)):
+            raise ValueError("the policy's score map contains NaN or +inf values")
+        if np.all(np.isneginf(scores)):
+            raise ValueError("the policy's score map rules out every (point, leg) pair (all -inf)")
         order = np.argsort(-scores, axis=None, kind="stable")[: self.max_candidates]
+        order = order[np.isfinite(scores.ravel()[order])]  # -inf: a pair the wrapped policy rules out
         pairs = np.stack(np.unravel_index(order, scores.shape), axis=1)
         for start in range(0, len(pairs), self.chunk):
             chunk = pairs[start:start + self.chunk]

@@ -5,7 +5,17 @@ import dataclasses
 import numpy as np
 import pytest
 
-from legctl import LocoManipController, MPCError, RobotState, default_config, reachable_contacts
+from legctl import (
+    ControllerConfig,
+    LocoManipController,
+    MPCError,
+    RobotState,
+    UnreachableError,
+    crouch_levels,
+    default_config,
+    manipulation_pose,
+    reachable_contacts,
+)
 from legctl.state import matrix_to_quat, rpy_to_matrix, yaw_matrix
 
 FAST = dict(com_shift_time=0.3, lift_time=0.15, touch_time=0.1, push_speed=0.4, push_hold_time=0.05,
@@ -27,6 +37,7 @@ class KinematicPlant:
         self.time = 0.0
         self.rpy_override = None
         self.track_feet = True  # IK the impedance-controlled feet onto their targets
+        self.track_height = False  # the trunk follows the CoM reference's height too (a crouch)
 
     def state(self) -> RobotState:
         rpy = self.rpy_override if self.rpy_override is not None else np.array([0.0, 0.0, self.yaw])
@@ -47,6 +58,8 @@ class KinematicPlant:
         elif com_ref is not None:
             com_w = self.base_pos + rot @ self.model.com_base(self.q)
             self.base_pos[:2] += (com_ref - com_w)[:2]
+            if self.track_height:
+                self.base_pos[2] += (com_ref - com_w)[2]
         targets = controller.foot_targets_world if self.track_feet else np.full((4, 3), np.nan)
         for leg, name in enumerate(self.model.leg_names):
             if np.all(np.isfinite(targets[leg])):
@@ -147,6 +160,68 @@ def test_reachable_contacts_agrees_with_what_the_fsm_accepts(model, fast_control
     # batched call gives the per-row answers; the test has no side effects on a controller
     batch = reachable_contacts(model, fast_controller.config, state, "FL", contacts[:3], motions[:3])
     assert batch.tolist() == answers[:3]
+
+
+# A contact 3 cm above the ground, 45 cm ahead of the trunk: beyond the front-left foot's reach from the level
+# COM-shifted stance (about 43 cm there), within it from a 5 cm crouch (about 47 cm).
+FAR_LOW_CONTACT = np.array([0.45, 0.13, -0.25])
+FORWARD_PUSH = np.array([0.03, 0.0, 0.0])
+
+
+def test_a_crouch_reaches_a_far_low_contact_that_the_level_stance_cannot(model, fast_controller):
+    plant = KinematicPlant(model)
+    _run(plant, fast_controller, 0.05)
+    state = plant.state()
+    level = fast_controller.config
+    crouching = dataclasses.replace(level, reach_crouch=0.05)
+    assert crouch_levels(level) == (0.0,) and crouch_levels(crouching) == (0.0, 0.025, 0.05)
+    assert not reachable_contacts(model, level, state, "FL", FAR_LOW_CONTACT[None], FORWARD_PUSH[None])[0]
+    assert reachable_contacts(model, crouching, state, "FL", FAR_LOW_CONTACT[None], FORWARD_PUSH[None])[0]
+    with pytest.raises(UnreachableError, match="cannot reach"):
+        manipulation_pose(model, level, state, "FL", FAR_LOW_CONTACT, FORWARD_PUSH)
+    pose, drop = manipulation_pose(model, crouching, state, "FL", FAR_LOW_CONTACT, FORWARD_PUSH)
+    assert drop in (0.025, 0.05)
+    assert pose.base_pos[2] == pytest.approx(state.base_pos[2] - drop, abs=2e-3)
+    # a contact the level stance reaches is pushed from the level stance, crouch allowed or not
+    near = np.array([model.hip_positions[0][0] + 0.1, 0.13, -0.2])
+    assert manipulation_pose(model, crouching, state, "FL", near, FORWARD_PUSH)[1] == 0.0
+    # what is out of reach even crouched says so, and how far short it is from the deepest crouch
+    with pytest.raises(UnreachableError, match=r"trunk lowered 5.0 cm\): .* cm short"):
+        manipulation_pose(model, crouching, state, "FL", np.array([0.7, 0.13, -0.25]), FORWARD_PUSH)
+
+
+def test_the_fsm_crouches_to_push_a_far_low_contact_and_stands_back_up(model):
+    config = dataclasses.replace(default_config(), **FAST, reach_crouch=0.05)
+    ctl = LocoManipController(model, config)
+    plant = KinematicPlant(model)
+    plant.track_height = True
+    _run(plant, ctl, 0.05)
+    start = plant.state()
+    contact_w = start.base_pos + start.rotation @ FAR_LOW_CONTACT
+    assert ctl.manipulate("FL", FAR_LOW_CONTACT, FORWARD_PUSH)
+    assert ctl.crouch in (0.025, 0.05)
+    heights, gaps = [], []
+    li = model.leg_index("FL")
+
+    def watch(c):
+        if c.fsm_state == "manipulation":
+            heights.append(plant.base_pos[2])
+            foot = plant.base_pos + yaw_matrix(plant.yaw) @ model.foot_positions_base(plant.q)[li]
+            gaps.append(float(np.linalg.norm(foot - contact_w)))
+        return any(e.kind == "done" and e.command == "manipulate" for e in c.events)
+
+    _run(plant, ctl, 10.0, until=watch)
+    assert any(e.kind == "done" and e.command == "manipulate" for e in ctl.events)
+    assert min(heights) == pytest.approx(start.base_pos[2] - ctl.crouch, abs=5e-3)
+    assert min(gaps) < 0.01, f"the foot came only {min(gaps):.3f} m from the contact"
+    _run(plant, ctl, 1.0)  # QP Stand raises the trunk back to the stand height
+    assert plant.base_pos[2] == pytest.approx(start.base_pos[2], abs=5e-3)
+
+
+@pytest.mark.parametrize("crouch", [-0.01, float("nan"), 0.2])
+def test_a_bad_reach_crouch_is_named(crouch):
+    with pytest.raises(ValueError, match="reach_crouch"):
+        ControllerConfig(reach_crouch=crouch)
 
 
 def test_reachable_contacts_rejects_bad_input(model):

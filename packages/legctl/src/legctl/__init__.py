@@ -1,6 +1,6 @@
 """Loco-manipulation controller: kinematics, convex MPC, impedance control, gait, FSM, state estimation."""
 
-__version__ = "0.1.6"
+__version__ = "0.1.7"
 
 from . import state  # noqa: E402,F401
 from .controller import (  # noqa: E402
@@ -11,7 +11,9 @@ from .controller import (  # noqa: E402
     LocoManipController,
     approach_push_segments,
     clearing_path,
+    crouch_levels,
     default_config,
+    manipulation_pose,
     reachable_contacts,
 )
 from .estimation import GroundTruthEstimator, KalmanConfig, KalmanEstimator  # noqa: E402
@@ -71,6 +73,8 @@ __all__ = [
     "approach_push_segments",
     "clearing_path",
     "reachable_contacts",
+    "manipulation_pose",
+    "crouch_levels",
     "default_foot_frames",
     "default_joint_names",
     "solve_stand_qp",

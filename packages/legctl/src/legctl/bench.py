@@ -11,7 +11,7 @@ import time
 
 import numpy as np
 
-from .controller import LegImpedanceExecutor, LocoManipController, default_config
+from .controller import LegImpedanceExecutor, LocoManipController, default_config, reachable_contacts
 from .impedance import ImpedanceGains, impedance_torques
 from .model import RobotModel
 from .mpc import GRAVITY, ConvexMPC
@@ -97,6 +97,20 @@ def run_benchmarks(urdf_path: str, n: int = 300, seed: int = 0) -> dict:
     state = RobotState(time=0.0, base_pos=np.array([0.0, 0.0, 0.28]), base_quat=np.array([1.0, 0, 0, 0]),
                        base_lin_vel=np.zeros(3), base_ang_vel=np.zeros(3), q=stand_q, dq=np.zeros(12),
                        foot_contact=np.ones(4, bool))
+    # The reachability test (one COM shift, then IK per contact), on 16 contacts ahead of the front-left foot at
+    # 3 cm above the ground, half beyond the level stance's reach: level, and with a 5 cm crouch (two more COM
+    # shifts for the contacts still out).
+    stand_height = cfg.stand_height
+    contacts = np.column_stack([np.linspace(0.36, 0.50, 16), np.full(16, 0.13), np.full(16, 0.03 - stand_height)])
+    pushes = np.tile([0.03, 0.0, 0.0], (16, 1))
+    crouching = dataclasses.replace(cfg, reach_crouch=0.05)
+    result["reachable_contacts_16_level_us"] = _time_us(
+        lambda: reachable_contacts(model, cfg, state, "FL", contacts, pushes), max(5, n // 30))
+    result["reachable_contacts_16_crouch_us"] = _time_us(
+        lambda: reachable_contacts(model, crouching, state, "FL", contacts, pushes), max(5, n // 30))
+    result["reachable_contacts_16_counts"] = {
+        "level": int(reachable_contacts(model, cfg, state, "FL", contacts, pushes).sum()),
+        "crouch": int(reachable_contacts(model, crouching, state, "FL", contacts, pushes).sum())}
     # Proxy fidelity's per-tick work, as legmanip's ProxyExecutor runs it: the torques from the joints alone, and
     # the phase it records.
     proxy = LegImpedanceExecutor(model, cfg)

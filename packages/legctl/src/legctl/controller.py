@@ -22,7 +22,7 @@ from .impedance import (
     one_leg_torques,
     whole_body_torques,
 )
-from .model import RobotModel, UnreachableError
+from .model import COMShiftPose, RobotModel, UnreachableError
 from .mpc import GRAVITY, ConvexMPC, MPCConfig, MPCError, StandQPConfig, solve_stand_qp
 from .state import RobotState, cross3, quat_to_rpy, wrap_angle, yaw_matrix
 from .trajectory import FootTrajectory, Segment
@@ -33,6 +33,8 @@ __all__ = [
     "LocoManipController",
     "LegImpedanceExecutor",
     "default_config",
+    "crouch_levels",
+    "manipulation_pose",
     "reachable_contacts",
     "FSM_STATES",
 ]
@@ -67,6 +69,11 @@ class ControllerConfig:
     # top edge, above the lift height, otherwise has the foot strike the object's near top edge on the way in.
     # 0 (default, as before 0.1.4): a straight line from the lifted point to the pre-contact point.
     approach_clearance: float = 0.0
+    # m: when > 0 and a contact (or its pre-contact point) is out of the leg's reach from the level COM-shifted
+    # trunk, the COM shift also lowers the trunk, by half this and then all of it, and the manipulation runs from
+    # the first crouch that reaches. A 5 cm crouch lengthens a front foot's forward reach at 3 cm above the ground
+    # by about 4 cm (IK, Go1). Post-Act COM Shift stands back up. 0 (default): the trunk keeps its height.
+    reach_crouch: float = 0.0
     touch_time: float = 0.25  # s, pre-contact -> contact
     push_speed: float = 0.15  # m/s along the motion vector
     push_hold_time: float = 0.3  # s at the end of the push
@@ -116,6 +123,8 @@ class ControllerConfig:
             raise ValueError(f"unknown estimator {self.estimator!r}")
         if not (0.1 < self.stand_height < 0.5):
             raise ValueError(f"stand_height {self.stand_height} m is outside the leg's range")
+        if not (np.isfinite(self.reach_crouch) and 0.0 <= self.reach_crouch <= 0.5 * self.stand_height):
+            raise ValueError(f"reach_crouch {self.reach_crouch} m must be in [0, stand_height / 2]")
 
 
 def default_config() -> ControllerConfig:
@@ -198,11 +207,46 @@ def approach_move_time(a: np.ndarray, b: np.ndarray, config: ControllerConfig) -
     return max(0.3, float(np.linalg.norm(b - a)) / config.approach_speed)
 
 
+def crouch_levels(config: ControllerConfig) -> tuple[float, ...]:
+    """Returns the trunk drops (m) a COM shift tries, in order: 0, then half and all of config.reach_crouch."""
+    if config.reach_crouch <= 0.0:
+        return (0.0,)
+    return (0.0, 0.5 * config.reach_crouch, float(config.reach_crouch))
+
+
+def manipulation_pose(model: RobotModel, config: ControllerConfig, state: RobotState, leg: str,
+                      contact_b: np.ndarray, motion_b: np.ndarray | None) -> tuple[COMShiftPose, float]:
+    """Returns (pose, drop): the COM-shifted trunk pose a manipulation of `leg` runs from, and how far (m) it is
+    lowered below the stand. The level pose when the leg reaches the pre-contact and contact points from it;
+    else the first crouch of `crouch_levels(config)` that does. Raises UnreachableError saying how far short the
+    leg is (from the deepest crouch tried) when none does, or when the COM shift itself is infeasible.
+
+    contact_b, motion_b: (3,) m, base frame of `state`; motion_b None for a lift_leg target (contact alone).
+    """
+    approach = _approach_points_world(state, contact_b, motion_b, config.precontact_offset)
+    shortfall = ""
+    for drop in crouch_levels(config):
+        pose = model.com_shift_pose(leg, state.base_pos, state.base_quat, state.q, margin=config.com_shift_margin,
+                                    base_height=float(state.base_pos[2]) - drop if drop > 0.0 else None)
+        rot_s = yaw_matrix(quat_to_rpy(pose.base_quat)[2])
+        for p in approach:
+            res = model.inverse_kinematics(leg, rot_s.T @ (p - pose.base_pos), q_init=pose.q)
+            if not res.success:
+                crouched = f" (trunk lowered {drop * 100:.1f} cm)" if drop > 0.0 else ""
+                shortfall = (f"{leg} cannot reach {np.round(p, 3).tolist()} (world) after the COM shift{crouched}: "
+                             f"{res.error * 100:.1f} cm short")
+                break
+        else:
+            return pose, drop
+    raise UnreachableError(shortfall)
+
+
 def reachable_contacts(model: RobotModel, config: ControllerConfig, state: RobotState, leg: str,
                        contacts_base: np.ndarray, motions_base: np.ndarray) -> np.ndarray:
     """Returns (K,) bool: whether `manipulate(leg, contacts_base[k], motions_base[k])` from the four-leg stand
     `state` would pass its reachability check (the COM shift is feasible, and the leg reaches the pre-contact
-    and contact points from the COM-shifted trunk pose). The same test the FSM runs, without side effects.
+    and contact points from the COM-shifted trunk pose, crouched if config.reach_crouch allows). The same test
+    the FSM runs (`manipulation_pose`), without side effects.
 
     contacts_base, motions_base: (K, 3) m, base frame of `state`; motions must be non-zero.
     """
@@ -218,15 +262,24 @@ def reachable_contacts(model: RobotModel, config: ControllerConfig, state: Robot
     if leg not in MANIPULATION_LEGS:
         raise ValueError(f"manipulation leg must be one of {MANIPULATION_LEGS}, got {leg!r}")
     reachable = np.zeros(len(contacts), dtype=bool)
-    try:
-        pose = model.com_shift_pose(leg, state.base_pos, state.base_quat, state.q, margin=config.com_shift_margin)
-    except UnreachableError:
-        return reachable
-    rot_s = yaw_matrix(quat_to_rpy(pose.base_quat)[2])
-    for k, (contact, motion) in enumerate(zip(contacts, motions, strict=True)):
-        reachable[k] = all(
-            model.inverse_kinematics(leg, rot_s.T @ (p - pose.base_pos), q_init=pose.q).success
-            for p in _approach_points_world(state, contact, motion, config.precontact_offset))
+    # One COM shift per crouch level serves every contact; a deeper level is solved only for those still out.
+    for drop in crouch_levels(config):
+        pending = np.flatnonzero(~reachable)
+        if len(pending) == 0:
+            break
+        try:
+            pose = model.com_shift_pose(leg, state.base_pos, state.base_quat, state.q,
+                                        margin=config.com_shift_margin,
+                                        base_height=float(state.base_pos[2]) - drop if drop > 0.0 else None)
+        except UnreachableError:
+            if drop == 0.0:
+                return reachable
+            continue
+        rot_s = yaw_matrix(quat_to_rpy(pose.base_quat)[2])
+        for k in pending:
+            reachable[k] = all(
+                model.inverse_kinematics(leg, rot_s.T @ (p - pose.base_pos), q_init=pose.q).success
+                for p in _approach_points_world(state, contacts[k], motions[k], config.precontact_offset))
     return reachable
 
 
@@ -264,6 +317,7 @@ class LocoManipController:
         self._command = "stand"
         self._pending: list[tuple] = []
         self._height = self.config.stand_height
+        self._crouch = 0.0  # m the trunk is lowered for the current manipulation
         self._com_ref = None  # (3,) world
         self._com_from = None
         self._com_to = None
@@ -340,6 +394,11 @@ class LocoManipController:
     def com_reference(self) -> np.ndarray | None:
         """(3,) CoM position the MPC tracks now (world, m), None before the first step."""
         return None if self._com_ref is None else self._com_ref.copy()
+
+    @property
+    def crouch(self) -> float:
+        """Returns how far (m) the last manipulation's COM shift lowered the trunk (0: level at the stand)."""
+        return self._crouch
 
     @property
     def manipulating_leg(self) -> str | None:
@@ -553,8 +612,7 @@ class LocoManipController:
         cfg = self.config
         command = "manipulate" if motion_b is not None else "lift_leg"
         try:
-            pose = self.model.com_shift_pose(leg, state.base_pos, state.base_quat, state.q,
-                                             margin=cfg.com_shift_margin)
+            pose, self._crouch = manipulation_pose(self.model, cfg, state, leg, contact_b, motion_b)
         except UnreachableError as err:
             self._emit("unreachable", command, str(err))
             return False
@@ -564,13 +622,6 @@ class LocoManipController:
         from_shift_base = lambda p: pose.base_pos + rot_s @ p  # noqa: E731
         approach = _approach_points_world(state, contact_b, motion_b, cfg.precontact_offset)
         contact_w = approach[-1]
-        for p in approach:
-            res = self.model.inverse_kinematics(leg, to_shift_base(p), q_init=pose.q)
-            if not res.success:
-                self._emit("unreachable", command,
-                           f"{leg} cannot reach {np.round(p, 3).tolist()} (world) after the COM shift: "
-                           f"{res.error * 100:.1f} cm short")
-                return False
         li = self.model.leg_index(leg)
         feet_w = self.model.foot_positions_world(state.base_pos, state.base_quat, state.q)
         self._manip_leg = leg

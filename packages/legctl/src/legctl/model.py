@@ -302,13 +302,16 @@ class RobotModel:
     # --- COM Shift ------------------------------------------------------------------------------------
     def com_shift_pose(self, lifted_leg: str, base_pos: np.ndarray, base_quat: np.ndarray, q: np.ndarray,
                        margin: float = 0.04, lifted_foot_world: np.ndarray | None = None,
-                       iterations: int = 60) -> COMShiftPose:
+                       iterations: int = 60, base_height: float | None = None) -> COMShiftPose:
         """Whole-body IK (placo): the three support feet stay where they are, the CoM (xy) moves inside their
-        triangle by at least margin (m), the trunk stays level at its yaw and height. lifted_foot_world (3,)
-        optionally places the lifted foot (soft task). Raises UnreachableError if the pose is infeasible."""
+        triangle by at least margin (m), the trunk stays level at its yaw and at its height, or at base_height
+        (m, world z of the trunk origin) when given: a crouch. lifted_foot_world (3,) optionally places the lifted
+        foot (soft task). Raises UnreachableError if the pose is infeasible."""
         li = self.leg_index(lifted_leg)
         q = self._check_q(q)
         base_pos = np.asarray(base_pos, dtype=np.float64)
+        if base_height is not None and not (np.isfinite(base_height) and 0.0 < base_height):
+            raise ValueError(f"base_height must be a positive finite height (m), got {base_height}")
         rot = quat_to_matrix(base_quat)
         yaw = float(np.arctan2(rot[1, 0], rot[0, 0]))
         robot = self._placo
@@ -328,7 +331,10 @@ class RobotModel:
             solver.add_position_task(self.foot_frames[i], feet_world[i]).configure(
                 f"{self.foot_frames[i]}_fixed", "hard", 1.0)
         solver.add_orientation_task(self.base_link, yaw_matrix(yaw)).configure("trunk_level", "soft", 10.0)
-        height = solver.add_position_task(self.base_link, base_pos.copy())
+        height_target = base_pos.copy()
+        if base_height is not None:
+            height_target[2] = float(base_height)
+        height = solver.add_position_task(self.base_link, height_target)
         height.mask.set_axises("z")
         height.configure("trunk_height", "soft", 5.0)
         lifted_target = feet_world[li] if lifted_foot_world is None else np.asarray(lifted_foot_world)
