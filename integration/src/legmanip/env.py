@@ -86,17 +86,23 @@ class EnvConfig:
 def executor_config_for(config: ExecutorConfig, task: TaskConfig,
                         overrides: tuple[tuple[str, object], ...] = ()) -> ExecutorConfig:
     """Returns `config` with the task's executor overrides applied, then `overrides` (the caller's, which win)."""
-    known = {f.name for f in dataclasses.fields(ExecutorConfig)}
     for source, settings in ((f"task {task.name!r}", task.executor_overrides), ("executor_overrides", overrides)):
-        unknown = sorted(set(dict(settings)) - known)
-        if unknown:
-            raise ValueError(f"{source} overrides unknown executor settings {unknown}; known: {sorted(known)}")
-        bad = sorted(name for name, value in settings if not (isinstance(value, (int, float))
-                                                             and not isinstance(value, bool) and np.isfinite(value)))
-        if bad:  # every ExecutorConfig field is a number
-            raise ValueError(f"{source} sets executor settings {bad} to values that are not finite numbers")
+        check_executor_settings(settings, source)
         config = dataclasses.replace(config, **dict(settings))
     return config
+
+
+def check_executor_settings(settings: tuple[tuple[str, object], ...], source: str) -> None:
+    """Raises ValueError, naming `source`, for an unknown ExecutorConfig field or a value that is not a finite
+    number (every ExecutorConfig field is one)."""
+    known = {f.name for f in dataclasses.fields(ExecutorConfig)}
+    unknown = sorted(set(dict(settings)) - known)
+    if unknown:
+        raise ValueError(f"{source} overrides unknown executor settings {unknown}; known: {sorted(known)}")
+    bad = sorted(name for name, value in settings if not (isinstance(value, (int, float))
+                                                         and not isinstance(value, bool) and np.isfinite(value)))
+    if bad:
+        raise ValueError(f"{source} sets executor settings {bad} to values that are not finite numbers")
 
 
 def parse_executor_overrides(items: list[str] | None) -> tuple[tuple[str, object], ...]:
@@ -112,8 +118,7 @@ def parse_executor_overrides(items: list[str] | None) -> tuple[tuple[str, object
             value = types[name](text)
         except ValueError as error:
             raise ValueError(f"executor override {item!r}: {error}") from None
-        if isinstance(value, float) and not np.isfinite(value):
-            raise ValueError(f"executor override {item!r} must be finite")
+        check_executor_settings(((name, value),), f"executor override {item!r}")
         parsed.append((name, value))
     return tuple(parsed)
 

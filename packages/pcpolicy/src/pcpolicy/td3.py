@@ -306,6 +306,14 @@ def encode_choice(choice: LocationChoice) -> np.ndarray:
     return vectors
 
 
+def _with_weighted_term(loss: torch.Tensor, term: torch.Tensor | None, weight: float, log: list[float]) -> torch.Tensor:
+    """Returns loss + weight * term, recording term in `log`; loss unchanged when the term is off (None)."""
+    if term is None:
+        return loss
+    log.append(float(term.item()))
+    return loss + weight * term
+
+
 # --- the algorithm ------------------------------------------------------------------------------------------
 
 
@@ -671,10 +679,7 @@ class HybridTD3(TD3):
         ]
         current = self.critic.q_at(features, motion, leg)
         loss = sum(F.mse_loss(q, target) for q in current)
-        margin_loss = self._prior_margin_loss(data)
-        if margin_loss is not None:
-            loss = loss + self.prior_margin_weight * margin_loss
-            self._margin_losses.append(float(margin_loss.item()))
+        loss = _with_weighted_term(loss, self._prior_margin_loss(data), self.prior_margin_weight, self._margin_losses)
         self.critic.optimizer.zero_grad()
         loss.backward()
         self.critic.optimizer.step()
@@ -694,10 +699,7 @@ class HybridTD3(TD3):
         else:
             weights = location_probabilities(q1.detach(), self.beta)
         loss = -(weights * q1.reshape(q1.shape[0], -1)).sum(dim=1).mean()
-        bc_loss = self._prior_bc_loss(motion, data)
-        if bc_loss is not None:
-            loss = loss + self.prior_bc_weight * bc_loss
-            self._bc_losses.append(float(bc_loss.item()))
+        loss = _with_weighted_term(loss, self._prior_bc_loss(motion, data), self.prior_bc_weight, self._bc_losses)
         self.actor.optimizer.zero_grad()
         loss.backward()
         self.actor.optimizer.step()
