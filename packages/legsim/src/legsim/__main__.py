@@ -34,7 +34,7 @@ def info() -> dict:
 def objects(name: str = "multi") -> dict:
     """Per object of set ``name``: split, extent (cm), mass (kg), centre-of-mass height (cm) and the tipping
     margin it rests with (cm, :func:`legsim.objects.resting_tip_margin`)."""
-    from .objects import object_set, resting_tip_margin
+    from .objects import _resting_margin, object_set
     from .scene import polyhedron_inertia
 
     test = {o.name for o in object_set(name, "test")} if name == "multi" else set()
@@ -48,7 +48,7 @@ def objects(name: str = "multi") -> dict:
             "extent_cm": [round(100 * float(e), 2) for e in np.ptp(verts, axis=0)],
             "mass_kg": round(float(obj.mass), 4),
             "com_height_cm": round(100 * float(com[2] - verts[:, 2].min()), 2),
-            "resting_tip_margin_cm": round(100 * resting_tip_margin(obj), 2),
+            "resting_tip_margin_cm": round(100 * _resting_margin(obj, com, max_rolls=100), 2),
         })
     return {"set": name, "objects": rows}
 

@@ -248,10 +248,15 @@ def resting_tip_margin(obj: MeshObject, *, max_rolls: int = 100) -> float:
     gravity resists a tipping push. The facet need not be the lowest one in the object frame, so the
     object may settle a little tilted (under a degree for the multi set's near-flat bases).
     """
+    com, _ = polyhedron_inertia(obj.vertex_array, obj.face_array, obj.mass)
+    return _resting_margin(obj, com, max_rolls)
+
+
+def _resting_margin(obj: MeshObject, com: np.ndarray, max_rolls: int) -> float:
+    """:func:`resting_tip_margin` for a caller that has the centre of mass (3,), object frame, m, already."""
     from scipy.spatial import ConvexHull
 
     verts, faces = obj.vertex_array, obj.face_array
-    com, _ = polyhedron_inertia(verts, faces, obj.mass)
     a, b, c = verts[faces[:, 0]], verts[faces[:, 1]], verts[faces[:, 2]]
     normals = np.cross(b - a, c - a)
     normals /= np.linalg.norm(normals, axis=1, keepdims=True)
