@@ -9,11 +9,14 @@ from pcpolicy.testing import evaluate, tiny_env_config
 
 
 def test_success_rises_on_tiny_push_task():
-    """From scratch, a few hundred env steps: the greedy policy learns to push the box toward its goal."""
+    """From scratch, about a thousand env steps: the greedy policy learns to push the box toward its goal.
+
+    At 700 steps seed 0 reached 0.125 on one machine and above 0.2 on another (results/2026-12-17-s18/tiny-learning):
+    1200 steps reach 0.75 here."""
     torch.set_num_threads(1)
     env = dataclasses.replace(tiny_env_config(), max_steps=1)
     config = SelftestConfig(
-        env=env, total_steps=700, learning_starts=300, n_envs=4, learning_rate=1e-3, log_every=0
+        env=env, total_steps=1200, learning_starts=300, n_envs=4, learning_rate=1e-3, log_every=0
     )
     untrained = evaluate(Policy.create(config.agent_config(), seed=0), env, episodes=40, seed=100_000)
     model = train(config)
