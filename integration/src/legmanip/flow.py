@@ -58,7 +58,6 @@ def box_surface_points(size: tuple[float, float, float], n: int = 600, seed: int
     return points
 
 
-
 def residual_tilt_deg(object_points: np.ndarray, flow: np.ndarray) -> float:
     """Returns the tilt (deg) still to be done (pcpolicy.goal_tilt_deg, the test the planner flips by): the angle by
     which the rotation that best carries the object points onto points + goal flow moves the vertical.

@@ -46,11 +46,10 @@ class TipShield(pcpolicy.PointCloudPolicy):
         """Returns scores (N_o, L) and motions (N_o, L, 3): the policy's maps, or, with the goal face up, level
         motions scored by the critic with points above the contact height at -inf."""
         obs = as_observation(observation)
-        scores, motions = self.policy.maps(obs)
         self.last_shielded = pcpolicy.goal_tilt_deg(obs.object_points, obs.goal_flow) <= self.tilt_deg
         if not self.last_shielded:
-            return scores, motions
-        level = motions.copy()
+            return self.policy.maps(obs)
+        level = self.policy.actor_map(obs)  # the critic scores the level motions only: one pass of each network
         level[..., 2] = 0.0
         # a motion with only a vertical part has nothing left: push along the goal flow's horizontal part there
         flat = np.linalg.norm(level[..., :2], axis=-1) < 1e-3

@@ -42,6 +42,16 @@ def test_maps_shapes_for_one_and_two_legs():
         assert q[action.point_index, legs.index(action.leg)] == pytest.approx(q.max())
 
 
+
+def test_actor_map_alone_gives_the_motions_of_maps():
+    """actor_map runs the actor alone; its motions are maps()'s, for a learned and a flow-trained policy."""
+    obs = _observations()[0]
+    env_config = tiny_env_config()
+    flow = Policy.create(default_config(legs=("FL", "FR"), n_object=env_config.n_object,
+                                        n_background=env_config.n_background, motion_policy="flow"), seed=0)
+    for policy in (_tiny_policy(("FL", "FR")), flow):
+        np.testing.assert_allclose(policy.actor_map(obs), policy.maps(obs)[1], rtol=1e-6, atol=1e-7)
+
 def test_policy_accepts_any_cloud_size_and_rejects_bad_input():
     policy = _tiny_policy()
     obs = _observations(dataclasses.replace(tiny_env_config(), n_object=50, n_background=10))[0]

@@ -9,12 +9,15 @@ SHIELD (m, default off): wrap the policy in legmanip.tip_shield.TipShield with t
 import json
 import os
 import sys
+from pathlib import Path
 
-import pcpolicy
-from legmanip.env import EnvConfig, LegManipEnv
-from legmanip.evaluate import make_policy, reset_seed, with_reach_filter
-from legmanip.flow import residual_tilt_deg
-from legmanip.tasks import episodes
+sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "tools"))
+
+from flip_trace import trace_episode  # noqa: E402
+
+from legmanip.env import EnvConfig, LegManipEnv  # noqa: E402
+from legmanip.evaluate import make_policy, with_reach_filter  # noqa: E402
+from legmanip.tasks import episodes  # noqa: E402
 
 n = int(sys.argv[1])
 fidelity, crouch = os.environ.get("FIDELITY", "proxy"), float(os.environ.get("CROUCH", "0"))
@@ -27,14 +30,4 @@ if os.environ.get("SHIELD"):
     policy = TipShield(policy, max_contact_height_m=float(os.environ["SHIELD"]))
 policy = with_reach_filter(policy, "ours", env, True)
 for i, episode in enumerate(episodes(env.task, n, 0)):
-    obs, info = env.reset(seed=reset_seed(0, i), options={"episode": episode})
-    tilts, flows, unreachable, done = [], [], 0, info["is_success"]
-    while not done:
-        obs, _, term, trunc, info = env.step(pcpolicy.spaces.encode_action(
-            policy.act(pcpolicy.Observation.from_dict(obs)), env.config.legs))
-        tilts.append(round(residual_tilt_deg(obs["object_points"], obs["goal_flow"]), 0))
-        flows.append(round(100 * info["mean_flow_m"], 1))
-        unreachable += int(info["unreachable"])
-        done = term or trunc or info["fell"]
-    print(json.dumps({"episode": i, "success": bool(info["is_success"]), "tilt_deg": tilts, "flow_cm": flows,
-                      "unreachable": unreachable, "fell": bool(info["fell"])}), flush=True)
+    print(json.dumps(trace_episode(env, policy, i, episode)), flush=True)

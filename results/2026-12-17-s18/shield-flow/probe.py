@@ -5,27 +5,31 @@ behind the reachability filter, as results/2026-12-17-s17/crouch/flip_stage_ours
 
     python results/2026-12-17-s18/shield-flow/probe.py N
 """
+
 import json
 import sys
+from pathlib import Path
 
 import numpy as np
 
-import pcpolicy
-from legmanip.env import EnvConfig, LegManipEnv
-from legmanip.evaluate import make_policy, reset_seed, with_reach_filter
-from legmanip.flow import residual_tilt_deg
-from legmanip.tasks import episodes
-from legmanip.tip_shield import TipShield
-from pcpolicy.policy import as_observation
+sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "tools"))
+
+from flip_trace import trace_episode  # noqa: E402
+
+import pcpolicy  # noqa: E402
+from legmanip.env import EnvConfig, LegManipEnv  # noqa: E402
+from legmanip.evaluate import make_policy, with_reach_filter  # noqa: E402
+from legmanip.tasks import episodes  # noqa: E402
+from legmanip.tip_shield import TipShield  # noqa: E402
+from pcpolicy.policy import as_observation  # noqa: E402
 
 
 class FlowMotionShield(TipShield):
     def scored_maps(self, observation):
         obs = as_observation(observation)
-        scores, motions = self.policy.maps(obs)
         self.last_shielded = pcpolicy.goal_tilt_deg(obs.object_points, obs.goal_flow) <= self.tilt_deg
         if not self.last_shielded:
-            return scores, motions
+            return self.policy.maps(obs)
         level = np.clip(obs.goal_flow / 0.12, -1.0, 1.0)
         level[:, 2] = 0.0
         level = np.repeat(level[:, None, :], len(self.legs), axis=1).astype(np.float32)
@@ -41,14 +45,4 @@ env = LegManipEnv(EnvConfig(task="box-flip-push", fidelity="proxy", legs=("FL", 
 policy = with_reach_filter(FlowMotionShield(make_policy("ours", "box-flip-push", None, 0,
                                                         env.executor_config.motion_scale_m)), "ours", env, True)
 for i, episode in enumerate(episodes(env.task, n, 0)):
-    obs, info = env.reset(seed=reset_seed(0, i), options={"episode": episode})
-    tilts, flows, unreachable, done = [], [], 0, info["is_success"]
-    while not done:
-        obs, _, term, trunc, info = env.step(pcpolicy.spaces.encode_action(
-            policy.act(pcpolicy.Observation.from_dict(obs)), env.config.legs))
-        tilts.append(round(residual_tilt_deg(obs["object_points"], obs["goal_flow"]), 0))
-        flows.append(round(100 * info["mean_flow_m"], 1))
-        unreachable += int(info["unreachable"])
-        done = term or trunc or info["fell"]
-    print(json.dumps({"episode": i, "success": bool(info["is_success"]), "tilt_deg": tilts, "flow_cm": flows,
-                      "unreachable": unreachable, "fell": bool(info["fell"])}), flush=True)
+    print(json.dumps(trace_episode(env, policy, i, episode)), flush=True)

@@ -214,30 +214,51 @@ def crouch_levels(config: ControllerConfig) -> tuple[float, ...]:
     return (0.0, 0.5 * config.reach_crouch, float(config.reach_crouch))
 
 
+def _crouched_com_shift(model: RobotModel, config: ControllerConfig, state: RobotState, leg: str,
+                        drop: float) -> COMShiftPose:
+    """The COM-shifted pose for lifting `leg` from `state`, the trunk lowered by `drop` (m); UnreachableError if
+    infeasible."""
+    return model.com_shift_pose(leg, state.base_pos, state.base_quat, state.q, margin=config.com_shift_margin,
+                                base_height=float(state.base_pos[2]) - drop if drop > 0.0 else None)
+
+
+def _first_missed(model: RobotModel, leg: str, pose: COMShiftPose, points_w: list[np.ndarray]):
+    """Returns (point, IK result) for the first of `points_w` (world, m) that `leg` cannot reach from `pose`, or
+    None when it reaches them all."""
+    rot_s = yaw_matrix(quat_to_rpy(pose.base_quat)[2])
+    for p in points_w:
+        res = model.inverse_kinematics(leg, rot_s.T @ (p - pose.base_pos), q_init=pose.q)
+        if not res.success:
+            return p, res
+    return None
+
+
 def manipulation_pose(model: RobotModel, config: ControllerConfig, state: RobotState, leg: str,
                       contact_b: np.ndarray, motion_b: np.ndarray | None) -> tuple[COMShiftPose, float]:
     """Returns (pose, drop): the COM-shifted trunk pose a manipulation of `leg` runs from, and how far (m) it is
     lowered below the stand. The level pose when the leg reaches the pre-contact and contact points from it;
-    else the first crouch of `crouch_levels(config)` that does. Raises UnreachableError saying how far short the
-    leg is (from the deepest crouch tried) when none does, or when the COM shift itself is infeasible.
+    else the first crouch of `crouch_levels(config)` that does (a crouch whose COM shift is infeasible is
+    skipped). Raises UnreachableError saying how far short the leg is (from the deepest crouch tried) when none
+    does, or when the level COM shift itself is infeasible.
 
     contact_b, motion_b: (3,) m, base frame of `state`; motion_b None for a lift_leg target (contact alone).
     """
     approach = _approach_points_world(state, contact_b, motion_b, config.precontact_offset)
     shortfall = ""
     for drop in crouch_levels(config):
-        pose = model.com_shift_pose(leg, state.base_pos, state.base_quat, state.q, margin=config.com_shift_margin,
-                                    base_height=float(state.base_pos[2]) - drop if drop > 0.0 else None)
-        rot_s = yaw_matrix(quat_to_rpy(pose.base_quat)[2])
-        for p in approach:
-            res = model.inverse_kinematics(leg, rot_s.T @ (p - pose.base_pos), q_init=pose.q)
-            if not res.success:
-                crouched = f" (trunk lowered {drop * 100:.1f} cm)" if drop > 0.0 else ""
-                shortfall = (f"{leg} cannot reach {np.round(p, 3).tolist()} (world) after the COM shift{crouched}: "
-                             f"{res.error * 100:.1f} cm short")
-                break
-        else:
+        try:
+            pose = _crouched_com_shift(model, config, state, leg, drop)
+        except UnreachableError:
+            if drop == 0.0:
+                raise
+            continue
+        missed = _first_missed(model, leg, pose, approach)
+        if missed is None:
             return pose, drop
+        point, res = missed
+        crouched = f" (trunk lowered {drop * 100:.1f} cm)" if drop > 0.0 else ""
+        shortfall = (f"{leg} cannot reach {np.round(point, 3).tolist()} (world) after the COM shift{crouched}: "
+                     f"{res.error * 100:.1f} cm short")
     raise UnreachableError(shortfall)
 
 
@@ -262,24 +283,20 @@ def reachable_contacts(model: RobotModel, config: ControllerConfig, state: Robot
     if leg not in MANIPULATION_LEGS:
         raise ValueError(f"manipulation leg must be one of {MANIPULATION_LEGS}, got {leg!r}")
     reachable = np.zeros(len(contacts), dtype=bool)
-    # One COM shift per crouch level serves every contact; a deeper level is solved only for those still out.
+    # manipulation_pose's test, batched: one COM shift per crouch level serves every contact still out.
     for drop in crouch_levels(config):
         pending = np.flatnonzero(~reachable)
         if len(pending) == 0:
             break
         try:
-            pose = model.com_shift_pose(leg, state.base_pos, state.base_quat, state.q,
-                                        margin=config.com_shift_margin,
-                                        base_height=float(state.base_pos[2]) - drop if drop > 0.0 else None)
+            pose = _crouched_com_shift(model, config, state, leg, drop)
         except UnreachableError:
             if drop == 0.0:
                 return reachable
             continue
-        rot_s = yaw_matrix(quat_to_rpy(pose.base_quat)[2])
         for k in pending:
-            reachable[k] = all(
-                model.inverse_kinematics(leg, rot_s.T @ (p - pose.base_pos), q_init=pose.q).success
-                for p in _approach_points_world(state, contacts[k], motions[k], config.precontact_offset))
+            approach = _approach_points_world(state, contacts[k], motions[k], config.precontact_offset)
+            reachable[k] = _first_missed(model, leg, pose, approach) is None
     return reachable
 
 

@@ -109,9 +109,17 @@ class Policy(PointCloudPolicy):
         """Q (N_o, n_legs): the first critic's value of touching each object point with each leg."""
         return self.maps(observation)[0]
 
+    @torch.no_grad()
     def actor_map(self, observation: Observation | dict[str, Any]) -> np.ndarray:
-        """Motion (N_o, n_legs, 3) in [-1, 1] per object point and leg."""
-        return self.maps(observation)[1]
+        """Motion (N_o, n_legs, 3) in [-1, 1] per object point and leg; the actor alone (no critic pass)."""
+        obs = as_observation(observation)
+        tensors = observation_to_tensors(_batch(obs), self.device)
+        if self.config.motion_policy == "flow":  # trained as the flow baseline: motion is the goal flow
+            motion = flow_motion_map(tensors["goal_flow"], len(self.legs), self.config.flow_motion_scale)
+        else:
+            indices = observation_indices(tensors, self.config.network)
+            motion = self.actor(prepare_inputs(tensors, self.config.network.flow_scale), indices)
+        return motion[0].cpu().numpy()
 
     @torch.no_grad()
     def critic_map_at(self, observation: Observation | dict[str, Any], motion: np.ndarray) -> np.ndarray:
