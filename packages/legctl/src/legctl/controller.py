@@ -222,10 +222,9 @@ def _crouched_com_shift(model: RobotModel, config: ControllerConfig, state: Robo
                                 base_height=float(state.base_pos[2]) - drop if drop > 0.0 else None)
 
 
-def _first_missed(model: RobotModel, leg: str, pose: COMShiftPose, points_w: list[np.ndarray]):
-    """Returns (point, IK result) for the first of `points_w` (world, m) that `leg` cannot reach from `pose`, or
-    None when it reaches them all."""
-    rot_s = yaw_matrix(quat_to_rpy(pose.base_quat)[2])
+def _first_missed(model: RobotModel, leg: str, pose: COMShiftPose, rot_s: np.ndarray, points_w: list[np.ndarray]):
+    """Returns (point, IK result) for the first of `points_w` (world, m) that `leg` cannot reach from `pose`, whose
+    yaw rotation is `rot_s` (3, 3), or None when it reaches them all."""
     for p in points_w:
         res = model.inverse_kinematics(leg, rot_s.T @ (p - pose.base_pos), q_init=pose.q)
         if not res.success:
@@ -252,7 +251,7 @@ def manipulation_pose(model: RobotModel, config: ControllerConfig, state: RobotS
             if drop == 0.0:
                 raise
             continue
-        missed = _first_missed(model, leg, pose, approach)
+        missed = _first_missed(model, leg, pose, yaw_matrix(quat_to_rpy(pose.base_quat)[2]), approach)
         if missed is None:
             return pose, drop
         point, res = missed
@@ -294,9 +293,10 @@ def reachable_contacts(model: RobotModel, config: ControllerConfig, state: Robot
             if drop == 0.0:
                 return reachable
             continue
+        rot_s = yaw_matrix(quat_to_rpy(pose.base_quat)[2])
         for k in pending:
             approach = _approach_points_world(state, contacts[k], motions[k], config.precontact_offset)
-            reachable[k] = _first_missed(model, leg, pose, approach) is None
+            reachable[k] = _first_missed(model, leg, pose, rot_s, approach) is None
     return reachable
 
 
