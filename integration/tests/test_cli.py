@@ -48,6 +48,7 @@ def test_eval_writes_the_issue_json_with_one_line_per_episode(tmp_path):
     assert result["executor_overrides"] is None and result["executor"]["approach_clearance_m"] == 0.0
     assert result["objects_dir"] is None  # the standard object set
     assert result["task_overrides"] is None  # the task as defined
+    assert result["tip_shield"] is None  # no shield unless asked for
 
 
 def test_eval_executor_overrides_are_applied_recorded_and_checked(tmp_path, capsys):
@@ -111,3 +112,23 @@ def test_eval_start_phase_counts_the_planners_flip_and_the_report_keeps_it_apart
     assert report.coverage([full])[("box-flip-push", "mujoco", "planning")] == []
     assert report.coverage([full | {"start_phase": None}])[("box-flip-push", "mujoco", "planning")] == [
         full | {"start_phase": None}]
+
+
+def test_eval_tip_shield_acts_low_and_level_and_is_recorded(tmp_path, capsys):
+    """`legmanip eval --tip-shield`: the bundled policy acts under the shield (every box-push step has its goal
+    face up), the JSON records its settings and counters, the report labels the row; other methods are refused."""
+    import json
+
+    from legmanip import evaluate, report
+
+    out = tmp_path / "eval.json"
+    assert evaluate.main(["--task", "box-push-fixed", "--method", "ours", "--fidelity", "proxy", "--episodes", "1",
+                          "--tip-shield", "--json", "--out", str(out)]) == 0
+    result = json.loads(out.read_text())
+    shield = result["tip_shield"]
+    assert shield["tilt_deg"] == 30.0 and shield["max_contact_height_m"] == 0.035
+    assert shield["acts"] == result["mean_steps"] and shield["shielded"] == shield["acts"]
+    assert report.method_label(result) == "ours (tip shield)"
+    with pytest.raises(SystemExit):
+        evaluate.main(["--task", "box-push-fixed", "--method", "planning", "--tip-shield"])
+    assert "--tip-shield acts on a learned critic map" in capsys.readouterr().err

@@ -7,7 +7,9 @@ import pytest
 
 import pcpolicy
 from legmanip.reach_filter import ReachabilityFilter, scored_maps
-from legmanip.tip_shield import TipShield
+import torch
+
+from legmanip.tip_shield import TipShield, TipShieldConstraint, goal_tilt_deg_batch
 
 N = 64
 
@@ -56,7 +58,7 @@ def test_with_the_goal_face_up_only_low_level_pushes_are_ranked(policy):
     np.testing.assert_allclose(scores[~high], policy.critic_map_at(observation, motions)[~high], rtol=1e-6)
     action = shield.act(observation)
     assert height[action.point_index] <= 0.02 and action.motion[2] == 0.0
-    assert shield.stats() == {"acts": 1, "shielded": 1}
+    assert shield.stats() == {"acts": 2, "shielded": 2}  # scored_maps and act: one decision each
 
 
 def test_while_a_flip_is_still_asked_for_the_policy_is_untouched(policy):
@@ -92,3 +94,64 @@ def test_bad_arguments_are_named(policy):
         TipShield(policy, tilt_deg=95.0)
     with pytest.raises(ValueError, match="max_contact_height_m"):
         TipShield(policy, max_contact_height_m=float("nan"))
+
+
+def test_batched_goal_tilt_is_pcpolicys_goal_tilt():
+    """The constraint's torch goal tilt equals pcpolicy.goal_tilt_deg, cloud by cloud (flips, turns, none)."""
+    rng = np.random.default_rng(1)
+    clouds, flows, expected = [], [], []
+    for k in range(6):
+        points = rng.uniform(-0.04, 0.04, size=(N, 3)) + np.array([0.3, 0.0, -0.25])
+        angle = rng.uniform(0.0, np.pi)
+        axis = [np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0]), rng.normal(size=3)][k % 3]
+        axis = axis / np.linalg.norm(axis)
+        skew = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+        turn = np.eye(3) + np.sin(angle) * skew + (1 - np.cos(angle)) * skew @ skew
+        centre = points.mean(axis=0)
+        flow = (points - centre) @ turn.T + centre + rng.uniform(-0.1, 0.1, size=3) - points
+        clouds.append(points), flows.append(flow)
+        expected.append(pcpolicy.goal_tilt_deg(points, flow))
+    tilt = goal_tilt_deg_batch(torch.as_tensor(np.array(clouds), dtype=torch.float32),
+                               torch.as_tensor(np.array(flows), dtype=torch.float32))
+    np.testing.assert_allclose(tilt.numpy(), expected, atol=0.05)
+    assert min(expected) < 30.0 < max(expected)
+
+
+def test_the_constraint_levels_low_pushes_only_where_the_goal_face_is_up():
+    """Batched: the face-up observation gets level motions and low contacts; the flip is left as it is."""
+    observations = [_observation(flip=False), _observation(flip=True)]
+    batch = {key: torch.as_tensor(np.stack([getattr(o, key) for o in observations]))
+             for key in ("object_points", "background_points", "goal_flow")}
+    motion = torch.tanh(torch.randn(2, N, 2, 3, generator=torch.Generator().manual_seed(0)))
+    constraint = TipShieldConstraint(max_contact_height_m=0.02)
+    shielded, allowed = constraint(batch, motion)
+    assert constraint.last_face_up.tolist() == [True, False]
+    height = observations[0].object_points[:, 2] - observations[0].object_points[:, 2].min()
+    np.testing.assert_array_equal(allowed[0].numpy(), np.repeat((height <= 0.02)[:, None], 2, axis=1))
+    assert bool(allowed[1].all())
+    np.testing.assert_array_equal(shielded[0, ..., 2].numpy(), 0.0)
+    np.testing.assert_array_equal(shielded[0, ..., :2].numpy(), motion[0, ..., :2].numpy())
+    np.testing.assert_array_equal(shielded[1].numpy(), motion[1].numpy())
+    with pytest.raises(ValueError, match="tilt_deg"):
+        TipShieldConstraint(tilt_deg=95.0)
+
+
+def test_training_under_the_shield_records_it_and_resume_needs_it(tmp_path, capsys):
+    """`legmanip train --tip-shield`: the model trains under the constraint, train_config.json records it, a
+    resume without it is refused, and methods without a learned map and motion are refused."""
+    import json
+
+    from legmanip import train
+
+    out = tmp_path / "run"
+    args = ["--task", "box-push-fixed", "--method", "ours", "--steps", "4", "--learning-starts", "2", "--n-envs",
+            "1", "--seed", "0", "--out", str(out), "--checkpoint-every", "2", "--buffer-size", "8", "--no-progress"]
+    assert train.main([*args, "--tip-shield"]) == 0
+    config = json.loads((out / "train_config.json").read_text())
+    assert config["tip_shield"] == {"tilt_deg": 30.0, "max_contact_height_m": 0.035}
+    with pytest.raises(SystemExit, match="tip_shield"):
+        train.main([*args[:5], "6", *args[6:], "--resume"])
+    assert train.main([*args[:5], "6", *args[6:], "--resume", "--tip-shield"]) == 0
+    assert json.loads(capsys.readouterr().out.strip().splitlines()[-1])["env_steps"] == 6
+    with pytest.raises(SystemExit):
+        train.main([*args[:3], "flow", *args[4:], "--out", str(tmp_path / "flow"), "--tip-shield"])

@@ -22,10 +22,11 @@ import legsim
 import pcpolicy
 import ptreg
 from legmanip.env import START_PHASES, EnvConfig, LegManipEnv, parse_executor_overrides
-from legmanip.methods import METHODS, RANKED_METHODS, method_legs
+from legmanip.methods import METHODS, RANKED_METHODS, SHIELDED_METHODS, method_legs
 from legmanip.reach_filter import ReachabilityFilter
 from legmanip.report import wilson_interval
 from legmanip.tasks import episodes, parse_task_overrides
+from legmanip.tip_shield import TipShield
 
 CHECKPOINT_DIR = Path(__file__).parent / "checkpoints"
 
@@ -195,10 +196,17 @@ def main(argv: list[str] | None = None) -> int:
                         help="flip tasks: 'planning-flip' lets the planning baseline flip first, 'policy-flip' the "
                              "trained flip policy --start-checkpoint (with the task's executor), then the method "
                              "acts (EnvConfig.start_phase); recorded in the JSON, and the report keeps such rows apart")
+    parser.add_argument("--tip-shield", action="store_true",
+                        help="ours/ours-left-leg: once the goal face is up, act on low, level pushes only "
+                             "(legmanip.tip_shield.TipShield; the setting of a policy trained with `legmanip train "
+                             "--tip-shield`); recorded in the JSON, and the report keeps such rows apart")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
     parser.add_argument("--progress", action="store_true")
     args = parser.parse_args(argv)
+    if args.tip_shield and args.method not in SHIELDED_METHODS:
+        parser.error(f"--tip-shield acts on a learned critic map and motion ({', '.join(SHIELDED_METHODS)}), "
+                     f"not {args.method}")
 
     try:
         task_overrides = parse_task_overrides(args.task_set)
@@ -223,7 +231,8 @@ def main(argv: list[str] | None = None) -> int:
                if args.checkpoint is None and args.method != "planning" else None)
     policy = make_policy(args.method, args.task, args.checkpoint or bundled, args.seed,
                          env.executor_config.motion_scale_m)
-    policy = with_reach_filter(policy, args.method, env, enabled=not args.no_reach_filter)
+    shield = TipShield(policy) if args.tip_shield else None
+    policy = with_reach_filter(shield or policy, args.method, env, enabled=not args.no_reach_filter)
     outcomes = run_episodes(env, policy, args.episodes, args.seed, progress=args.progress)
     env.close()
     filtered = isinstance(policy, ReachabilityFilter)
@@ -237,7 +246,8 @@ def main(argv: list[str] | None = None) -> int:
                        start_checkpoint=args.start_checkpoint or None,
                        reach_filter=filtered, reach_filter_stats=policy.stats() if filtered else None,
                        executor_overrides=dict(executor_overrides) or None,
-                       executor=dataclasses.asdict(env.executor_config), versions=component_versions())
+                       executor=dataclasses.asdict(env.executor_config), versions=component_versions(),
+                       tip_shield=None if shield is None else shield.constraint.settings() | shield.stats())
     emit_json(result, compact=args.json, out=args.out)
     return 0
 

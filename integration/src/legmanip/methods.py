@@ -7,6 +7,8 @@ METHODS = ("ours", "ours-left-leg", "random-location", "flow", "planning")
 TRAINABLE_METHODS = ("ours", "ours-left-leg", "random-location", "flow")
 #: Methods whose location comes from a critic-map ranking, which the reachability filter can walk down.
 RANKED_METHODS = ("ours", "ours-left-leg", "flow")
+#: Methods with a learned critic map and motion, which the tip shield (legmanip.tip_shield) can constrain.
+SHIELDED_METHODS = ("ours", "ours-left-leg")
 
 
 def method_legs(method: str) -> tuple[str, ...]:

@@ -47,10 +47,13 @@ def load_results(paths: list[Path]) -> list[dict]:
 def method_label(result: dict) -> str:
     """Returns the method name, marked where the policy acted without the reachability filter it defaults to
     (results written before the filter existed carry no `reach_filter` key and are marked too), and tagged with
-    the checkpoint where it was not the bundled policy and with the executor settings the run overrode."""
+    the checkpoint where it was not the bundled policy, with the tip shield where it acted under one and with the
+    executor settings the run overrode."""
     label = result["method"]
     if result["method"] in RANKED_METHODS and not result.get("reach_filter", False):
         label += " (no reach filter)"
+    if result.get("tip_shield"):  # acted under legmanip.tip_shield.TipShield (`legmanip eval --tip-shield`)
+        label += " (tip shield)"
     if result.get("executor_overrides"):
         label += " (" + ", ".join(f"{name}={value:g}" if isinstance(value, (int, float)) else f"{name}={value}"
                                   for name, value in sorted(result["executor_overrides"].items())) + ")"

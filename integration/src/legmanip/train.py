@@ -28,9 +28,10 @@ import pcpolicy
 from legmanip.env import START_PHASES, EnvConfig, LegManipEnv, parse_executor_overrides
 from legmanip.evaluate import bundled_checkpoint, make_policy, run_episodes, summarise, with_reach_filter
 from legmanip.executor import ExecutorConfig
-from legmanip.methods import RANKED_METHODS, TRAINABLE_METHODS, method_legs
+from legmanip.methods import RANKED_METHODS, SHIELDED_METHODS, TRAINABLE_METHODS, method_legs
 from legmanip.reach_filter import ReachabilityFilter, first_reachable
 from legmanip.tasks import parse_task_overrides
+from legmanip.tip_shield import TipShieldConstraint
 from pcpolicy import spaces as pc_spaces
 from pcpolicy.maps import location_probabilities
 
@@ -155,7 +156,8 @@ class RolloutReachFilter:
             n_draws = min(self.draws, int(np.count_nonzero(weights)))
             drawn = (self.rng.choice(len(flat_q), size=n_draws, replace=False, p=weights / weights.sum())
                      if n_draws else np.empty(0, dtype=np.int64))
-            ranked = np.argsort(-flat_q, kind="stable")[: self.max_candidates]
+            ranked = np.argsort(-flat_q, kind="stable")
+            ranked = ranked[np.isfinite(flat_q[ranked])][: self.max_candidates]  # a map constraint's -inf: never
             found = None
             for candidates in (drawn, ranked):
                 pairs = np.stack(np.divmod(candidates, n_legs), axis=1)
@@ -228,7 +230,9 @@ class TrainingCallback(BaseCallback):
         policy = with_reach_filter(self.model.to_policy(), self.method, env, enabled=True)
         outcomes = run_episodes(env, policy, self.eval_episodes, seed=10_000 + self.seed)
         env.close()
-        result = summarise(outcomes, steps=int(self.num_timesteps), reach_filter=isinstance(policy, ReachabilityFilter))
+        constraint = self.model.map_constraint
+        result = summarise(outcomes, steps=int(self.num_timesteps), reach_filter=isinstance(policy, ReachabilityFilter),
+                           tip_shield=constraint.settings() if isinstance(constraint, TipShieldConstraint) else None)
         self.logger.record("eval/success_rate", result["success_rate"])
         self.logger.record("eval/mean_final_flow_m", result["mean_final_flow_m"])
         with open(self.out / "evals.jsonl", "a") as log:
@@ -323,6 +327,11 @@ def main(argv: list[str] | None = None) -> int:
                              "each episode once the planning baseline's flip has brought the goal face up, "
                              "'policy-flip' once the trained flip policy --start-checkpoint's has "
                              "(EnvConfig.start_phase); the periodic evaluations start the same way")
+    parser.add_argument("--tip-shield", action="store_true",
+                        help="train under the tip shield (legmanip.tip_shield.TipShieldConstraint as "
+                             "HybridTD3.map_constraint): once the goal face is up, the rollout, the TD target and "
+                             "the actor loss see only low, level pushes; evaluate the result with `legmanip eval "
+                             "--tip-shield`. Recorded in train_config.json and checked on --resume")
     parser.add_argument("--learner-threads", type=int, default=None,
                         help="torch threads for the gradient updates (default: every core; SB3 alternates "
                              "collecting and updating, so the env workers, one thread each, are idle then)")
@@ -345,6 +354,10 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("--prior-margin-weight ranks the prior's locations first; it needs --prior")
     if args.prior_checkpoint is not None and args.prior != "flow":
         parser.error("--prior-checkpoint names the policy of --prior flow; it needs --prior flow")
+    if args.tip_shield and args.method not in SHIELDED_METHODS:
+        parser.error(f"--tip-shield constrains a learned critic map and motion ({', '.join(SHIELDED_METHODS)}), "
+                     f"not {args.method}")
+    shield = TipShieldConstraint() if args.tip_shield else None
     # 2 threads instead of 1 cut a critic update from 133 to 85 ms on this machine (pcpolicy bench).
     torch.set_num_threads(max(1, args.learner_threads or os.cpu_count() or 1))
 
@@ -364,7 +377,8 @@ def main(argv: list[str] | None = None) -> int:
             "task_overrides": dict(task_overrides) or None,
             "start_phase": args.start_phase or None,
             "start_checkpoint": _sha256(Path(args.start_checkpoint)) if args.start_checkpoint else None,
-            "executor": dataclasses.asdict(env_config.executor_config())})
+            "executor": dataclasses.asdict(env_config.executor_config()),
+            "tip_shield": None if shield is None else shield.settings()})
     prior, prior_checkpoint = None, None
     if args.prior is not None:  # refused before any environment starts
         if args.method not in ("ours", "ours-left-leg"):  # the baselines would stop being themselves
@@ -420,6 +434,7 @@ def main(argv: list[str] | None = None) -> int:
             "prior_margin": args.prior_margin if args.prior else None,
             "prior_checkpoint": None if prior_checkpoint is None else {
                 "path": str(prior_checkpoint), "sha256": _sha256(Path(prior_checkpoint))},
+            "tip_shield": None if shield is None else shield.settings(),
             "init_from": None if args.init_from is None else {
                 "path": str(args.init_from), "sha256": _sha256(args.init_from)},
         }, indent=2))
@@ -431,6 +446,7 @@ def main(argv: list[str] | None = None) -> int:
                              f"{args.method} would stop being itself")
         model.action_filter = RolloutReachFilter(env, legs, model.beta, model.config.exploration_noise,
                                                  seed=args.seed + int(model.num_timesteps))
+    model.map_constraint = shield
     if prior is not None:
         model.behaviour_prior = prior
         model.prior_fraction = args.prior_fraction

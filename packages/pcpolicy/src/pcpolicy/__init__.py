@@ -10,7 +10,7 @@ Public API:
     testing                                   -- PushBoxEnv, a small fast env speaking these spaces
 """
 
-__version__ = "0.1.6"
+__version__ = "0.1.7"
 
 from . import spaces  # noqa: E402
 from .config import (  # noqa: E402

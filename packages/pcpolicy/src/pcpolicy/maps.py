@@ -12,6 +12,7 @@ One forward pass of each network scores every object point for every leg.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -210,8 +211,43 @@ class LocationChoice:
 
 
 def location_probabilities(q_map: torch.Tensor, beta: float) -> torch.Tensor:
-    """softmax(Q / β) over object points and legs jointly: (B, N_o, L) -> (B, N_o * L)."""
+    """softmax(Q / β) over object points and legs jointly: (B, N_o, L) -> (B, N_o * L); -inf scores get 0."""
     return torch.softmax(q_map.reshape(q_map.shape[0], -1) / beta, dim=1)
+
+
+#: A map constraint: ``constraint(observations, motion) -> (motion, allowed)``. ``observations`` holds the raw
+#: batched tensors (object_points, background_points, goal_flow: (B, N, 3), robot base frame, m), ``motion`` the
+#: actor map (B, N_o, L, 3) in [-1, 1]. It returns the motions to score and act with (same shape, in [-1, 1],
+#: differentiable in ``motion`` so that the actor trains through it) and which (point, leg) pairs may be chosen,
+#: (B, N_o, L) bool with at least one per observation. HybridTD3 and Policy apply it wherever a map is scored:
+#: acting, exploring, the TD target and the actor loss, so the critic learns the values of what is executed.
+MapConstraint = Callable[[dict[str, torch.Tensor], torch.Tensor], tuple[torch.Tensor, torch.Tensor]]
+
+
+def apply_map_constraint(
+    constraint: MapConstraint | None, observations: dict[str, torch.Tensor], motion: torch.Tensor
+) -> tuple[torch.Tensor, torch.Tensor | None]:
+    """Returns the constrained motion map (B, N_o, L, 3) and allowed pairs (B, N_o, L) bool, or the motion map
+    unchanged and None without a constraint; a constraint whose output is malformed raises, naming the problem."""
+    if constraint is None:
+        return motion, None
+    constrained, allowed = constraint(observations, motion)
+    if not isinstance(constrained, torch.Tensor) or constrained.shape != motion.shape:
+        raise ValueError(f"map constraint must return a motion map of shape {tuple(motion.shape)}, got "
+                         f"{getattr(constrained, 'shape', type(constrained).__name__)}")
+    if not isinstance(allowed, torch.Tensor) or allowed.dtype != torch.bool or allowed.shape != motion.shape[:-1]:
+        raise ValueError(f"map constraint must return a bool mask of shape {tuple(motion.shape[:-1])}, got "
+                         f"{getattr(allowed, 'dtype', type(allowed).__name__)} {getattr(allowed, 'shape', '')}")
+    if not bool(torch.isfinite(constrained).all()) or float(constrained.detach().abs().max()) > 1.0 + 1e-6:
+        raise ValueError("map constraint returned motions that are not finite or leave [-1, 1]")
+    if not bool(allowed.reshape(allowed.shape[0], -1).any(dim=1).all()):
+        raise ValueError("map constraint allowed no (point, leg) pair for some observation")
+    return constrained, allowed
+
+
+def mask_scores(q_map: torch.Tensor, allowed: torch.Tensor | None) -> torch.Tensor:
+    """Q (B, N_o, L) with the pairs a constraint rules out at -inf (never chosen, weight 0 in softmax)."""
+    return q_map if allowed is None else q_map.masked_fill(~allowed, float("-inf"))
 
 
 def choose_locations(
@@ -223,11 +259,13 @@ def choose_locations(
     epsilon: float = 0.0,
     motion_noise: float = 0.0,
     rng: np.random.Generator | None = None,
+    allowed: torch.Tensor | None = None,
 ) -> LocationChoice:
     """Location policy, batched over observations.
 
     Deterministic: argmax of Q over points and legs. Otherwise sample from softmax(Q/β); with probability
-    ``epsilon`` a uniformly random (point, leg) instead; Gaussian ``motion_noise`` is added to the motion.
+    ``epsilon`` a uniformly random (point, leg) instead, among the ``allowed`` pairs (B, N_o, L) bool when given
+    (Q is then -inf elsewhere, see mask_scores); Gaussian ``motion_noise`` is added to the motion.
     """
     batch, n_object, n_legs = q_map.shape
     flat_q = q_map.reshape(batch, -1)
@@ -241,7 +279,12 @@ def choose_locations(
         draws = rng.random(batch) * cumulative[:, -1]
         choice = np.minimum((cumulative < draws[:, None]).sum(axis=1), n_object * n_legs - 1)
         explore = rng.random(batch) < epsilon
-        choice = np.where(explore, rng.integers(0, n_object * n_legs, size=batch), choice)
+        if allowed is None:
+            choice = np.where(explore, rng.integers(0, n_object * n_legs, size=batch), choice)
+        else:
+            allowed_flat = allowed.reshape(batch, -1).cpu().numpy()
+            for i in np.flatnonzero(explore):
+                choice[i] = rng.choice(np.flatnonzero(allowed_flat[i]))
     point_index, leg_index = np.divmod(choice, n_legs)
     motion_np = motion_map.detach().cpu().numpy()
     motion = motion_np[np.arange(batch), point_index, leg_index].astype(np.float32)

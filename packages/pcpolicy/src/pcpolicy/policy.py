@@ -19,8 +19,11 @@ from .config import HybridTD3Config, config_from_dict, config_to_dict
 from .maps import (
     ActorMap,
     CriticMap,
+    MapConstraint,
+    apply_map_constraint,
     choose_locations,
     flow_motion_map,
+    mask_scores,
     observation_indices,
     observation_to_tensors,
     prepare_inputs,
@@ -55,11 +58,17 @@ class PointCloudPolicy:
 
 
 class Policy(PointCloudPolicy):
-    """The learned policy: argmax over the critic map (points x legs) and the actor map's motion there."""
+    """The learned policy: argmax over the critic map (points x legs) and the actor map's motion there.
+
+    ``map_constraint`` (pcpolicy.maps.MapConstraint, default None): applied in ``maps()`` (and so ``act``,
+    ``critic_map``), as HybridTD3 applies it in training; pairs it rules out score -inf. Not saved in checkpoints.
+    """
 
     def __init__(
-        self, config: HybridTD3Config, actor: ActorMap, critic: CriticMap, device: str | torch.device = "cpu"
+        self, config: HybridTD3Config, actor: ActorMap, critic: CriticMap, device: str | torch.device = "cpu",
+        map_constraint: MapConstraint | None = None,
     ):
+        self.map_constraint = map_constraint
         self.config = config
         self.legs = tuple(config.legs)
         self.device = torch.device(device)
@@ -92,7 +101,8 @@ class Policy(PointCloudPolicy):
 
     @torch.no_grad()
     def maps(self, observation: Observation | dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
-        """Critic map Q1 (N_o, L) at the actor map, and the actor map (N_o, L, 3); one pass of each network."""
+        """Critic map Q1 (N_o, L) at the actor map, and the actor map (N_o, L, 3); one pass of each network.
+        Under a map constraint: its motions, and -inf where it rules a pair out."""
         obs = as_observation(observation)
         tensors = observation_to_tensors(_batch(obs), self.device)
         indices = observation_indices(tensors, self.config.network)
@@ -101,9 +111,9 @@ class Policy(PointCloudPolicy):
             motion = flow_motion_map(tensors["goal_flow"], len(self.legs), self.config.flow_motion_scale)
         else:
             motion = self.actor(inputs, indices)
-        tensors = inputs
-        q1 = self.critic.q_maps(self.critic.point_features(tensors, indices), motion, n_heads=1)[0]
-        return q1[0].cpu().numpy(), motion[0].cpu().numpy()
+        motion, allowed = apply_map_constraint(self.map_constraint, tensors, motion)
+        q1 = self.critic.q_maps(self.critic.point_features(inputs, indices), motion, n_heads=1)[0]
+        return mask_scores(q1, allowed)[0].cpu().numpy(), motion[0].cpu().numpy()
 
     def critic_map(self, observation: Observation | dict[str, Any]) -> np.ndarray:
         """Q (N_o, n_legs): the first critic's value of touching each object point with each leg."""
@@ -139,7 +149,11 @@ class Policy(PointCloudPolicy):
         """
         q_map, motion_map = self.maps(observation)
         if self.config.location_policy == "random":
-            point, leg = int(self._rng.integers(q_map.shape[0])), int(self._rng.integers(q_map.shape[1]))
+            if self.map_constraint is None:
+                point, leg = int(self._rng.integers(q_map.shape[0])), int(self._rng.integers(q_map.shape[1]))
+            else:  # uniform over the pairs the constraint allows
+                point, leg = np.unravel_index(int(self._rng.choice(np.flatnonzero(np.isfinite(q_map)))),
+                                              q_map.shape)
             return Action(leg=self.legs[leg], point_index=point, motion=motion_map[point, leg])
         choice = choose_locations(
             torch.as_tensor(q_map[None]), torch.as_tensor(motion_map[None]), beta=1.0, deterministic=True

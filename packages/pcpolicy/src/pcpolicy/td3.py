@@ -24,6 +24,7 @@ everywhere) and ``motion_policy="flow"`` (motion = goal flow / ``flow_motion_sca
 
 from __future__ import annotations
 
+import dataclasses
 import pathlib
 from collections.abc import Callable
 from typing import Any, ClassVar, NamedTuple
@@ -43,10 +44,13 @@ from .maps import (
     ActorMap,
     CriticMap,
     LocationChoice,
+    MapConstraint,
+    apply_map_constraint,
     choose_locations,
     flow_motion_map,
     leg_subset_state,
     location_probabilities,
+    mask_scores,
     observation_indices,
     observation_to_tensors,
     prepare_inputs,
@@ -78,17 +82,24 @@ def critic_target_values(
     gamma: float,
     q_clamp: tuple[float, float],
     uniform_location: bool = False,
+    allowed: torch.Tensor | None = None,
 ) -> torch.Tensor:
     """TD target (B,): r + γ(1-done) E_{softmax(min Q'/β)}[min Q'] over points and legs, clamped.
 
     rewards, dones (B,); next_q1, next_q2 (B, N_o, L) target-critic maps at the target actor's motions.
     ``uniform_location``: expectation under the uniform location policy (random-location baseline).
+    ``allowed``: (B, N_o, L) bool, the pairs a map constraint lets the policy choose; the expectation runs over
+    those alone.
     """
     next_q = torch.minimum(next_q1, next_q2)
     if uniform_location:
-        weights = torch.full_like(next_q.reshape(next_q.shape[0], -1), 1.0 / next_q[0].numel())
+        weights = torch.ones_like(next_q) if allowed is None else allowed.to(next_q.dtype)
+        weights = weights.reshape(next_q.shape[0], -1)
+        weights = weights / weights.sum(dim=1, keepdim=True)
     else:
-        weights = location_probabilities(next_q, beta)
+        weights = location_probabilities(mask_scores(next_q, allowed), beta)
+    if allowed is not None:  # 0 weight times -inf would be nan
+        next_q = next_q.masked_fill(~allowed, 0.0)
     next_value = (weights * next_q.reshape(next_q.shape[0], -1)).sum(dim=1)
     target = rewards + (1.0 - dones) * gamma * next_value
     return target.clamp(q_clamp[0], q_clamp[1])
@@ -382,6 +393,11 @@ class HybridTD3(TD3):
         #: Optional hook ``(vectors (B, 5), choice: LocationChoice) -> vectors (B, 5)`` applied to the exploring
         #: rollout actions after the location choice (e.g. to replace pairs the robot cannot execute). Not saved.
         self.action_filter: Callable[[np.ndarray, LocationChoice], np.ndarray] | None = None
+        #: Optional map constraint (pcpolicy.maps.MapConstraint): which (point, leg) pairs the policy may choose
+        #: and the motions it executes there, applied in the rollout, the TD target and the actor loss, so that
+        #: the critic learns the values of the constrained actions. Act with the same constraint
+        #: (``to_policy()`` passes it on). Not saved: set it again after loading.
+        self.map_constraint: MapConstraint | None = None
         #: Optional behaviour prior (any PointCloudPolicy over ``config.legs``): with probability ``prior_fraction``
         #: per env step, warm-up included, the rollout acts with it instead (its motion plus
         #: ``config.exploration_noise``). It seeds the replay buffer with what a scripted strategy achieves; the
@@ -461,23 +477,34 @@ class HybridTD3(TD3):
         raw = observation_to_tensors(observations, self.device)
         tensors = prepare_inputs(raw, cfg.network.flow_scale)
         torch_indices = self._indices_to_torch(indices)
-        if cfg.motion_policy == "flow":
-            motion = flow_motion_map(raw["goal_flow"], len(cfg.legs), cfg.flow_motion_scale)
-            with torch.no_grad():
-                features = self.critic.point_features(tensors, torch_indices)
-                q1 = self.critic.q_maps(features, motion, n_heads=1)[0]
-        else:
-            q1, motion = self.policy.maps(tensors, torch_indices)
+        with torch.no_grad():
+            if cfg.motion_policy == "flow":
+                motion = flow_motion_map(raw["goal_flow"], len(cfg.legs), cfg.flow_motion_scale)
+            else:
+                motion = self.actor(tensors, torch_indices)
+            motion, allowed = apply_map_constraint(self.map_constraint, raw, motion)
+            features = self.critic.point_features(tensors, torch_indices)
+            q1 = mask_scores(self.critic.q_maps(features, motion, n_heads=1)[0], allowed)
         random_location = cfg.location_policy == "random"
-        return choose_locations(
+        choice = choose_locations(
             q1,
             motion,
+            allowed=allowed,
             beta=self.beta,
             deterministic=deterministic and not random_location,
             epsilon=1.0 if random_location else (cfg.epsilon if explore else 0.0),
             motion_noise=cfg.exploration_noise if explore and cfg.motion_policy == "learned" else 0.0,
             rng=self._rng,
         )
+        if self.map_constraint is None or not explore:
+            return choice
+        # the exploration noise must not undo the constraint (e.g. add a vertical part to a level push)
+        rows = np.arange(len(choice.point_index))
+        noisy_map = motion.clone()
+        noisy_map[rows, choice.point_index, choice.leg_index] = torch.as_tensor(choice.motion, device=motion.device)
+        noisy = apply_map_constraint(self.map_constraint, raw, noisy_map)[0]
+        return dataclasses.replace(
+            choice, motion=noisy[rows, choice.point_index, choice.leg_index].cpu().numpy().astype(np.float32))
 
     # -- SB3 extension points -------------------------------------------------------------------------------
 
@@ -659,6 +686,8 @@ class HybridTD3(TD3):
                     -self.target_noise_clip, self.target_noise_clip
                 )
                 next_motion = (next_motion + noise).clamp(-1.0, 1.0)
+            next_motion, next_allowed = apply_map_constraint(self.map_constraint, data.next_observations,
+                                                             next_motion)
             next_q1, next_q2 = self.critic_target(next_inputs, data.next_indices, next_motion)[:2]
             target = critic_target_values(
                 data.rewards,
@@ -669,6 +698,7 @@ class HybridTD3(TD3):
                 gamma=self.gamma,
                 q_clamp=cfg.q_clamp,
                 uniform_location=cfg.location_policy == "random",
+                allowed=next_allowed,
             )
         point = data.actions[:, POINT_INDEX_SLOT].round().long()
         leg = data.actions[:, LEG_INDEX_SLOT].round().long()
@@ -691,13 +721,18 @@ class HybridTD3(TD3):
             return 0.0  # the flow baseline has no actor to train
         inputs = prepare_inputs(data.observations, self.config.network.flow_scale)
         motion = self.actor(inputs, data.indices)
+        executed, allowed = apply_map_constraint(self.map_constraint, data.observations, motion)
         with torch.no_grad():  # critic features do not depend on the motion
             features = self.critic.point_features(inputs, data.indices)
-        q1 = self.critic.q_maps(features, motion, n_heads=1)[0]
+        q1 = self.critic.q_maps(features, executed, n_heads=1)[0]
         if self.config.location_policy == "random":  # motion for a uniformly chosen location
-            weights = torch.full_like(q1.reshape(q1.shape[0], -1), 1.0 / q1[0].numel())
+            weights = torch.ones_like(q1) if allowed is None else allowed.to(q1.dtype)
+            weights = weights.reshape(q1.shape[0], -1)
+            weights = weights / weights.sum(dim=1, keepdim=True)
         else:
-            weights = location_probabilities(q1.detach(), self.beta)
+            weights = location_probabilities(mask_scores(q1.detach(), allowed), self.beta)
+        if allowed is not None:  # 0 weight times -inf would be nan
+            q1 = q1.masked_fill(~allowed, 0.0)
         loss = -(weights * q1.reshape(q1.shape[0], -1)).sum(dim=1).mean()
         loss = _with_weighted_term(loss, self._prior_bc_loss(motion, data), self.prior_bc_weight, self._bc_losses)
         self.actor.optimizer.zero_grad()
@@ -770,13 +805,16 @@ class HybridTD3(TD3):
         # The rollout hooks and the prior's settings belong to a run, not to the model: set them after loading.
         return [*super()._excluded_save_params(), "_last_obs_indices", "action_filter", "behaviour_prior",
                 "prior_bc_weight", "prior_margin_weight", "prior_margin", "_last_from_prior", "_bc_losses",
-                "_margin_losses"]
+                "_margin_losses", "map_constraint"]
 
     def to_policy(self) -> Any:
-        """Inference :class:`pcpolicy.Policy` with a copy of the current actor and critic."""
+        """Inference :class:`pcpolicy.Policy` with a copy of the current actor and critic, acting under this
+        model's map constraint."""
         from .policy import Policy
 
-        return Policy.from_networks(self.config, self.actor, self.critic)
+        policy = Policy.from_networks(self.config, self.actor, self.critic)
+        policy.map_constraint = self.map_constraint
+        return policy
 
     def init_from_policy(self, policy: Any) -> None:
         """Start from a trained :class:`pcpolicy.Policy`: copy its actor and critic into the online and target
