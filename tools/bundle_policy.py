@@ -1,6 +1,7 @@
 """Copies a training run's policy into legmanip's package data, with how it was made recorded beside it.
 
     python tools/bundle_policy.py RUN_DIR NAME [--policy PATH] [--env-steps N] [--eval JSON ...] [--note TEXT]
+        [--acts-with-executor NAME=VALUE ...] [--acts-with-tip-shield]
 
 RUN_DIR is a `legmanip train --out` directory (policy.pt, train_config.json, evals.jsonl, tb/progress*.csv);
 NAME is the file stem under integration/src/legmanip/checkpoints, e.g. `box-push-random__ours` (eval and the
@@ -51,7 +52,15 @@ def main() -> int:
                         help="`legmanip eval --out` JSON files of this policy, recorded beside it")
     parser.add_argument("--env-steps", type=int, default=None,
                         help="env steps of the policy (default: the last logged row, which can lag a few steps)")
+    parser.add_argument("--acts-with-executor", action="append", default=[], metavar="NAME=VALUE",
+                        help="an executor setting the policy acts with (repeatable; recorded as acts_with, which "
+                             "`legmanip eval` applies to the bundled policy), e.g. contact_standoff_m=0.023")
+    parser.add_argument("--acts-with-tip-shield", action="store_true",
+                        help="the policy acts under legmanip.tip_shield.TipShield (recorded as acts_with)")
     args = parser.parse_args()
+    from legmanip.env import parse_executor_overrides  # checks the names and values
+
+    acts_with_executor = dict(parse_executor_overrides(args.acts_with_executor))
 
     policy = args.policy or args.run / "policy.pt"
     config = json.loads((args.run / "train_config.json").read_text())
@@ -73,6 +82,10 @@ def main() -> int:
         "n_envs": config["n_envs"], "network": config["network"], "proxy_dt": config["proxy_dt"],
         "learning_starts": config["learning_starts"], "lateral_offset_m": config.get("lateral_offset_m"),
         "prior": config.get("prior"), "prior_fraction": config.get("prior_fraction"),
+        "tip_shield_in_training": config.get("tip_shield"),
+        "executor_overrides_in_training": config.get("executor_overrides"),
+        "acts_with": ({"executor": acts_with_executor, "tip_shield": args.acts_with_tip_shield}
+                      if acts_with_executor or args.acts_with_tip_shield else None),
         "versions": config["legmanip"],
         "init_from": _init_from(config),
         "training_evals": evals,

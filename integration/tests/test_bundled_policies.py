@@ -53,3 +53,40 @@ def test_a_lateral_offset_picks_the_lateral_variant_where_one_ships():
     # Without a variant of its own, a method falls back to its plain checkpoint.
     left = CHECKPOINT_DIR / "box-push-random__ours-left-leg.pt"
     assert bundled_checkpoint("box-push-random", "ours-left-leg", "lateral") == left
+
+
+def test_a_bundled_policy_acts_with_the_settings_its_record_names(tmp_path):
+    """`acts_with` in a bundled record: its executor settings and tip shield are what eval applies; a record
+    without it adds nothing; a bad setting is named."""
+    from legmanip.evaluate import bundled_acting_settings
+
+    path = tmp_path / "box-flip-push__ours.pt"
+    path.with_suffix(".json").write_text(json.dumps(
+        {"acts_with": {"executor": {"reach_crouch_m": 0.05, "contact_standoff_m": 0.023}, "tip_shield": True}}))
+    assert bundled_acting_settings(path) == ((("contact_standoff_m", 0.023), ("reach_crouch_m", 0.05)), True)
+    path.with_suffix(".json").write_text(json.dumps({"command": "legmanip train ..."}))
+    assert bundled_acting_settings(path) == ((), False)
+    assert bundled_acting_settings(None) == ((), False)
+    path.with_suffix(".json").write_text(json.dumps({"acts_with": {"executor": {"standoff": 0.02}}}))
+    with pytest.raises(ValueError, match="acts_with"):
+        bundled_acting_settings(path)
+
+
+def test_eval_of_a_bundled_policy_applies_and_records_its_acting_settings(tmp_path):
+    """Every bundled record with `acts_with` is applied by `legmanip eval` and shows in its JSON (one proxy
+    episode); the command line's own settings win over the record's."""
+    from legmanip import evaluate
+
+    for path in BUNDLED:
+        acts_with = json.loads(path.with_suffix(".json").read_text()).get("acts_with")
+        if not acts_with:
+            continue
+        task, method = path.stem.split("__")[:2]
+        out = tmp_path / f"{path.stem}.json"
+        assert evaluate.main(["--task", task, "--method", method, "--fidelity", "proxy", "--episodes", "1",
+                              "--executor", "settle_s=0.3", "--json", "--out", str(out)]) == 0
+        result = json.loads(out.read_text())
+        assert result["executor_overrides"] == acts_with["executor"] | {"settle_s": 0.3}
+        for name, value in acts_with["executor"].items():
+            assert result["executor"][name] == value
+        assert (result["tip_shield"] is not None) == acts_with["tip_shield"]

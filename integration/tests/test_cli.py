@@ -129,6 +129,11 @@ def test_eval_tip_shield_acts_low_and_level_and_is_recorded(tmp_path, capsys):
     assert shield["tilt_deg"] == 30.0 and shield["max_contact_height_m"] == 0.035
     assert shield["acts"] == result["mean_steps"] and shield["shielded"] == shield["acts"]
     assert report.method_label(result) == "ours (tip shield)"
+    import hashlib
+
+    from legmanip.evaluate import bundled_checkpoint
+    assert result["checkpoint_sha256"] == hashlib.sha256(
+        bundled_checkpoint("box-push-fixed", "ours").read_bytes()).hexdigest()
     with pytest.raises(SystemExit):
         evaluate.main(["--task", "box-push-fixed", "--method", "planning", "--tip-shield"])
     assert "--tip-shield acts on a learned critic map" in capsys.readouterr().err

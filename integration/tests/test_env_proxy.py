@@ -203,3 +203,39 @@ def test_the_policy_flip_start_phase_acts_at_most_its_steps_with_a_trained_polic
         LegManipEnv(EnvConfig(task="box-flip-push", legs=("FL",), start_phase="policy-flip", start_checkpoint=push))
     with pytest.raises(ValueError, match="needs a start_checkpoint"):
         EnvConfig(task="box-flip-push", start_phase="policy-flip")
+
+
+def test_a_contact_standoff_makes_a_short_push_move_the_box_about_as_commanded():
+    """A 2.4 cm push at the back face's centre: with the foot centre sent to the surface point the touch alone
+    shoves the box further; with the foot's radius as standoff the box moves about the commanded distance."""
+    moved = {}
+    for standoff in (0.0, 0.023):
+        env = LegManipEnv(EnvConfig(task="box-push-fixed", fidelity="proxy",
+                                    executor_overrides=(("contact_standoff_m", standoff),)))
+        obs, _ = env.reset(seed=0)
+        observation = pcpolicy.Observation.from_dict(obs)
+        action = pcpolicy.Action(leg="FL", point_index=_back_centre_index(observation.object_points),
+                                 motion=np.array([0.2, 0.0, 0.0]))  # 0.2 x 12 cm
+        start = env.scene.object_pose()[:3, 3].copy()
+        _, _, _, _, info = env.step(pcpolicy.spaces.encode_action(action, ("FL",)))
+        assert not info["unreachable"] and not info["fell"]
+        moved[standoff] = float(env.scene.object_pose()[0, 3] - start[0])
+        env.close()
+    assert moved[0.0] > 0.035, moved  # the 2.4 cm push plus the foot's radius and more
+    assert 0.01 < moved[0.023] < 0.035, moved
+    assert moved[0.023] < moved[0.0] - 0.01, moved
+
+
+def test_foot_centre_targets_step_back_along_the_push_and_bad_standoffs_are_refused():
+    from legmanip.executor import ExecutorConfig, foot_centre_targets
+
+    contacts = np.array([[0.3, 0.0, -0.25], [0.3, 0.1, -0.25]])
+    pushes = np.array([[0.12, 0.0, 0.0], [0.0, -0.06, 0.0]])
+    np.testing.assert_allclose(foot_centre_targets(contacts, pushes, 0.02),
+                               [[0.28, 0.0, -0.25], [0.3, 0.12, -0.25]])
+    np.testing.assert_array_equal(foot_centre_targets(contacts, pushes, 0.0), contacts)
+    with pytest.raises(ValueError, match="non-zero pushes"):
+        foot_centre_targets(contacts, np.zeros((2, 3)), 0.02)
+    for bad in (-0.01, 0.2, float("nan")):
+        with pytest.raises(ValueError, match="contact_standoff_m"):
+            ExecutorConfig(contact_standoff_m=bad)

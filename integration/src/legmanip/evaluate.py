@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import hashlib
 import json
 import sys
 import time
@@ -21,7 +22,7 @@ import legmanip
 import legsim
 import pcpolicy
 import ptreg
-from legmanip.env import START_PHASES, EnvConfig, LegManipEnv, parse_executor_overrides
+from legmanip.env import START_PHASES, EnvConfig, LegManipEnv, check_executor_settings, parse_executor_overrides
 from legmanip.methods import METHODS, RANKED_METHODS, SHIELDED_METHODS, method_legs
 from legmanip.reach_filter import ReachabilityFilter
 from legmanip.report import wilson_interval
@@ -47,6 +48,18 @@ def bundled_checkpoint(task: str, method: str, variant: str | None = None) -> Pa
         if stem is not None and (CHECKPOINT_DIR / f"{stem}.pt").exists():
             return CHECKPOINT_DIR / f"{stem}.pt"
     return None
+
+
+def bundled_acting_settings(checkpoint: Path | None) -> tuple[tuple[tuple[str, object], ...], bool]:
+    """Returns the executor settings ((name, value), ...) and whether the tip shield is on that a bundled policy
+    acts with (its record's `acts_with`: what it was measured with), or ((), False) for a policy without them."""
+    record_path = None if checkpoint is None else Path(checkpoint).with_suffix(".json")
+    if record_path is None or not record_path.exists():
+        return (), False
+    acts_with = json.loads(record_path.read_text()).get("acts_with") or {}
+    executor = tuple(sorted((acts_with.get("executor") or {}).items()))
+    check_executor_settings(executor, f"{record_path.name}'s acts_with")
+    return executor, bool(acts_with.get("tip_shield", False))
 
 
 #: The bundled-checkpoint variant that `legmanip eval --lateral-offset` asks for first.
@@ -199,7 +212,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--tip-shield", action="store_true",
                         help="ours/ours-left-leg: once the goal face is up, act on low, level pushes only "
                              "(legmanip.tip_shield.TipShield; the setting of a policy trained with `legmanip train "
-                             "--tip-shield`); recorded in the JSON, and the report keeps such rows apart")
+                             "--tip-shield`; a bundled policy whose record says it acts with the shield gets it "
+                             "without the flag); recorded in the JSON, and the report keeps such rows apart")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
     parser.add_argument("--progress", action="store_true")
@@ -221,17 +235,21 @@ def main(argv: list[str] | None = None) -> int:
         executor_overrides = parse_executor_overrides(args.executor)
     except ValueError as error:
         parser.error(str(error))
+    # With a lateral offset, the policy trained with lateral offsets (where one ships) acts.
+    bundled = (bundled_checkpoint(args.task, args.method, LATERAL_VARIANT if args.lateral_offset else None)
+               if args.checkpoint is None and args.method != "planning" else None)
+    # A bundled policy acts with the executor settings and shield it was measured with; the command line wins.
+    acting_executor, acting_shield = bundled_acting_settings(bundled)
+    executor_overrides = tuple((dict(acting_executor) | dict(executor_overrides)).items())
+    tip_shield = args.tip_shield or (acting_shield and args.method in SHIELDED_METHODS)
     config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(args.method),
                        task_overrides=tuple(overrides.items()), executor_overrides=executor_overrides,
                        pose_source=args.pose_source, start_phase=args.start_phase,
                        start_checkpoint=args.start_checkpoint)
     env = LegManipEnv(config)
-    # With a lateral offset, the policy trained with lateral offsets (where one ships) acts.
-    bundled = (bundled_checkpoint(args.task, args.method, LATERAL_VARIANT if args.lateral_offset else None)
-               if args.checkpoint is None and args.method != "planning" else None)
     policy = make_policy(args.method, args.task, args.checkpoint or bundled, args.seed,
                          env.executor_config.motion_scale_m)
-    shield = TipShield(policy) if args.tip_shield else None
+    shield = TipShield(policy) if tip_shield else None
     policy = with_reach_filter(shield or policy, args.method, env, enabled=not args.no_reach_filter)
     outcomes = run_episodes(env, policy, args.episodes, args.seed, progress=args.progress)
     env.close()
@@ -241,6 +259,9 @@ def main(argv: list[str] | None = None) -> int:
                        objects_dir=str(args.objects) if args.objects else None,
                        pose_source=args.pose_source, checkpoint=str(args.checkpoint) if args.checkpoint else None,
                        bundled_checkpoint=bundled.name if bundled else None,
+                       # which file acted: a bundled name can ship another policy in a later release
+                       checkpoint_sha256=(hashlib.sha256(Path(args.checkpoint or bundled).read_bytes()).hexdigest()
+                                          if (args.checkpoint or bundled) else None),
                        lateral_offset_m=list(args.lateral_offset) if args.lateral_offset else None,
                        task_overrides=dict(task_overrides) or None, start_phase=args.start_phase or None,
                        start_checkpoint=args.start_checkpoint or None,

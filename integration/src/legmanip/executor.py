@@ -42,6 +42,29 @@ class ExecutorConfig:
     # of the level three-leg stance's reach. 0 keeps the trunk at the stand height, as the bundled push policies
     # were trained and evaluated.
     reach_crouch_m: float = 0.0
+    # How far short of the commanded contact point (m), back along the push, the foot centre is sent. The contact
+    # is a point on the object's surface and the foot a 2.3 cm sphere: sent to the point itself, the foot centre
+    # ends a radius inside the object, so the touch alone shoves it 2-4 cm before the push begins (session 19:
+    # level pushes of a standing box commanded as 1 cm moved it 3-5 cm). 0 sends it to the point, as the bundled
+    # policies were trained.
+    contact_standoff_m: float = 0.0
+
+    def __post_init__(self):
+        if not (np.isfinite(self.contact_standoff_m) and 0.0 <= self.contact_standoff_m <= 0.05):
+            raise ValueError(f"contact_standoff_m must be in [0, 0.05] m, got {self.contact_standoff_m}")
+
+
+def foot_centre_targets(contacts_base: np.ndarray, pushes_base: np.ndarray, standoff_m: float) -> np.ndarray:
+    """Returns where the foot centre is sent for contacts (..., 3) and pushes (..., 3) (m, one frame): each contact
+    moved `standoff_m` back along its push, so that the foot's surface, not its centre, meets the point."""
+    contacts = np.asarray(contacts_base, dtype=np.float64)
+    if standoff_m == 0.0:
+        return contacts
+    pushes = np.asarray(pushes_base, dtype=np.float64)
+    length = np.linalg.norm(pushes, axis=-1, keepdims=True)
+    if np.any(length < 1e-9):
+        raise ValueError("a contact standoff needs non-zero pushes")
+    return contacts - standoff_m * pushes / length
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -56,7 +79,8 @@ class PrimitiveResult:
     timed_out: bool = False
     sim_time_s: float = 0.0
     wall_time_s: float = 0.0
-    contact_error_m: float = float("nan")  # closest approach of the foot to the commanded contact point, m
+    contact_error_m: float = float("nan")  # closest approach of the foot centre to its target (the contact point
+    # moved back by ExecutorConfig.contact_standoff_m), m
     foot_path_world: np.ndarray | None = None  # (K, 3) foot positions sampled during the primitive
     # First time (s since the primitive began) each controller phase was active: lift, approach, touch, push,
     # hold, retract, return (proxy, sampled every 5 ticks) or the FSM's com_shift ... post_com_shift (full).
@@ -117,8 +141,9 @@ class _ReachabilityMixin:
     def reachable(self, scene, leg: str, contacts_base: np.ndarray, pushes_base: np.ndarray) -> np.ndarray:
         """Returns (K,) bool: which contacts (K, 3) with push vectors (K, 3) (m, base frame now) the leg can
         reach from the current stand, by the test the controller runs before a primitive."""
+        targets = foot_centre_targets(contacts_base, pushes_base, self.config.contact_standoff_m)
         return legctl.reachable_contacts(self.model, self.controller_config, to_controller_state(scene.sim.state()),
-                                         leg, contacts_base, pushes_base)
+                                         leg, targets, pushes_base)
 
 
 class ProxyExecutor(_ReachabilityMixin):
@@ -167,6 +192,7 @@ class ProxyExecutor(_ReachabilityMixin):
         sim, config = scene.sim, self.config
         t0 = sim.time
         push = np.asarray(motion, dtype=np.float64) * config.motion_scale_m
+        target = foot_centre_targets(contact_base, push, config.contact_standoff_m)
         stand_pose, stand_q = scene.executor_state["stand_pose"], scene.executor_state["stand_q"]
 
         def result(**fields) -> PrimitiveResult:
@@ -177,15 +203,14 @@ class ProxyExecutor(_ReachabilityMixin):
         stand_state = dataclasses.replace(to_controller_state(sim.state()), base_pos=stand_pose[:3, 3].copy(),
                                           base_quat=matrix_to_quat(stand_pose[:3, :3]), q=stand_q.copy())
         try:
-            shifted, _ = legctl.manipulation_pose(self.model, self.controller_config, stand_state, leg,
-                                                  np.asarray(contact_base, dtype=np.float64), push)
+            shifted, _ = legctl.manipulation_pose(self.model, self.controller_config, stand_state, leg, target, push)
         except legctl.UnreachableError as error:
             return result(unreachable=True, reason=str(error))
         shifted_pose = make_transform(quat_to_matrix(shifted.base_quat), shifted.base_pos)
         sim.set_robot_state(shifted.base_pos, shifted.base_quat, shifted.q)
         sim.hold_base(shifted_pose)
         stand_to_shifted = invert(shifted_pose) @ stand_pose
-        contact_shifted = stand_to_shifted[:3, :3] @ contact_base + stand_to_shifted[:3, 3]
+        contact_shifted = stand_to_shifted[:3, :3] @ target + stand_to_shifted[:3, 3]
         push_shifted = stand_to_shifted[:3, :3] @ push
 
         # Manipulation: legctl's leg impedance executor tracks lift, pre-contact, touch, push, retract
@@ -287,9 +312,10 @@ class FullExecutor(_ReachabilityMixin):
         push = np.asarray(motion, dtype=np.float64) * config.motion_scale_m
         while controller.poll_event() is not None:  # events of earlier commands (the stand) are history
             pass
+        target = foot_centre_targets(contact_base, push, config.contact_standoff_m)
         base_pose = scene.base_pose()
-        contact_world = base_pose[:3, :3] @ contact_base + base_pose[:3, 3]
-        controller.manipulate(leg, contact_base, push)
+        contact_world = base_pose[:3, :3] @ target + base_pose[:3, 3]
+        controller.manipulate(leg, target, push)
         li = self.model.leg_index(leg)
         path, contact_error, phase_start = [], float("nan"), {}
         fell = unreachable = timed_out = finished = False

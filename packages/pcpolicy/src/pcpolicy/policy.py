@@ -116,7 +116,8 @@ class Policy(PointCloudPolicy):
         return mask_scores(q1, allowed)[0].cpu().numpy(), motion[0].cpu().numpy()
 
     def critic_map(self, observation: Observation | dict[str, Any]) -> np.ndarray:
-        """Q (N_o, n_legs): the first critic's value of touching each object point with each leg."""
+        """Q (N_o, n_legs): the first critic's value of touching each object point with each leg (-inf where a
+        map constraint rules the pair out)."""
         return self.maps(observation)[0]
 
     @torch.no_grad()
