@@ -215,6 +215,22 @@ def location_probabilities(q_map: torch.Tensor, beta: float) -> torch.Tensor:
     return torch.softmax(q_map.reshape(q_map.shape[0], -1) / beta, dim=1)
 
 
+def location_expectation(q_map: torch.Tensor, beta: float, *, allowed: torch.Tensor | None = None,
+                         uniform: bool = False) -> torch.Tensor:
+    """Returns (B,) the expectation of Q (B, N_o, L) under the location policy: softmax(Q/β) over points and legs
+    (weights not differentiated), or uniform (the random-location baseline); over the ``allowed`` pairs (B, N_o, L)
+    bool only when given. The TD target and the actor loss both take it."""
+    flat_q = q_map.reshape(q_map.shape[0], -1)
+    if uniform:
+        weights = torch.ones_like(flat_q) if allowed is None else allowed.reshape(flat_q.shape).to(flat_q.dtype)
+        weights = weights / weights.sum(dim=1, keepdim=True)
+    else:
+        weights = location_probabilities(mask_scores(q_map.detach(), allowed), beta)
+    if allowed is not None:  # 0 weight times -inf would be nan
+        flat_q = flat_q.masked_fill(~allowed.reshape(flat_q.shape), 0.0)
+    return (weights * flat_q).sum(dim=1)
+
+
 #: A map constraint: ``constraint(observations, motion) -> (motion, allowed)``. ``observations`` holds the raw
 #: batched tensors (object_points, background_points, goal_flow: (B, N, 3), robot base frame, m), ``motion`` the
 #: actor map (B, N_o, L, 3) in [-1, 1]. It returns the motions to score and act with (same shape, in [-1, 1],

@@ -49,7 +49,7 @@ from .maps import (
     choose_locations,
     flow_motion_map,
     leg_subset_state,
-    location_probabilities,
+    location_expectation,
     mask_scores,
     observation_indices,
     observation_to_tensors,
@@ -91,16 +91,8 @@ def critic_target_values(
     ``allowed``: (B, N_o, L) bool, the pairs a map constraint lets the policy choose; the expectation runs over
     those alone.
     """
-    next_q = torch.minimum(next_q1, next_q2)
-    if uniform_location:
-        weights = torch.ones_like(next_q) if allowed is None else allowed.to(next_q.dtype)
-        weights = weights.reshape(next_q.shape[0], -1)
-        weights = weights / weights.sum(dim=1, keepdim=True)
-    else:
-        weights = location_probabilities(mask_scores(next_q, allowed), beta)
-    if allowed is not None:  # 0 weight times -inf would be nan
-        next_q = next_q.masked_fill(~allowed, 0.0)
-    next_value = (weights * next_q.reshape(next_q.shape[0], -1)).sum(dim=1)
+    next_value = location_expectation(torch.minimum(next_q1, next_q2), beta, allowed=allowed,
+                                      uniform=uniform_location)
     target = rewards + (1.0 - dones) * gamma * next_value
     return target.clamp(q_clamp[0], q_clamp[1])
 
@@ -725,15 +717,9 @@ class HybridTD3(TD3):
         with torch.no_grad():  # critic features do not depend on the motion
             features = self.critic.point_features(inputs, data.indices)
         q1 = self.critic.q_maps(features, executed, n_heads=1)[0]
-        if self.config.location_policy == "random":  # motion for a uniformly chosen location
-            weights = torch.ones_like(q1) if allowed is None else allowed.to(q1.dtype)
-            weights = weights.reshape(q1.shape[0], -1)
-            weights = weights / weights.sum(dim=1, keepdim=True)
-        else:
-            weights = location_probabilities(mask_scores(q1.detach(), allowed), self.beta)
-        if allowed is not None:  # 0 weight times -inf would be nan
-            q1 = q1.masked_fill(~allowed, 0.0)
-        loss = -(weights * q1.reshape(q1.shape[0], -1)).sum(dim=1).mean()
+        # the random-location baseline trains the motion for a uniformly chosen location
+        loss = -location_expectation(q1, self.beta, allowed=allowed,
+                                     uniform=self.config.location_policy == "random").mean()
         loss = _with_weighted_term(loss, self._prior_bc_loss(motion, data), self.prior_bc_weight, self._bc_losses)
         self.actor.optimizer.zero_grad()
         loss.backward()
