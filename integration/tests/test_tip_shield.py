@@ -155,3 +155,12 @@ def test_training_under_the_shield_records_it_and_resume_needs_it(tmp_path, caps
     assert json.loads(capsys.readouterr().out.strip().splitlines()[-1])["env_steps"] == 6
     with pytest.raises(SystemExit):
         train.main([*args[:3], "flow", *args[4:], "--out", str(tmp_path / "flow"), "--tip-shield"])
+
+
+def test_tip_shield_error_names_the_refused_method():
+    """eval and train share one check: methods without a learned map and motion are refused by name."""
+    from legmanip.methods import SHIELDED_METHODS, tip_shield_error
+
+    assert all(tip_shield_error(method) is None for method in SHIELDED_METHODS)
+    for method in ("flow", "random-location", "planning"):
+        assert method in tip_shield_error(method)

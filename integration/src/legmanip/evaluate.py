@@ -23,7 +23,7 @@ import legsim
 import pcpolicy
 import ptreg
 from legmanip.env import START_PHASES, EnvConfig, LegManipEnv, check_executor_settings, parse_executor_overrides
-from legmanip.methods import METHODS, RANKED_METHODS, SHIELDED_METHODS, method_legs
+from legmanip.methods import METHODS, RANKED_METHODS, SHIELDED_METHODS, method_legs, tip_shield_error
 from legmanip.reach_filter import ReachabilityFilter
 from legmanip.report import wilson_interval
 from legmanip.tasks import episodes, parse_task_overrides
@@ -218,9 +218,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
     parser.add_argument("--progress", action="store_true")
     args = parser.parse_args(argv)
-    if args.tip_shield and args.method not in SHIELDED_METHODS:
-        parser.error(f"--tip-shield acts on a learned critic map and motion ({', '.join(SHIELDED_METHODS)}), "
-                     f"not {args.method}")
+    if args.tip_shield and tip_shield_error(args.method):
+        parser.error(tip_shield_error(args.method))
 
     try:
         task_overrides = parse_task_overrides(args.task_set)

@@ -11,6 +11,13 @@ RANKED_METHODS = ("ours", "ours-left-leg", "flow")
 SHIELDED_METHODS = ("ours", "ours-left-leg")
 
 
+def tip_shield_error(method: str) -> str | None:
+    """Returns why `--tip-shield` cannot act on `method`, or None where it can (the check of eval and train)."""
+    if method in SHIELDED_METHODS:
+        return None
+    return f"--tip-shield constrains a learned critic map and motion ({', '.join(SHIELDED_METHODS)}), not {method}"
+
+
 def method_legs(method: str) -> tuple[str, ...]:
     """Returns the legs a method may use: leg selection for 'ours', the front-left leg otherwise (paper)."""
     return ("FL", "FR") if method == "ours" else ("FL",)

@@ -28,7 +28,7 @@ import pcpolicy
 from legmanip.env import START_PHASES, EnvConfig, LegManipEnv, parse_executor_overrides
 from legmanip.evaluate import bundled_checkpoint, make_policy, run_episodes, summarise, with_reach_filter
 from legmanip.executor import ExecutorConfig
-from legmanip.methods import RANKED_METHODS, SHIELDED_METHODS, TRAINABLE_METHODS, method_legs
+from legmanip.methods import RANKED_METHODS, TRAINABLE_METHODS, method_legs, tip_shield_error
 from legmanip.reach_filter import ReachabilityFilter, first_reachable
 from legmanip.tasks import parse_task_overrides
 from legmanip.tip_shield import TipShieldConstraint
@@ -354,9 +354,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("--prior-margin-weight ranks the prior's locations first; it needs --prior")
     if args.prior_checkpoint is not None and args.prior != "flow":
         parser.error("--prior-checkpoint names the policy of --prior flow; it needs --prior flow")
-    if args.tip_shield and args.method not in SHIELDED_METHODS:
-        parser.error(f"--tip-shield constrains a learned critic map and motion ({', '.join(SHIELDED_METHODS)}), "
-                     f"not {args.method}")
+    if args.tip_shield and tip_shield_error(args.method):
+        parser.error(tip_shield_error(args.method))
     shield = TipShieldConstraint() if args.tip_shield else None
     # 2 threads instead of 1 cut a critic update from 133 to 85 ms on this machine (pcpolicy bench).
     torch.set_num_threads(max(1, args.learner_threads or os.cpu_count() or 1))
