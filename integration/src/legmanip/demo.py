@@ -17,8 +17,10 @@ import numpy as np
 
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
-from legmanip.evaluate import bundled_checkpoint, make_policy, with_reach_filter
+from legmanip.evaluate import bundled_acting_settings, bundled_checkpoint, make_policy, with_reach_filter
 from legmanip.methods import method_legs
+from legmanip.reach_filter import ReachabilityFilter
+from legmanip.tip_shield import TipShield
 
 
 def critic_map_figure(observation: pcpolicy.Observation, action: pcpolicy.Action, path: Path,
@@ -98,12 +100,16 @@ def main(argv: list[str] | None = None) -> int:
     note = (f"learned policy {checkpoint}" if args.checkpoint else "bundled learned policy" if checkpoint else
             "no learned policy is bundled for this task yet: running the planning baseline through the same "
             "camera, perception and controller loop")
-    config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(method))
+    # A bundled policy acts with the executor settings and shield its record says it was measured with, as in eval
+    executor_overrides, tip_shield = bundled_acting_settings(None if args.checkpoint else checkpoint)
+    config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(method),
+                       executor_overrides=executor_overrides)
     learned = make_policy(method, args.task, checkpoint, args.seed, config.executor_config().motion_scale_m)
 
     # One episode, recording frames during every primitive
     env = LegManipEnv(config, render_mode="rgb_array")
-    policy = with_reach_filter(learned, method, env, enabled=not args.no_reach_filter)
+    policy = with_reach_filter(TipShield(learned) if tip_shield else learned, method, env,
+                               enabled=not args.no_reach_filter)
     obs, info = env.reset(seed=args.seed)
     frames = [env.sim.render(320, 240)]
     figure = None
@@ -128,7 +134,8 @@ def main(argv: list[str] | None = None) -> int:
 
     summary = {
         "task": args.task, "sim": args.sim, "fidelity": args.fidelity, "method": method, "policy": note,
-        "reach_filter": policy is not learned,
+        "reach_filter": isinstance(policy, ReachabilityFilter),
+        "executor_overrides": dict(executor_overrides), "tip_shield": tip_shield,
         "success": bool(info["is_success"]), "final_flow_m": round(float(info["mean_flow_m"]), 4),
         "flow_per_step_m": [round(float(f), 4) for f in flows], "steps": steps,
         "artifacts": [str(video)] + ([str(figure)] if figure else []),
