@@ -136,4 +136,4 @@ def test_eval_tip_shield_acts_low_and_level_and_is_recorded(tmp_path, capsys):
         bundled_checkpoint("box-push-fixed", "ours").read_bytes()).hexdigest()
     with pytest.raises(SystemExit):
         evaluate.main(["--task", "box-push-fixed", "--method", "planning", "--tip-shield"])
-    assert "--tip-shield acts on a learned critic map" in capsys.readouterr().err
+    assert "--tip-shield constrains a learned critic map" in capsys.readouterr().err
