@@ -29,3 +29,30 @@ def test_demo_acts_with_what_the_bundled_policy_was_measured_with(tmp_path, caps
     assert shield and executor  # the shipped flip policy acts under the shield, with its executor settings
     summary = _run(tmp_path, capsys, "--task", "box-flip-push")
     assert summary["tip_shield"] and summary["executor_overrides"] == dict(executor)
+
+
+def test_critic_map_figure_greys_out_ruled_out_pairs(tmp_path, monkeypatch):
+    """A shielded map has -inf where the shield rules a pair out; the figure still draws every point (matplotlib
+    drops non-finite colours unless told otherwise)."""
+    import matplotlib.pyplot as plt
+    import numpy as np
+    import pcpolicy
+
+    figures = []
+    monkeypatch.setattr(plt, "close", figures.append)
+
+    rng = np.random.default_rng(0)
+    points = rng.uniform(-0.05, 0.05, (40, 3)) + [0.3, 0.0, 0.03]
+    observation = pcpolicy.Observation(object_points=points, background_points=rng.uniform(-1, 1, (40, 3)),
+                                       goal_flow=np.tile([0.1, 0.0, 0.0], (40, 1)))
+    q_map = rng.normal(size=(40, 2))
+    q_map[20:] = -np.inf
+    action = pcpolicy.Action(leg="FL", point_index=3, motion=np.array([1.0, 0.0, 0.0]))
+    path = demo.critic_map_figure(observation, action, tmp_path / "map.png", q_map, 0.12, "shielded")
+    assert path.stat().st_size > 1000
+    object_scatters = [c for ax in figures[0].axes[:2] for c in ax.collections if c.get_label() == "observed object"]
+    assert len(object_scatters) == 2
+    for scatter in object_scatters:
+        offsets = scatter.get_offsets()
+        assert len(offsets) == 40 and np.ma.count_masked(offsets) == 0  # every point drawn
+        assert int(np.isnan(np.ma.getdata(scatter.get_array())).sum()) == 20  # the ruled-out ones in grey

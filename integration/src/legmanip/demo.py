@@ -37,8 +37,11 @@ def critic_map_figure(observation: pcpolicy.Observation, action: pcpolicy.Action
     if q_map is not None:
         legs = list(getattr(action, "legs", ())) or None
         column = 0 if q_map.ndim == 1 else (legs.index(action.leg) if legs else 0)
-        colour = q_map if q_map.ndim == 1 else q_map[:, column]
+        colour = np.asarray(q_map if q_map.ndim == 1 else q_map[:, column], dtype=np.float64)
         label = f"Q ({action.leg})"
+        if not np.isfinite(colour).all():  # -inf: pairs a map constraint (the tip shield) rules out
+            colour = np.where(np.isfinite(colour), colour, np.nan)
+            label += "; grey: ruled out"
     else:
         colour = np.linalg.norm(observation.goal_flow, axis=1)
         label = "goal flow (m) — no critic: planning baseline"
@@ -47,7 +50,8 @@ def critic_map_figure(observation: pcpolicy.Observation, action: pcpolicy.Action
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.6), layout="constrained")
     for ax, (i, j, name) in zip(axes, ((0, 1, "top view (x, y)"), (0, 2, "side view (x, z)")), strict=True):
         ax.scatter(goal[:, i], goal[:, j], s=4, c="tab:blue", alpha=0.35, label="goal cloud")
-        sc = ax.scatter(points[:, i], points[:, j], s=6, c=colour, cmap="viridis", label="observed object")
+        sc = ax.scatter(points[:, i], points[:, j], s=6, c=colour, label="observed object", plotnonfinite=True,
+                        cmap=matplotlib.colormaps["viridis"].with_extremes(bad="lightgrey"))
         ax.scatter([contact[i]], [contact[j]], s=80, c="red", marker="*", label="chosen contact")
         end = (contact[i] + motion[i], contact[j] + motion[j])
         # The arrow's head may lie beyond the clouds: widen the limits to it, or matplotlib clips the arrow away.
@@ -108,8 +112,8 @@ def main(argv: list[str] | None = None) -> int:
 
     # One episode, recording frames during every primitive
     env = LegManipEnv(config, render_mode="rgb_array")
-    policy = with_reach_filter(TipShield(learned) if tip_shield else learned, method, env,
-                               enabled=not args.no_reach_filter)
+    acting = TipShield(learned) if tip_shield else learned
+    policy = with_reach_filter(acting, method, env, enabled=not args.no_reach_filter)
     obs, info = env.reset(seed=args.seed)
     frames = [env.sim.render(320, 240)]
     figure = None
@@ -119,7 +123,9 @@ def main(argv: list[str] | None = None) -> int:
         observation = pcpolicy.Observation.from_dict(obs)
         action = policy.act(observation)
         if figure is None:
-            q_map = learned.critic_map(observation) if hasattr(learned, "critic_map") else None
+            # the map the policy acted on: under the shield, the pairs it rules out are -inf
+            scorer = acting.policy if isinstance(acting, TipShield) else learned
+            q_map = scorer.critic_map(observation) if hasattr(scorer, "critic_map") else None
             figure = critic_map_figure(observation, action, args.out / "critic_map.png", q_map,
                                        config.executor_config().motion_scale_m,
                                        f"{args.task}, step 1: {method} ({args.sim}, {args.fidelity})")
