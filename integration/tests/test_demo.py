@@ -17,7 +17,9 @@ def test_demo_writes_its_video_figure_and_summary(tmp_path, capsys):
     summary = _run(tmp_path, capsys)
     assert summary["task"] == "box-push-random" and summary["method"] == "ours" and summary["reach_filter"]
     assert 1 <= summary["steps"] <= 7 and summary["final_flow_m"] == summary["flow_per_step_m"][-1]
-    assert summary["success"] == (summary["final_flow_m"] < 0.03)
+    # the summary rounds the flow to 0.1 mm: a flow that close to the 3 cm threshold could round across it
+    if abs(summary["final_flow_m"] - 0.03) > 5e-5:
+        assert summary["success"] == (summary["final_flow_m"] < 0.03)
     for name in ("demo.gif", "critic_map.png"):
         assert (tmp_path / name).stat().st_size > 1000 and str(tmp_path / name) in summary["artifacts"]
     assert json.loads((tmp_path / "demo.json").read_text()) == summary

@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import torch
 
 import pcpolicy
 from legmanip.reach_filter import ReachabilityFilter, scored_maps
-import torch
-
-from legmanip.tip_shield import TipShield, TipShieldConstraint, goal_tilt_deg_batch
+from legmanip.tip_shield import TipShield, TipShieldConstraint
 
 N = 64
 
@@ -87,6 +86,21 @@ def test_the_reachability_filter_never_picks_a_ruled_out_pair(policy):
     assert np.isfinite(scores[ReachabilityFilter(shield, AllReachable()).act(observation).point_index].max())
 
 
+def test_the_acting_stack_puts_the_shield_inside_the_reach_filter_and_scores_by_the_shielded_map(policy):
+    from legmanip.evaluate import acting_stack
+
+    observation = _observation(flip=False)
+    stack = acting_stack(policy, "ours", AllReachable(), tip_shield=True, reach_filter=True)
+    assert isinstance(stack.policy, ReachabilityFilter) and stack.policy.policy is stack.shield
+    assert stack.scorer is stack.shield.policy
+    np.testing.assert_array_equal(stack.scorer.critic_map(observation), stack.shield.scored_maps(observation)[0])
+    plain = acting_stack(policy, "ours", AllReachable(), tip_shield=False, reach_filter=False)
+    assert plain.policy is policy and plain.shield is None and plain.scorer is policy
+    planner = pcpolicy.PlanningPolicy(legs=("FL", "FR"))
+    scripted = acting_stack(planner, "planning", AllReachable(), tip_shield=False, reach_filter=True)
+    assert scripted.policy is planner and scripted.scorer is None  # the planner ranks nothing: no filter, no map
+
+
 def test_bad_arguments_are_named(policy):
     with pytest.raises(TypeError, match="critic-map"):
         TipShield(pcpolicy.PlanningPolicy(legs=("FL", "FR")))
@@ -94,27 +108,6 @@ def test_bad_arguments_are_named(policy):
         TipShield(policy, tilt_deg=95.0)
     with pytest.raises(ValueError, match="max_contact_height_m"):
         TipShield(policy, max_contact_height_m=float("nan"))
-
-
-def test_batched_goal_tilt_is_pcpolicys_goal_tilt():
-    """The constraint's torch goal tilt equals pcpolicy.goal_tilt_deg, cloud by cloud (flips, turns, none)."""
-    rng = np.random.default_rng(1)
-    clouds, flows, expected = [], [], []
-    for k in range(6):
-        points = rng.uniform(-0.04, 0.04, size=(N, 3)) + np.array([0.3, 0.0, -0.25])
-        angle = rng.uniform(0.0, np.pi)
-        axis = [np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0]), rng.normal(size=3)][k % 3]
-        axis = axis / np.linalg.norm(axis)
-        skew = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-        turn = np.eye(3) + np.sin(angle) * skew + (1 - np.cos(angle)) * skew @ skew
-        centre = points.mean(axis=0)
-        flow = (points - centre) @ turn.T + centre + rng.uniform(-0.1, 0.1, size=3) - points
-        clouds.append(points), flows.append(flow)
-        expected.append(pcpolicy.goal_tilt_deg(points, flow))
-    tilt = goal_tilt_deg_batch(torch.as_tensor(np.array(clouds), dtype=torch.float32),
-                               torch.as_tensor(np.array(flows), dtype=torch.float32))
-    np.testing.assert_allclose(tilt.numpy(), expected, atol=0.05)
-    assert min(expected) < 30.0 < max(expected)
 
 
 def test_the_constraint_levels_low_pushes_only_where_the_goal_face_is_up():

@@ -17,10 +17,9 @@ import numpy as np
 
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
-from legmanip.evaluate import bundled_acting_settings, bundled_checkpoint, make_policy, with_reach_filter
+from legmanip.evaluate import acting_stack, bundled_acting_settings, bundled_checkpoint, make_policy
 from legmanip.methods import method_legs
 from legmanip.reach_filter import ReachabilityFilter
-from legmanip.tip_shield import TipShield
 
 
 def critic_map_figure(observation: pcpolicy.Observation, action: pcpolicy.Action, path: Path,
@@ -112,8 +111,8 @@ def main(argv: list[str] | None = None) -> int:
 
     # One episode, recording frames during every primitive
     env = LegManipEnv(config, render_mode="rgb_array")
-    acting = TipShield(learned) if tip_shield else learned
-    policy = with_reach_filter(acting, method, env, enabled=not args.no_reach_filter)
+    stack = acting_stack(learned, method, env, tip_shield=tip_shield, reach_filter=not args.no_reach_filter)
+    policy = stack.policy
     obs, info = env.reset(seed=args.seed)
     frames = [env.sim.render(320, 240)]
     figure = None
@@ -124,8 +123,7 @@ def main(argv: list[str] | None = None) -> int:
         action = policy.act(observation)
         if figure is None:
             # the map the policy acted on: under the shield, the pairs it rules out are -inf
-            scorer = acting.policy if isinstance(acting, TipShield) else learned
-            q_map = scorer.critic_map(observation) if hasattr(scorer, "critic_map") else None
+            q_map = stack.scorer.critic_map(observation) if stack.scorer is not None else None
             figure = critic_map_figure(observation, action, args.out / "critic_map.png", q_map,
                                        config.executor_config().motion_scale_m,
                                        f"{args.task}, step 1: {method} ({args.sim}, {args.fidelity})")

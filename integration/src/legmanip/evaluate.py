@@ -95,6 +95,25 @@ def with_reach_filter(policy, method: str, env: LegManipEnv, enabled: bool):
     return ReachabilityFilter(policy, env) if enabled and method in RANKED_METHODS else policy
 
 
+@dataclass(frozen=True)
+class ActingStack:
+    """What acts in an env, outermost first: the policy that acts (behind the reachability filter where it is on),
+    the tip shield it acts under (None without), and the map that policy ranks by (a critic-map policy's
+    `critic_map`, shielded where the shield is on; None for a method without one)."""
+
+    policy: object
+    shield: TipShield | None
+    scorer: object | None
+
+
+def acting_stack(policy, method: str, env: LegManipEnv, *, tip_shield: bool, reach_filter: bool) -> ActingStack:
+    """Returns `policy` (from make_policy) as eval and the demo act with it: under the tip shield where
+    `tip_shield`, then behind the reachability filter where `reach_filter` and the method ranks locations."""
+    shield = TipShield(policy) if tip_shield else None
+    scorer = shield.policy if shield else policy if hasattr(policy, "critic_map") else None
+    return ActingStack(with_reach_filter(shield or policy, method, env, enabled=reach_filter), shield, scorer)
+
+
 @dataclass(frozen=True, kw_only=True)
 class EpisodeOutcome:
     """One evaluated episode."""
@@ -248,8 +267,8 @@ def main(argv: list[str] | None = None) -> int:
     env = LegManipEnv(config)
     policy = make_policy(args.method, args.task, args.checkpoint or bundled, args.seed,
                          env.executor_config.motion_scale_m)
-    shield = TipShield(policy) if tip_shield else None
-    policy = with_reach_filter(shield or policy, args.method, env, enabled=not args.no_reach_filter)
+    stack = acting_stack(policy, args.method, env, tip_shield=tip_shield, reach_filter=not args.no_reach_filter)
+    policy, shield = stack.policy, stack.shield
     outcomes = run_episodes(env, policy, args.episodes, args.seed, progress=args.progress)
     env.close()
     filtered = isinstance(policy, ReachabilityFilter)

@@ -30,25 +30,6 @@ DEFAULT_TILT_DEG = 30.0
 DEFAULT_MAX_CONTACT_HEIGHT_M = 0.035
 
 
-def goal_tilt_deg_batch(object_points: torch.Tensor, goal_flow: torch.Tensor) -> torch.Tensor:
-    """Returns (B,) the tilt (deg) each goal still asks for, as pcpolicy.goal_tilt_deg does for one cloud: the
-    angle by which the least-squares rotation carrying the points onto points + flow moves the vertical.
-
-    object_points, goal_flow: (B, N >= 3, 3), z up (m).
-    """
-    points = object_points.double()
-    a = points - points.mean(dim=1, keepdim=True)
-    target = points + goal_flow.double()
-    b = target - target.mean(dim=1, keepdim=True)
-    u, _, vh = torch.linalg.svd(a.transpose(1, 2) @ b)
-    v = vh.transpose(1, 2)
-    reflection = torch.where(torch.linalg.det(v @ u.transpose(1, 2)) < 0.0, -1.0, 1.0).to(points.dtype)
-    # R = V diag(1, 1, d) U^T; only R_zz is needed: sum_k V_zk d_k U_zk
-    signs = torch.stack([torch.ones_like(reflection), torch.ones_like(reflection), reflection], dim=1)
-    r_zz = (v[:, 2, :] * signs * u[:, 2, :]).sum(dim=1)
-    return torch.rad2deg(torch.arccos(r_zz.clamp(-1.0, 1.0))).to(object_points.dtype)
-
-
 class TipShieldConstraint:
     """Map constraint: once the goal face is up, level motions at low contacts only.
 
@@ -73,7 +54,7 @@ class TipShieldConstraint:
     def __call__(self, observations: dict[str, torch.Tensor], motion: torch.Tensor):
         """Returns the motions (B, N_o, L, 3) and allowed pairs (B, N_o, L) bool for raw batched observations."""
         points, flow = observations[OBJECT_POINTS], observations[GOAL_FLOW]
-        face_up = goal_tilt_deg_batch(points, flow) <= self.tilt_deg  # (B,)
+        face_up = pcpolicy.goal_tilt_deg_batch(points, flow) <= self.tilt_deg  # (B,)
         self.last_face_up = face_up.detach().cpu()
         horizontal = motion[..., :2]
         # a motion with only a vertical part has nothing left: push along the goal flow's horizontal part there

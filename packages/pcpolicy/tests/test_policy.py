@@ -249,3 +249,51 @@ def test_shipped_checkpoint_solves_the_selftest_task():
     assert learned.success_rate >= random_location.success_rate + 0.2
     with pytest.raises(ValueError, match="unknown shipped checkpoint"):
         shipped_checkpoint("nope")
+
+
+def _turned(points: np.ndarray, axis, angle_rad: float, shift) -> np.ndarray:
+    """points rotated by angle_rad about axis through their centroid, then shifted."""
+    axis = np.asarray(axis, dtype=np.float64) / np.linalg.norm(axis)
+    skew = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    turn = np.eye(3) + np.sin(angle_rad) * skew + (1 - np.cos(angle_rad)) * skew @ skew
+    centre = points.mean(axis=0)
+    return (points - centre) @ turn.T + centre + np.asarray(shift)
+
+
+@pytest.mark.parametrize("axis, angle_deg, tilt_deg", [
+    ((1, 0, 0), 90.0, 90.0),  # a flip to the side
+    ((0, 1, 0), -45.0, 45.0),  # half a flip forward
+    ((0, 0, 1), 70.0, 0.0),  # a turn about the vertical asks for no tilt
+    ((1, 1, 0), 30.0, 30.0),
+])
+def test_goal_tilt_is_the_angle_the_goal_turns_the_vertical_by(axis, angle_deg, tilt_deg):
+    rng = np.random.default_rng(3)
+    points = rng.uniform([0.26, -0.04, -0.28], [0.34, 0.04, -0.22], size=(64, 3))
+    goal = _turned(points, axis, np.radians(angle_deg), [0.15, -0.03, 0.0])
+    assert pcpolicy.goal_tilt_deg(points, goal - points) == pytest.approx(tilt_deg, abs=1e-6)
+
+
+def test_batched_goal_tilt_is_goal_tilt_cloud_by_cloud_in_float32():
+    rng = np.random.default_rng(1)
+    clouds, flows = [], []
+    for k in range(6):
+        points = rng.uniform(-0.04, 0.04, size=(64, 3)) + np.array([0.3, 0.0, -0.25])
+        axis = [(1.0, 0.0, 0.0), (0.0, 0.0, 1.0), rng.normal(size=3)][k % 3]
+        clouds.append(points)
+        flows.append(_turned(points, axis, rng.uniform(0.0, np.pi), rng.uniform(-0.1, 0.1, size=3)) - points)
+    expected = [pcpolicy.goal_tilt_deg(p, f) for p, f in zip(clouds, flows)]
+    tilt = pcpolicy.goal_tilt_deg_batch(torch.as_tensor(np.array(clouds), dtype=torch.float32),
+                                        torch.as_tensor(np.array(flows), dtype=torch.float32))
+    assert tilt.dtype == torch.float32 and tilt.shape == (6,)
+    np.testing.assert_allclose(tilt.numpy(), expected, atol=0.05)
+    assert min(expected) < 30.0 < max(expected)
+
+
+@pytest.mark.parametrize("points, flow, match", [
+    (np.zeros((2, 3)), np.zeros((2, 3)), "N >= 3"),
+    (np.zeros((8, 3)), np.zeros((8, 2)), "same shape"),
+    (np.full((8, 3), np.nan), np.zeros((8, 3)), "non-finite"),
+])
+def test_goal_tilt_names_bad_input(points, flow, match):
+    with pytest.raises(ValueError, match=match):
+        pcpolicy.goal_tilt_deg(points, flow)

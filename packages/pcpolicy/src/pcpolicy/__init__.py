@@ -10,7 +10,7 @@ Public API:
     testing                                   -- PushBoxEnv, a small fast env speaking these spaces
 """
 
-__version__ = "0.1.7"
+__version__ = "0.1.8"
 
 from . import spaces  # noqa: E402
 from .config import (  # noqa: E402
@@ -28,6 +28,7 @@ from .policy import (  # noqa: E402
     Policy,
     RandomLocationPolicy,
     goal_tilt_deg,
+    goal_tilt_deg_batch,
     shipped_checkpoint,
 )
 from .spaces import Action, Observation, action_space, decode_action, encode_action, observation_space  # noqa: E402
@@ -36,6 +37,7 @@ from .td3 import HybridReplayBuffer, HybridTD3, PointCloudTD3Policy  # noqa: E40
 __all__ = [
     "__version__",
     "goal_tilt_deg",
+    "goal_tilt_deg_batch",
     "spaces",
     "Observation",
     "Action",

@@ -272,19 +272,31 @@ class FlowPolicy(PointCloudPolicy):
         return Action(leg=self.legs[int(leg)], point_index=int(point), motion=motions[point, leg])
 
 
-def _kabsch_rotation(source: np.ndarray, target: np.ndarray) -> np.ndarray:
-    """Best rotation R (3,3) with target - mean ≈ R (source - mean)."""
-    a = source - source.mean(axis=0)
-    b = target - target.mean(axis=0)
-    u, _, vt = np.linalg.svd(a.T @ b)
-    d = np.sign(np.linalg.det(vt.T @ u.T))
-    return vt.T @ np.diag([1.0, 1.0, d]) @ u.T
+def goal_tilt_deg_batch(object_points: torch.Tensor, goal_flow: torch.Tensor) -> torch.Tensor:
+    """Returns (B,) the tilt (deg) each goal still asks for: the angle by which the rotation that best carries a
+    cloud's points onto points + flow (Kabsch, least squares) moves the vertical. ~90 before a 90° flip, ~0 once
+    the goal face is up, whatever turn about the vertical is left. Batched and on the tensors' device, for map
+    constraints; no input checks (goal_tilt_deg checks one cloud).
+
+    Args:
+      object_points: (B, N >= 3, 3) object points, z up (m).
+      goal_flow: (B, N, 3) their goal flow, same frame (m).
+    """
+    points = object_points.double()
+    a = points - points.mean(dim=1, keepdim=True)
+    target = points + goal_flow.double()
+    b = target - target.mean(dim=1, keepdim=True)
+    u, _, vh = torch.linalg.svd(a.transpose(1, 2) @ b)
+    v = vh.transpose(1, 2)
+    reflection = torch.where(torch.linalg.det(v @ u.transpose(1, 2)) < 0.0, -1.0, 1.0).to(points.dtype)
+    # R = V diag(1, 1, d) U^T; only R_zz is needed: sum_k V_zk d_k U_zk
+    signs = torch.stack([torch.ones_like(reflection), torch.ones_like(reflection), reflection], dim=1)
+    r_zz = (v[:, 2, :] * signs * u[:, 2, :]).sum(dim=1)
+    return torch.rad2deg(torch.arccos(r_zz.clamp(-1.0, 1.0))).to(object_points.dtype)
 
 
 def goal_tilt_deg(object_points: np.ndarray, goal_flow: np.ndarray) -> float:
-    """Returns the tilt (deg) the goal still asks for: the angle by which the rotation that best carries the points
-    onto points + flow (Kabsch, least squares) moves the vertical. ~90 before a 90° flip, ~0 once the goal face is
-    up, whatever turn about the vertical is left.
+    """Returns the tilt (deg) the goal still asks for, as goal_tilt_deg_batch does, for one cloud.
 
     Args:
       object_points: (N >= 3, 3) object points, z up (m).
@@ -295,8 +307,7 @@ def goal_tilt_deg(object_points: np.ndarray, goal_flow: np.ndarray) -> float:
         raise ValueError(f"need (N >= 3, 3) points and flow of the same shape, got {points.shape} and {flow.shape}")
     if not (np.all(np.isfinite(points)) and np.all(np.isfinite(flow))):
         raise ValueError("goal_tilt_deg got non-finite points or flow")
-    rotation = _kabsch_rotation(points, points + flow)
-    return float(np.degrees(np.arccos(np.clip(rotation[2, 2], -1.0, 1.0))))
+    return float(goal_tilt_deg_batch(torch.from_numpy(points[None]), torch.from_numpy(flow[None]))[0])
 
 
 class PlanningPolicy(PointCloudPolicy):
