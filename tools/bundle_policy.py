@@ -29,6 +29,38 @@ def _last_progress_row(run: Path) -> dict:
     return max(rows, key=lambda r: int(r["time/total_timesteps"])) if rows else {}
 
 
+#: What a record keeps of each `legmanip eval` JSON: its headline, not the per-episode rows (the file named by
+#: `source` holds those), so that records stay small as fine-tunes chain through `init_from`.
+EVAL_HEADLINE = ("task", "method", "sim", "fidelity", "seed", "split", "checkpoint_sha256", "executor_overrides",
+                 "tip_shield", "reach_filter", "episodes", "success_rate", "ci95", "mean_final_flow_m", "mean_steps",
+                 "falls", "unreachable", "versions")
+
+
+def eval_headline(result: dict, source: str | None = None) -> dict:
+    """Returns an eval result's headline fields, its successes by object ("won/episodes") and its source file."""
+    headline = {key: result[key] for key in EVAL_HEADLINE + ("by_object", "source") if key in result}
+    rows = result.get("per_episode") or []
+    if rows:
+        by_object: dict[str, list[int]] = {}
+        for row in rows:
+            won = by_object.setdefault(row["object"], [0, 0])
+            won[0] += int(bool(row["success"]))
+            won[1] += 1
+        headline["by_object"] = {name: f"{w}/{n}" for name, (w, n) in sorted(by_object.items())}
+    if source is not None:
+        headline["source"] = source
+    return headline
+
+
+def _shrunk(record: dict) -> dict:
+    """A bundle record with its evaluations (and those of the records it chains to) cut to their headlines."""
+    record = dict(record)
+    record["evaluations"] = [eval_headline(e) for e in record.get("evaluations", [])]
+    if isinstance(record.get("init_from"), dict) and isinstance(record["init_from"].get("record"), dict):
+        record["init_from"] = record["init_from"] | {"record": _shrunk(record["init_from"]["record"])}
+    return record
+
+
 def _init_from(config: dict) -> dict | None:
     """The policy a fine-tuning run started from (`train --init-from`), with its own record where it has one."""
     start = config.get("init_from")
@@ -36,7 +68,7 @@ def _init_from(config: dict) -> dict | None:
         return None
     record_path = Path(start["path"]).with_suffix(".json")
     if record_path.exists():
-        start = start | {"record": json.loads(record_path.read_text())}
+        start = start | {"record": _shrunk(json.loads(record_path.read_text()))}
     return start
 
 
@@ -91,7 +123,7 @@ def main() -> int:
         "training_evals": evals,
         "continuations": [json.loads(line) for line in (args.run / "resumes.jsonl").read_text().splitlines()
                           if line] if (args.run / "resumes.jsonl").exists() else [],
-        "evaluations": [json.loads(path.read_text()) for path in args.eval],
+        "evaluations": [eval_headline(json.loads(path.read_text()), str(path)) for path in args.eval],
         "last_rollout": {k: last[k] for k in ("rollout/success_rate", "rollout/ep_rew_mean") if k in last},
         "note": args.note,
     }

@@ -6,16 +6,23 @@ import os
 import sys
 from collections import defaultdict
 
-here = os.path.dirname(os.path.abspath(__file__))
-for name in sys.argv[1:]:
-    by, total, n, cells = defaultdict(lambda: [0, 0]), 0, 0, []
-    for path in sorted(glob.glob(os.path.join(here, f"{name}_multi-push-*_seed*_proxy40.json"))):
-        d = json.load(open(path))
-        wins = sum(e["success"] for e in d["per_episode"])
-        cells.append(f"{d['task'].split('-')[-1]}/s{d['seed']} {wins}")
-        total, n = total + wins, n + len(d["per_episode"])
-        for e in d["per_episode"]:
-            by[e["object"]][0] += e["success"]
-            by[e["object"]][1] += 1
-    print(f"{name}: {total}/{n}  [{', '.join(cells)}]")
-    print("   ", {k: f"{v[0]}/{v[1]}" for k, v in sorted(by.items())})
+
+def compare(folder, names, suffix):
+    """Prints, per name, the successes of the screens `{name}_multi-push-*{suffix}` in `folder`, summed by object."""
+    for name in names:
+        by, total, n, cells = defaultdict(lambda: [0, 0]), 0, 0, []
+        for path in sorted(glob.glob(os.path.join(folder, f"{name}_multi-push-*{suffix}"))):
+            d = json.load(open(path))
+            wins = sum(e["success"] for e in d["per_episode"])
+            cells.append(f"{d['task'].split('-')[-1]}/s{d['seed']} {wins} (unreachable {d['unreachable']}, "
+                         f"falls {d['falls']})")
+            total, n = total + wins, n + len(d["per_episode"])
+            for e in d["per_episode"]:
+                by[e["object"]][0] += e["success"]
+                by[e["object"]][1] += 1
+        print(f"{name}: {total}/{n}  [{', '.join(cells)}]")
+        print("   ", {k: f"{v[0]}/{v[1]}" for k, v in sorted(by.items())})
+
+
+if __name__ == "__main__":
+    compare(os.path.dirname(os.path.abspath(__file__)), sys.argv[1:], "_seed*_proxy40.json")

@@ -1,0 +1,37 @@
+"""tools/bundle_policy.py: a bundle record keeps each evaluation's headline and by-object successes, not its rows,
+and cuts the records it chains to the same way."""
+
+import importlib.util
+
+from tests._repo import ROOT
+
+spec = importlib.util.spec_from_file_location("bundle_policy", ROOT / "tools" / "bundle_policy.py")
+bundle_policy = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(bundle_policy)
+
+
+def _result(successes):
+    rows = [{"index": i, "object": name, "success": won, "final_flow_m": 0.01, "steps": 3, "unreachable": 0,
+             "falls": 0} for i, (name, won) in enumerate(successes)]
+    return {"task": "multi-push-fixed", "method": "ours", "sim": "mujoco", "fidelity": "full", "seed": 0,
+            "episodes": len(rows), "success_rate": sum(w for _, w in successes) / len(rows), "ci95": [0.1, 0.9],
+            "falls": 0, "unreachable": 0, "executor": {"motion_scale_m": 0.12}, "per_episode": rows}
+
+
+def test_an_evaluation_is_recorded_by_its_headline_and_successes_by_object():
+    headline = bundle_policy.eval_headline(_result([("a", True), ("b", False), ("a", False)]), "out/x.json")
+    assert "per_episode" not in headline and "executor" not in headline
+    assert headline["by_object"] == {"a": "1/2", "b": "0/1"}
+    assert headline["success_rate"] == 1 / 3 and headline["source"] == "out/x.json"
+    # a headline cut again keeps what it had
+    assert bundle_policy.eval_headline(headline) == headline
+
+
+def test_the_records_a_fine_tune_chains_to_are_cut_too():
+    inner = {"checkpoint": "x.pt", "evaluations": [_result([("a", True)])]}
+    outer = {"checkpoint": "y.pt", "evaluations": [_result([("b", True)])],
+             "init_from": {"path": "x.pt", "record": inner}}
+    shrunk = bundle_policy._shrunk(outer)
+    assert shrunk["evaluations"][0]["by_object"] == {"b": "1/1"}
+    assert "per_episode" not in shrunk["init_from"]["record"]["evaluations"][0]
+    assert outer["evaluations"][0]["per_episode"]  # the input is not changed
