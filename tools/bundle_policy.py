@@ -38,15 +38,11 @@ EVAL_HEADLINE = ("task", "method", "sim", "fidelity", "seed", "split", "checkpoi
 
 def eval_headline(result: dict, source: str | None = None) -> dict:
     """Returns an eval result's headline fields, its successes by object ("won/episodes") and its source file."""
+    from legmanip.report import per_object  # the report's tally; legmanip is what this tool bundles for
+
     headline = {key: result[key] for key in EVAL_HEADLINE + ("by_object", "source") if key in result}
-    rows = result.get("per_episode") or []
-    if rows:
-        by_object: dict[str, list[int]] = {}
-        for row in rows:
-            won = by_object.setdefault(row["object"], [0, 0])
-            won[0] += int(bool(row["success"]))
-            won[1] += 1
-        headline["by_object"] = {name: f"{w}/{n}" for name, (w, n) in sorted(by_object.items())}
+    if result.get("per_episode"):
+        headline["by_object"] = {name: f"{w}/{n}" for name, (w, n) in sorted(per_object(result).items())}
     if source is not None:
         headline["source"] = source
     return headline
