@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import re
 
@@ -248,3 +249,34 @@ def test_residual_tilt_is_zero_for_turns_about_the_vertical_and_ninety_for_a_fli
         residual_tilt_deg(points, goal_flow(points, yawed)[:10])
     with pytest.raises(ValueError, match="non-finite"):
         residual_tilt_deg(points, np.full_like(points, np.nan))
+
+
+def test_mesh_height_scale_squashes_the_drawn_meshes_and_leaves_other_episodes_as_they_were():
+    from legmanip.evaluate import object_label
+    from legmanip.scene import object_set_names, scene_object
+    from legmanip.tasks import parse_task_overrides, with_overrides
+
+    config = task_config("multi-push-random")
+    names = object_set_names(config)
+    plain = episodes(config, 6, seed=4, object_names=names)
+    # the default range draws nothing: the same episodes as a config that never heard of the field
+    assert episodes(with_overrides(config, mesh_height_scale=(1.0, 1.0)), 6, seed=4, object_names=names) == plain
+    assert all(ep.obj.height_scale == 1.0 for ep in plain)
+    squashed = episodes(with_overrides(config, mesh_height_scale=(0.5, 0.5)), 6, seed=4, object_names=names)
+    for before, after in zip(plain, squashed, strict=True):
+        assert after.obj.name == before.obj.name and after.obj.height_scale == 0.5
+        original, low = scene_object(before, config).vertex_array, scene_object(after, config).vertex_array
+        np.testing.assert_allclose(low[:, :2], original[:, :2])
+        np.testing.assert_allclose(np.ptp(low[:, 2]), 0.5 * np.ptp(original[:, 2]))
+        assert object_label(after.obj) == f"{after.obj.name} (height x0.50)"
+        assert object_label(before.obj) == before.obj.name
+    drawn = episodes(with_overrides(config, mesh_height_scale=(0.4, 1.0)), 20, seed=4, object_names=names)
+    scales = [ep.obj.height_scale for ep in drawn]
+    assert all(0.4 <= s <= 1.0 for s in scales) and len(set(scales)) == 20
+    assert parse_task_overrides(["mesh_height_scale=0.5,1"]) == (("mesh_height_scale", (0.5, 1.0)),)
+    for bad, message in (("mesh_height_scale=0,1", "> 0"), ("mesh_height_scale=1,0.5", "LO <= HI")):
+        with pytest.raises(ValueError, match=re.escape(message)):
+            parse_task_overrides([bad])
+    broken = dataclasses.replace(squashed[0], obj=dataclasses.replace(squashed[0].obj, height_scale=float("nan")))
+    with pytest.raises(ValueError, match="height_scale"):
+        scene_object(broken, config)

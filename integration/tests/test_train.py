@@ -118,6 +118,28 @@ def test_init_from_starts_a_fresh_run_from_a_trained_policy(tmp_path, capsys):
                     "--init-from", str(base)])
 
 
+def test_learning_rate_sets_a_fresh_runs_step_size_is_recorded_and_bad_rates_are_refused(tmp_path, capsys):
+    out = tmp_path / "slow"
+    _train(out, 2, "--learning-rate", "3e-5")
+    config = json.loads((out / "train_config.json").read_text())
+    assert config["learning_rate"] == 3e-5
+    model = pcpolicy.HybridTD3.load_training_state(out / "checkpoint", None)
+    assert model.config.learning_rate == 3e-5
+    assert {group["lr"] for group in model.actor.optimizer.param_groups} == {3e-5}
+    assert {group["lr"] for group in model.critic.optimizer.param_groups} == {3e-5}
+    # a resume keeps the rate it saved, and says so when asked for another
+    _train(out, 4, "--resume", "--learning-rate", "1e-3")
+    assert "keeps 3e-05" in capsys.readouterr().err
+    assert pcpolicy.HybridTD3.load_training_state(out / "checkpoint", None).config.learning_rate == 3e-5
+    _train(tmp_path / "default", 2)
+    assert json.loads((tmp_path / "default" / "train_config.json").read_text())["learning_rate"] == 1e-4
+    for bad in ("0", "-1e-4", "nan", "2"):
+        with pytest.raises(SystemExit):
+            train.main(["--task", "box-push-fixed", "--steps", "2", "--out", str(tmp_path / "bad"),
+                        f"--learning-rate={bad}"])
+        assert "--learning-rate must be" in capsys.readouterr().err
+
+
 def test_planning_prior_fills_its_share_of_the_rollout_and_is_recorded(tmp_path, capsys):
     out = tmp_path / "prior"
     _train(out, 4, "--prior", "planning", "--prior-fraction", "1.0", "--prior-bc-weight", "0.5",

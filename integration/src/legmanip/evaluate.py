@@ -129,6 +129,14 @@ class EpisodeOutcome:
     start_phase_ok: bool | None = None  # with a start phase: whether its flip brought the goal face up
 
 
+def object_label(obj) -> str:
+    """Returns how an eval JSON names an episode's object (tasks.ObjectChoice): the mesh's name (with its height
+    scale where it is not 1), or "box" with its size in cm."""
+    if obj.kind == "mesh":
+        return obj.name if obj.height_scale == 1.0 else f"{obj.name} (height x{obj.height_scale:.2f})"
+    return "box " + " x ".join(f"{100 * extent:.1f}" for extent in obj.size) + " cm"
+
+
 def reset_seed(seed: int, index: int) -> int:
     """Returns the env.reset seed of episode `index` of an evaluation with `seed` (camera noise and any other
     randomness of the reset), so that a diagnostic replays exactly the episodes `legmanip eval` ran."""
@@ -154,8 +162,7 @@ def run_episodes(env: LegManipEnv, policy, n: int, seed: int, progress: bool = F
             falls += int(info["fell"])
             unreachable += int(info["unreachable"])
             done = terminated or truncated
-        name = episode.obj.name if episode.obj.kind == "mesh" else "box " + " x ".join(
-            f"{100 * extent:.1f}" for extent in episode.obj.size) + " cm"
+        name = object_label(episode.obj)
         outcomes.append(EpisodeOutcome(index=i, object_name=name, success=bool(info["is_success"]),
                                        final_flow_m=info["mean_flow_m"],
                                        steps=steps, falls=falls, unreachable=unreachable,

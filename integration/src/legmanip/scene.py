@@ -65,8 +65,15 @@ def scene_object(episode: Episode, task: TaskConfig):
     if choice.name not in meshes:
         raise ValueError(f"unknown object {choice.name!r} in the {task.object_split!r} object set")
     mesh = meshes[choice.name]
-    z = mesh.half_height() + DROP_CLEARANCE_M
-    return legsim.MeshObject(name=OBJECT_NAME, vertices=mesh.vertices, faces=mesh.faces, mass=choice.mass_kg,
+    vertices = mesh.vertices
+    if choice.height_scale != 1.0:
+        if not (np.isfinite(choice.height_scale) and choice.height_scale > 0.0):
+            raise ValueError(f"object {choice.name!r}: height_scale must be a positive number, "
+                             f"got {choice.height_scale}")
+        # a positive scale along one axis keeps the hull convex and its faces' winding
+        vertices = tuple(map(tuple, mesh.vertex_array * np.array([1.0, 1.0, choice.height_scale])))
+    z = float(-np.min(np.asarray(vertices)[:, 2])) + DROP_CLEARANCE_M
+    return legsim.MeshObject(name=OBJECT_NAME, vertices=vertices, faces=mesh.faces, mass=choice.mass_kg,
                              friction=choice.friction, position=(x, y, z), quat=quat, source=mesh.source)
 
 

@@ -51,6 +51,10 @@ class TaskConfig:
     robot_yaw_jitter_rad: float = 0.03
     max_steps: int = 7
     success_mean_flow_m: float = SUCCESS_MEAN_FLOW_M
+    # Multi-object tasks: each episode's mesh is scaled along z by a factor drawn from this range, a training
+    # augmentation (the lowest training object is 3.8 cm high, a held-out one 2.2 cm); (1, 1) keeps the set's shapes
+    # and draws nothing, so the episodes of every other setting stay as they were.
+    mesh_height_scale: tuple[float, float] = (1.0, 1.0)
     object_split: str = "train"  # multi-object tasks: which split of the object set
     objects_dir: str | None = None  # a directory of .obj meshes replacing the standard set
     # ExecutorConfig fields this task sets (name, value): how its primitives run.
@@ -87,6 +91,7 @@ class ObjectChoice:
     size: tuple[float, float, float] | None = None  # box full extents (x, y, z), m
     mass_kg: float = 0.25
     friction: float = 0.5
+    height_scale: float = 1.0  # mesh objects: the set's mesh scaled by this along z (TaskConfig.mesh_height_scale)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -160,8 +165,9 @@ def sample_episode(
         if not object_names:
             raise ValueError(f"task {config.name!r} needs object_names from an object set")
         name = object_names[int(rng.integers(len(object_names)))]
-        obj = ObjectChoice(kind="mesh", name=name, mass_kg=float(rng.uniform(*config.box_mass_kg)),
-                           friction=config.object_friction)
+        mass = float(rng.uniform(*config.box_mass_kg))
+        scale = 1.0 if config.mesh_height_scale == (1.0, 1.0) else float(rng.uniform(*config.mesh_height_scale))
+        obj = ObjectChoice(kind="mesh", name=name, mass_kg=mass, friction=config.object_friction, height_scale=scale)
     else:
         raise ValueError(f"unknown object kind {config.object_kind!r}")
 
@@ -210,12 +216,14 @@ def with_overrides(config: TaskConfig, **overrides) -> TaskConfig:
 SETTABLE_TASK_FIELDS = (
     "fixed_goal_xy", "random_goal_x", "random_goal_y", "box_length", "box_width", "box_height", "box_mass_kg",
     "object_friction", "object_xy", "object_xy_jitter", "object_yaw_jitter_rad", "robot_xy_jitter",
-    "robot_yaw_jitter_rad", "max_steps", "success_mean_flow_m",
+    "robot_yaw_jitter_rad", "max_steps", "success_mean_flow_m", "mesh_height_scale",
 )
 _FIELDS_WITH_A_FLAG = {"object_split": "--split", "objects_dir": "--objects", "lateral_offset_m": "--lateral-offset",
                        "executor_overrides": "--executor"}
-_RANGE_FIELDS = ("random_goal_x", "random_goal_y", "box_length", "box_width", "box_height", "box_mass_kg")
-_POSITIVE_FIELDS = ("box_length", "box_width", "box_height", "box_mass_kg", "success_mean_flow_m", "max_steps")
+_RANGE_FIELDS = ("random_goal_x", "random_goal_y", "box_length", "box_width", "box_height", "box_mass_kg",
+                 "mesh_height_scale")
+_POSITIVE_FIELDS = ("box_length", "box_width", "box_height", "box_mass_kg", "success_mean_flow_m", "max_steps",
+                    "mesh_height_scale")
 _NON_NEGATIVE_FIELDS = ("object_friction", "object_xy_jitter", "object_yaw_jitter_rad", "robot_xy_jitter",
                         "robot_yaw_jitter_rad")
 

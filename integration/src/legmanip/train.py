@@ -332,6 +332,9 @@ def main(argv: list[str] | None = None) -> int:
                              "HybridTD3.map_constraint): once the goal face is up, the rollout, the TD target and "
                              "the actor loss see only low, level pushes; evaluate the result with `legmanip eval "
                              "--tip-shield`. Recorded in train_config.json and checked on --resume")
+    parser.add_argument("--learning-rate", type=float, default=None, metavar="LR",
+                        help="Adam step size of actor and critic for a fresh run (default: pcpolicy's, 1e-4, the "
+                             "paper's); recorded in train_config.json; a resumed run keeps the rate it saved")
     parser.add_argument("--learner-threads", type=int, default=None,
                         help="torch threads for the gradient updates (default: every core; SB3 alternates "
                              "collecting and updating, so the env workers, one thread each, are idle then)")
@@ -356,6 +359,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("--prior-checkpoint names the policy of --prior flow; it needs --prior flow")
     if args.tip_shield and tip_shield_error(args.method):
         parser.error(tip_shield_error(args.method))
+    if args.learning_rate is not None and not (np.isfinite(args.learning_rate) and 0.0 < args.learning_rate < 1.0):
+        parser.error(f"--learning-rate must be a number in (0, 1), got {args.learning_rate}")
     shield = TipShieldConstraint() if args.tip_shield else None
     # 2 threads instead of 1 cut a critic update from 133 to 85 ms on this machine (pcpolicy bench).
     torch.set_num_threads(max(1, args.learner_threads or os.cpu_count() or 1))
@@ -396,6 +401,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"resumed from {checkpoint} at {model.num_timesteps} env steps", file=sys.stderr)
         if args.init_from is not None:
             print("note: --init-from applies to a fresh run only; the resumed networks are kept", file=sys.stderr)
+        if args.learning_rate is not None and args.learning_rate != model.config.learning_rate:
+            print(f"note: --learning-rate applies to a fresh run only; the resumed run keeps "
+                  f"{model.config.learning_rate}", file=sys.stderr)
         with open(args.out / "resumes.jsonl", "a") as log:  # what each continuation ran with
             log.write(json.dumps({"at_steps": int(model.num_timesteps), "command": "legmanip train " + " ".join(
                 argv if argv is not None else sys.argv[1:]), "legmanip": _versions()}) + "\n")
@@ -409,9 +417,10 @@ def main(argv: list[str] | None = None) -> int:
         learning_starts = args.learning_starts if args.learning_starts is not None else min(10_000, args.steps // 5)
         # The replay buffer holds every transition of the run (800 points x 3 per observation, twice): size it
         # to the run rather than to SB3's 1M default, which would not fit in memory.
+        rate = {} if args.learning_rate is None else {"learning_rate": args.learning_rate}
         agent_config = pcpolicy.default_config(legs=legs, scale=args.network, learning_starts=learning_starts,
                                                buffer_size=max(args.buffer_size or args.steps, 1),
-                                               **method_overrides(args.method, motion_scale_m))
+                                               **method_overrides(args.method, motion_scale_m), **rate)
         model = pcpolicy.HybridTD3("PointCloudPolicy", env, agent_config, seed=args.seed)
         if args.init_from is not None:
             model.init_from_policy(pcpolicy.Policy.from_checkpoint(args.init_from))
@@ -426,7 +435,8 @@ def main(argv: list[str] | None = None) -> int:
             "start_phase": args.start_phase or None,
             "start_checkpoint": _sha256(Path(args.start_checkpoint)) if args.start_checkpoint else None,
             "executor": dataclasses.asdict(env_config.executor_config()),
-            "learning_starts": learning_starts, "legmanip": _versions(),
+            "learning_starts": learning_starts, "learning_rate": agent_config.learning_rate,
+            "legmanip": _versions(),
             "prior": args.prior, "prior_fraction": args.prior_fraction if args.prior else None,
             "prior_bc_weight": args.prior_bc_weight if args.prior else None,
             "prior_margin_weight": args.prior_margin_weight if args.prior else None,
