@@ -35,3 +35,20 @@ def test_the_records_a_fine_tune_chains_to_are_cut_too():
     assert shrunk["evaluations"][0]["by_object"] == {"b": "1/1"}
     assert "per_episode" not in shrunk["init_from"]["record"]["evaluations"][0]
     assert outer["evaluations"][0]["per_episode"]  # the input is not changed
+
+
+def _run_dir(tmp_path):
+    (tmp_path / "tb").mkdir()
+    (tmp_path / "tb" / "progress.csv").write_text(
+        "time/total_timesteps,rollout/success_rate\n1000,0.2\n2000,0.4\n3000,0.6\n")
+    (tmp_path / "resumes.jsonl").write_text('{"at_steps": 1500}\n{"at_steps": 2500}\n')
+    return tmp_path
+
+
+def test_a_policy_picked_before_the_run_ends_is_recorded_with_what_the_run_did_up_to_it(tmp_path):
+    run = _run_dir(tmp_path)
+    assert bundle_policy._last_progress_row(run)["time/total_timesteps"] == "3000"
+    assert bundle_policy._last_progress_row(run, 2200)["time/total_timesteps"] == "2000"
+    assert bundle_policy._last_progress_row(run, 500) == {}
+    assert [r["at_steps"] for r in bundle_policy._continuations(run)] == [1500, 2500]
+    assert [r["at_steps"] for r in bundle_policy._continuations(run, 2200)] == [1500]

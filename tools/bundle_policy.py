@@ -20,13 +20,24 @@ from pathlib import Path
 CHECKPOINTS = Path(__file__).resolve().parents[1] / "integration" / "src" / "legmanip" / "checkpoints"
 
 
-def _last_progress_row(run: Path) -> dict:
+def _last_progress_row(run: Path, up_to_steps: int | None = None) -> dict:
+    """The last logged training row of a run, or the last at or before `up_to_steps` env steps (for a policy
+    picked from before the run's end, whose record must not show what the run did after it)."""
     rows = []
     for path in sorted((run / "tb").glob("progress*.csv")):
         with open(path) as handle:
             rows.extend(csv.DictReader(handle))
     rows = [r for r in rows if r.get("time/total_timesteps")]
+    if up_to_steps is not None:
+        rows = [r for r in rows if int(r["time/total_timesteps"]) <= up_to_steps]
     return max(rows, key=lambda r: int(r["time/total_timesteps"])) if rows else {}
+
+
+def _continuations(run: Path, up_to_steps: int | None = None) -> list[dict]:
+    """The run's resumes (`resumes.jsonl`), those before `up_to_steps` env steps where it is given."""
+    path = run / "resumes.jsonl"
+    resumes = [json.loads(line) for line in path.read_text().splitlines() if line] if path.exists() else []
+    return [r for r in resumes if up_to_steps is None or r.get("at_steps", 0) < up_to_steps]
 
 
 #: What a record keeps of each `legmanip eval` JSON: its headline, not the per-episode rows (the file named by
@@ -79,7 +90,8 @@ def main() -> int:
     parser.add_argument("--eval", type=Path, nargs="*", default=[],
                         help="`legmanip eval --out` JSON files of this policy, recorded beside it")
     parser.add_argument("--env-steps", type=int, default=None,
-                        help="env steps of the policy (default: the last logged row, which can lag a few steps)")
+                        help="env steps of the policy (default: the last logged row, which can lag a few steps); the "
+                             "record's last rollout and resumes are then those up to it")
     parser.add_argument("--acts-with-executor", action="append", default=[], metavar="NAME=VALUE",
                         help="an executor setting the policy acts with (repeatable; recorded as acts_with, which "
                              "`legmanip eval` applies to the bundled policy), e.g. contact_standoff_m=0.023")
@@ -94,7 +106,8 @@ def main() -> int:
     config = json.loads((args.run / "train_config.json").read_text())
     evals_path = args.run / "evals.jsonl"
     evals = [json.loads(line) for line in evals_path.read_text().splitlines() if line] if evals_path.exists() else []
-    last = _last_progress_row(args.run)
+    evals = [e for e in evals if args.env_steps is None or e.get("steps", 0) <= args.env_steps]
+    last = _last_progress_row(args.run, args.env_steps)
 
     CHECKPOINTS.mkdir(parents=True, exist_ok=True)
     target = CHECKPOINTS / f"{args.name}.pt"
@@ -117,8 +130,7 @@ def main() -> int:
         "versions": config["legmanip"],
         "init_from": _init_from(config),
         "training_evals": evals,
-        "continuations": [json.loads(line) for line in (args.run / "resumes.jsonl").read_text().splitlines()
-                          if line] if (args.run / "resumes.jsonl").exists() else [],
+        "continuations": _continuations(args.run, args.env_steps),
         "evaluations": [eval_headline(json.loads(path.read_text()), str(path)) for path in args.eval],
         "last_rollout": {k: last[k] for k in ("rollout/success_rate", "rollout/ep_rew_mean") if k in last},
         "note": args.note,
