@@ -42,6 +42,7 @@ def _run_dir(tmp_path):
     (tmp_path / "tb" / "progress.csv").write_text(
         "time/total_timesteps,rollout/success_rate\n1000,0.2\n2000,0.4\n3000,0.6\n")
     (tmp_path / "resumes.jsonl").write_text('{"at_steps": 1500}\n{"at_steps": 2500}\n')
+    (tmp_path / "evals.jsonl").write_text('{"steps": 2000, "success_rate": 0.5}\n{"steps": 3000, "success_rate": 0.7}\n')
     return tmp_path
 
 
@@ -52,3 +53,16 @@ def test_a_policy_picked_before_the_run_ends_is_recorded_with_what_the_run_did_u
     assert bundle_policy._last_progress_row(run, 500) == {}
     assert [r["at_steps"] for r in bundle_policy._continuations(run)] == [1500, 2500]
     assert [r["at_steps"] for r in bundle_policy._continuations(run, 2200)] == [1500]
+    assert [e["steps"] for e in bundle_policy._training_evals(run)] == [2000, 3000]
+    assert [e["steps"] for e in bundle_policy._training_evals(run, 2200)] == [2000]
+
+
+def test_the_record_of_a_replaced_starting_policy_is_not_taken_for_its_own(tmp_path):
+    start = tmp_path / "start.pt"
+    (tmp_path / "start.json").write_text('{"checkpoint": "start.pt", "sha256": "aaaa", "evaluations": []}')
+    chained = bundle_policy._init_from({"init_from": {"path": str(start), "sha256": "aaaa"}})
+    assert chained["record"]["sha256"] == "aaaa"
+    # the file was bundled over since the run started from it
+    (tmp_path / "start.json").write_text('{"checkpoint": "start.pt", "sha256": "bbbb", "evaluations": []}')
+    chained = bundle_policy._init_from({"init_from": {"path": str(start), "sha256": "aaaa"}})
+    assert chained["record"] is None and "another policy" in chained["record_note"]

@@ -40,6 +40,13 @@ def _continuations(run: Path, up_to_steps: int | None = None) -> list[dict]:
     return [r for r in resumes if up_to_steps is None or r.get("at_steps", 0) < up_to_steps]
 
 
+def _training_evals(run: Path, up_to_steps: int | None = None) -> list[dict]:
+    """The run's periodic evaluations (`evals.jsonl`), those at or before `up_to_steps` env steps where it is given."""
+    path = run / "evals.jsonl"
+    evals = [json.loads(line) for line in path.read_text().splitlines() if line] if path.exists() else []
+    return [e for e in evals if up_to_steps is None or e.get("steps", 0) <= up_to_steps]
+
+
 #: What a record keeps of each `legmanip eval` JSON: its headline, not the per-episode rows (the file named by
 #: `source` holds those), so that records stay small as fine-tunes chain through `init_from`.
 EVAL_HEADLINE = ("task", "method", "sim", "fidelity", "seed", "split", "checkpoint_sha256", "executor_overrides",
@@ -69,13 +76,20 @@ def _shrunk(record: dict) -> dict:
 
 
 def _init_from(config: dict) -> dict | None:
-    """The policy a fine-tuning run started from (`train --init-from`), with its own record where it has one."""
+    """The policy a fine-tuning run started from (`train --init-from`), with its own record where it has one.
+
+    The record beside the path is attached only if it is that policy's (same sha256): a bundled file a run
+    started from may since have been replaced, by this very run's policy when it is bundled again."""
     start = config.get("init_from")
     if not start:
         return None
     record_path = Path(start["path"]).with_suffix(".json")
     if record_path.exists():
-        start = start | {"record": _shrunk(json.loads(record_path.read_text()))}
+        record = json.loads(record_path.read_text())
+        if record.get("sha256") == start.get("sha256"):
+            return start | {"record": _shrunk(record)}
+        return start | {"record": None, "record_note": f"{record_path} now describes another policy "
+                                                      f"(sha256 {str(record.get('sha256'))[:8]}...), not this one"}
     return start
 
 
@@ -104,9 +118,7 @@ def main() -> int:
 
     policy = args.policy or args.run / "policy.pt"
     config = json.loads((args.run / "train_config.json").read_text())
-    evals_path = args.run / "evals.jsonl"
-    evals = [json.loads(line) for line in evals_path.read_text().splitlines() if line] if evals_path.exists() else []
-    evals = [e for e in evals if args.env_steps is None or e.get("steps", 0) <= args.env_steps]
+    evals = _training_evals(args.run, args.env_steps)
     last = _last_progress_row(args.run, args.env_steps)
 
     CHECKPOINTS.mkdir(parents=True, exist_ok=True)
