@@ -42,7 +42,8 @@ def _run_dir(tmp_path):
     (tmp_path / "tb" / "progress.csv").write_text(
         "time/total_timesteps,rollout/success_rate\n1000,0.2\n2000,0.4\n3000,0.6\n")
     (tmp_path / "resumes.jsonl").write_text('{"at_steps": 1500}\n{"at_steps": 2500}\n')
-    (tmp_path / "evals.jsonl").write_text('{"steps": 2000, "success_rate": 0.5}\n{"steps": 3000, "success_rate": 0.7}\n')
+    (tmp_path / "evals.jsonl").write_text(
+        '{"steps": 2000, "success_rate": 0.5}\n{"steps": 3000, "success_rate": 0.7}\n')
     return tmp_path
 
 

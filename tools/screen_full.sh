@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Screens a candidate policy at full fidelity in MuJoCo on one task, acting with what the task's bundled policy
 # acts with (its record's acts_with), so a fine-tune of that policy is measured as it would ship:
-#   [SEED=1] [EPISODES=40] [OUT=DIR] tools/screen_full.sh TASK NAME [PT]   (no PT: the bundled policy)
-# Seed 1 by default, as seed 0 is kept for the report. Writes OUT/NAME_TASK_seedSEED_fullEPISODES.json
-# (OUT defaults to runs/screens).
+#   [SEED=1] [EPISODES=40] [OUT=DIR] [ACTING="FLAGS"] tools/screen_full.sh TASK NAME [PT]   (no PT: the bundled policy)
+# ACTING fixes the acting flags instead (e.g. "--executor contact_standoff_m=0.023"), for a screen that must run as
+# it was first run whatever the bundled policy becomes. Seed 1 by default, as seed 0 is kept for the report. Writes
+# OUT/NAME_TASK_seedSEED_fullEPISODES.json (OUT defaults to runs/screens).
 set -euo pipefail
 task=${1:?usage: tools/screen_full.sh TASK NAME [PT]}
 name=${2:?usage: tools/screen_full.sh TASK NAME [PT]}
@@ -14,8 +15,11 @@ mkdir -p "$out"
 bin=.venv/bin
 [ -x "$bin/python" ] || bin=$(dirname "$(command -v python)")
 py=$bin/python
-# The bundled policy's acting settings as eval flags, one per line.
-mapfile -t acting < <("$py" - "$task" <<'PY'
+if [ -n "${ACTING+set}" ]; then
+  read -ra acting <<< "$ACTING"
+else
+  # The bundled policy's acting settings as eval flags, one per line.
+  mapfile -t acting < <("$py" - "$task" <<'PY'
 import sys
 from legmanip.evaluate import bundled_acting_settings, bundled_checkpoint
 executor, tip_shield = bundled_acting_settings(bundled_checkpoint(sys.argv[1], "ours"))
@@ -25,6 +29,7 @@ if tip_shield:
     print("--tip-shield")
 PY
 )
+fi
 ckpt=()
 if [ -n "${3:-}" ]; then ckpt=(--checkpoint "$3"); fi
 OMP_NUM_THREADS=1 "$bin/legmanip" eval --task "$task" --method ours --sim mujoco --fidelity full \

@@ -13,40 +13,13 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "tools"))
 
-from flip_trace import step_closer, trace_episode  # noqa: E402
+from flip_trace import CloserFirst, trace_episode  # noqa: E402
 
-import pcpolicy  # noqa: E402
 from legmanip.env import EnvConfig, LegManipEnv  # noqa: E402
 from legmanip.evaluate import make_policy  # noqa: E402
-from legmanip.perception import PerceptionError  # noqa: E402
 from legmanip.reach_filter import ReachabilityFilter  # noqa: E402
 from legmanip.tasks import episodes  # noqa: E402
 from legmanip.tip_shield import TipShield  # noqa: E402
-
-
-class CloserFirst(pcpolicy.PointCloudPolicy):
-    def __init__(self, filtered, env):
-        self.filtered, self.env, self.legs, self.moves, self.lost = filtered, env, filtered.legs, [], 0
-
-    def act(self, observation):
-        before = self.filtered.exhausted
-        action = self.filtered.act(observation)
-        if self.filtered.exhausted > before:
-            sim, scene = self.env.scene.sim, self.env.scene
-            state, pose = sim.state(), scene.executor_state["stand_pose"]
-            try:
-                move = step_closer(self.env)
-            except PerceptionError:  # moved so close the camera loses the object: stay where it was
-                sim.set_robot_state(state.base_pos, state.base_quat, scene.executor_state["stand_q"])
-                sim.hold_base(pose)
-                scene.executor_state["stand_pose"] = pose
-                self.lost += 1
-                return action
-            if move > 0.0:
-                self.moves.append(round(100 * move, 1))
-                action = self.filtered.act(pcpolicy.Observation.from_dict(self.env._observation.to_dict()))
-        return action
-
 
 n = int(sys.argv[1])
 env = LegManipEnv(EnvConfig(task="box-flip-push", fidelity="proxy", legs=("FL", "FR"),

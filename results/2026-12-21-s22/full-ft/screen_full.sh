@@ -1,9 +1,6 @@
 #!/bin/sh
-# Screens a policy at full fidelity on the 40 seed-1 episodes of a multi task (seed 0 is kept for the report):
-#   TASK=multi-push-fixed results/2026-12-21-s22/full-ft/screen_full.sh NAME [PT]   (no PT: the bundled policy)
-set -e
-here=$(dirname "$0")
-task=${TASK:-multi-push-fixed}
-ckpt=${2:+--checkpoint $2}
-OMP_NUM_THREADS=1 .venv/bin/legmanip eval --task "$task" --method ours --sim mujoco --fidelity full --episodes 40 \
-  --seed 1 --json --executor contact_standoff_m=0.023 $ckpt --out "$here/${1}_${task}_seed1_full40.json" > /dev/null
+# Screens a policy at full fidelity on the 40 seed-1 episodes of a multi task (seed 0 is kept for the report), with
+# the 2.3 cm standoff, into OUT (default this folder):
+#   TASK=multi-push-fixed [OUT=DIR] results/2026-12-21-s22/full-ft/screen_full.sh NAME [PT]   (no PT: the bundled policy)
+ACTING="--executor contact_standoff_m=0.023" OUT=${OUT:-$(dirname "$0")} \
+  exec tools/screen_full.sh "${TASK:-multi-push-fixed}" "$@"

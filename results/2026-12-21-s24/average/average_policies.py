@@ -12,7 +12,7 @@ def main(out: str, paths: list[str]) -> None:
         raise SystemExit("average_policies.py: give at least two checkpoints to average")
     loaded = [torch.load(p, map_location="cpu", weights_only=False) for p in paths]
     first = loaded[0]
-    for path, other in zip(paths[1:], loaded[1:]):
+    for path, other in zip(paths[1:], loaded[1:], strict=True):
         if other["config"] != first["config"] or other["n_critics"] != first["n_critics"]:
             raise SystemExit(f"{path}: its config differs from {paths[0]}'s; only checkpoints of one run average")
     averaged = dict(first)
