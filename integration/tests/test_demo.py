@@ -38,6 +38,7 @@ def test_critic_map_figure_greys_out_ruled_out_pairs(tmp_path, monkeypatch):
     drops non-finite colours unless told otherwise)."""
     import matplotlib.pyplot as plt
     import numpy as np
+
     import pcpolicy
 
     figures = []

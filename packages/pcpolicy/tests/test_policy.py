@@ -281,7 +281,7 @@ def test_batched_goal_tilt_is_goal_tilt_cloud_by_cloud_in_float32():
         axis = [(1.0, 0.0, 0.0), (0.0, 0.0, 1.0), rng.normal(size=3)][k % 3]
         clouds.append(points)
         flows.append(_turned(points, axis, rng.uniform(0.0, np.pi), rng.uniform(-0.1, 0.1, size=3)) - points)
-    expected = [pcpolicy.goal_tilt_deg(p, f) for p, f in zip(clouds, flows)]
+    expected = [pcpolicy.goal_tilt_deg(p, f) for p, f in zip(clouds, flows, strict=True)]
     tilt = pcpolicy.goal_tilt_deg_batch(torch.as_tensor(np.array(clouds), dtype=torch.float32),
                                         torch.as_tensor(np.array(flows), dtype=torch.float32))
     assert tilt.dtype == torch.float32 and tilt.shape == (6,)

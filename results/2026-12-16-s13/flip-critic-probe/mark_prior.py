@@ -2,7 +2,6 @@
 import pickle, sys, time
 import numpy as np
 import pcpolicy
-from pcpolicy.td3 import HybridReplayBuffer
 
 path = sys.argv[1]
 with open(path, "rb") as f:

@@ -40,7 +40,7 @@ def facet_margins(verts, faces, tol):
     normals = np.cross(b - a, c - a)
     normals /= np.linalg.norm(normals, axis=1, keepdims=True)
     out = []
-    for n, p in zip(normals, a):
+    for n, p in zip(normals, a, strict=True):
         offset = float(n @ p)
         on = verts[np.abs(verts @ n - offset) < tol]
         e1, e2 = plane_basis(n)

@@ -10,7 +10,7 @@ level = p.actor_map(obs); level[..., 2] = 0
 calls = {"maps": lambda: p.maps(obs), "actor_map": lambda: p.actor_map(obs), "critic_map_at": lambda: p.critic_map_at(obs, level),
          "goal_tilt_deg": lambda: pcpolicy.goal_tilt_deg(obs.object_points, obs.goal_flow)}
 out = {}
-for r in range(3):
+for _round in range(3):
     for name, f in calls.items():
         f(); t = []
         for _ in range(20):

@@ -1,6 +1,5 @@
 import dataclasses, sys, time, json
 import torch
-from pcpolicy import Policy
 from pcpolicy.selftest import SelftestConfig, train
 from pcpolicy.testing import evaluate, tiny_env_config
 torch.set_num_threads(1)

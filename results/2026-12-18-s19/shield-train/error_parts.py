@@ -6,7 +6,6 @@ vertical (deg), and the mean flow (cm).
     CHECKPOINT=runs/shield/policies/policy_0003000.pt python results/2026-12-18-s19/shield-train/error_parts.py 40
 """
 import json
-import os
 import sys
 from pathlib import Path
 
@@ -14,7 +13,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.argv, n = sys.argv[:1] + ["0"], int(sys.argv[1])  # closer_first runs 0 episodes on import
-from closer_first import CloserFirst, env, policy  # noqa: E402
+from closer_first import env, policy  # noqa: E402
 
 import pcpolicy  # noqa: E402
 from legmanip.evaluate import reset_seed  # noqa: E402

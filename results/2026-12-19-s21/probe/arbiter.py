@@ -50,7 +50,6 @@ class Arbiter:
                                   axis=1).astype(np.float32)
             q = self.policy.critic_map_at(obs, candidate)
             better = q > scores
-        top_before = np.unravel_index(np.argmax(scores), scores.shape)
         scores = np.where(better, q, scores)
         motions = np.where(better[..., None], candidate, motions)
         top_after = np.unravel_index(np.argmax(scores), scores.shape)
