@@ -277,6 +277,8 @@ def test_mesh_height_scale_squashes_the_drawn_meshes_and_leaves_other_episodes_a
     for bad, message in (("mesh_height_scale=0,1", "> 0"), ("mesh_height_scale=1,0.5", "LO <= HI")):
         with pytest.raises(ValueError, match=re.escape(message)):
             parse_task_overrides([bad])
-    broken = dataclasses.replace(squashed[0], obj=dataclasses.replace(squashed[0].obj, height_scale=float("nan")))
-    with pytest.raises(ValueError, match="height_scale"):
-        scene_object(broken, config)
+    for bad_scale in (float("nan"), 0.0, -0.5):
+        with pytest.raises(ValueError, match="height_scale must be a positive number"):
+            dataclasses.replace(squashed[0].obj, height_scale=bad_scale)
+    with pytest.raises(ValueError, match="kind must be"):
+        dataclasses.replace(squashed[0].obj, kind="sphere")

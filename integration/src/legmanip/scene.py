@@ -66,10 +66,7 @@ def scene_object(episode: Episode, task: TaskConfig):
         raise ValueError(f"unknown object {choice.name!r} in the {task.object_split!r} object set")
     mesh = meshes[choice.name]
     vertices = mesh.vertices
-    if choice.height_scale != 1.0:
-        if not (np.isfinite(choice.height_scale) and choice.height_scale > 0.0):
-            raise ValueError(f"object {choice.name!r}: height_scale must be a positive number, "
-                             f"got {choice.height_scale}")
+    if choice.height_scale != 1.0:  # ObjectChoice has checked it is positive
         # a positive scale along one axis keeps the hull convex and its faces' winding
         vertices = tuple(map(tuple, mesh.vertex_array * np.array([1.0, 1.0, choice.height_scale])))
     z = float(-np.min(np.asarray(vertices)[:, 2])) + DROP_CLEARANCE_M

@@ -93,6 +93,12 @@ class ObjectChoice:
     friction: float = 0.5
     height_scale: float = 1.0  # mesh objects: the set's mesh scaled by this along z (TaskConfig.mesh_height_scale)
 
+    def __post_init__(self):
+        if self.kind not in ("box", "mesh"):
+            raise ValueError(f"object {self.name!r}: kind must be 'box' or 'mesh', got {self.kind!r}")
+        if not (np.isfinite(self.height_scale) and self.height_scale > 0.0):
+            raise ValueError(f"object {self.name!r}: height_scale must be a positive number, got {self.height_scale}")
+
 
 @dataclass(frozen=True, kw_only=True)
 class Episode:
