@@ -16,6 +16,7 @@ def _run(tmp_path, capsys, *args):
 def test_demo_writes_its_video_figure_and_summary(tmp_path, capsys):
     summary = _run(tmp_path, capsys)
     assert summary["task"] == "box-push-random" and summary["method"] == "ours" and summary["reach_filter"]
+    assert summary["seed"] == 0 and summary["episode"] == 0  # the first episode of `legmanip eval --seed 0`
     assert 1 <= summary["steps"] <= 7 and summary["final_flow_m"] == summary["flow_per_step_m"][-1]
     # the summary rounds the flow to 0.1 mm: a flow that close to the 3 cm threshold could round across it
     if abs(summary["final_flow_m"] - 0.03) > 5e-5:

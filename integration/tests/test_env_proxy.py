@@ -239,3 +239,19 @@ def test_foot_centre_targets_step_back_along_the_push_and_bad_standoffs_are_refu
     for bad in (-0.01, 0.2, float("nan")):
         with pytest.raises(ValueError, match="contact_standoff_m"):
             ExecutorConfig(contact_standoff_m=bad)
+
+
+def test_reset_to_episode_starts_the_episode_eval_runs_at_that_index():
+    from legmanip.evaluate import reset_seed, reset_to_episode
+    from legmanip.tasks import episodes
+
+    env = LegManipEnv(EnvConfig(task="box-push-random", fidelity="proxy"))
+    drawn = episodes(env.task, 3, 5, object_names=env._object_names())
+    obs, info, episode = reset_to_episode(env, 5, 2)
+    assert episode == drawn[2]
+    again, _ = env.reset(seed=reset_seed(5, 2), options={"episode": drawn[2]})
+    for key in obs:
+        np.testing.assert_array_equal(obs[key], again[key])
+    with pytest.raises(ValueError, match="episode index must be >= 0"):
+        reset_to_episode(env, 5, -1)
+    env.close()

@@ -3,6 +3,9 @@
 The learned policy is the bundled one; where no learned policy ships yet for the task, the demo says so
 and runs the paper's planning baseline through the same loop (camera, perception, the FSM controller)
 instead, so that what exists is shown and nothing is pretended.
+
+The episode is episode `--episode` (default 0) of `legmanip eval --seed SEED`, drawn and reset as eval does, so the
+demo replays one row of an evaluation's `per_episode` list.
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ import numpy as np
 
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
-from legmanip.evaluate import acting_stack, bundled_acting_settings, bundled_checkpoint, make_policy
+from legmanip.evaluate import acting_stack, bundled_acting_settings, bundled_checkpoint, make_policy, reset_to_episode
 from legmanip.methods import method_legs
 from legmanip.reach_filter import ReachabilityFilter
 
@@ -89,12 +92,16 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--sim", default="mujoco", choices=("mujoco", "pybullet"))
     parser.add_argument("--fidelity", default="full", choices=("full", "proxy"))
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--episode", type=int, default=0,
+                        help="which episode of `legmanip eval --seed SEED` to run (its index there)")
     parser.add_argument("--checkpoint", default=None)
     parser.add_argument("--out", type=Path, default=Path("out"))
     parser.add_argument("--no-reach-filter", action="store_true",
                         help="act on the critic map's top pair even where the leg cannot reach it")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args(argv)
+    if args.episode < 0:
+        parser.error(f"--episode must be >= 0, got {args.episode}")
     started = time.perf_counter()
 
     # The policy: the bundled learned one, else the planning baseline (said plainly)
@@ -113,7 +120,7 @@ def main(argv: list[str] | None = None) -> int:
     env = LegManipEnv(config, render_mode="rgb_array")
     stack = acting_stack(learned, method, env, tip_shield=tip_shield, reach_filter=not args.no_reach_filter)
     policy = stack.policy
-    obs, info = env.reset(seed=args.seed)
+    obs, info, _ = reset_to_episode(env, args.seed, args.episode)
     frames = [env.sim.render(320, 240)]
     figure = None
     steps, flows = 0, [info["mean_flow_m"]]
@@ -138,6 +145,7 @@ def main(argv: list[str] | None = None) -> int:
 
     summary = {
         "task": args.task, "sim": args.sim, "fidelity": args.fidelity, "method": method, "policy": note,
+        "seed": args.seed, "episode": args.episode,
         "reach_filter": isinstance(policy, ReachabilityFilter),
         "executor_overrides": dict(executor_overrides), "tip_shield": tip_shield,
         "success": bool(info["is_success"]), "final_flow_m": round(float(info["mean_flow_m"]), 4),

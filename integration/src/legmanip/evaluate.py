@@ -143,13 +143,25 @@ def reset_seed(seed: int, index: int) -> int:
     return seed * 100_003 + index
 
 
+def reset_to_episode(env: LegManipEnv, seed: int, index: int, drawn: list | None = None):
+    """Resets `env` to episode `index` of an evaluation with `seed`, exactly as `legmanip eval` starts it; returns
+    (observation, info, episode). `drawn` is that evaluation's episode list where the caller has drawn it."""
+    if index < 0:
+        raise ValueError(f"episode index must be >= 0, got {index}")
+    if drawn is None:
+        drawn = episodes(env.task, index + 1, seed, object_names=env._object_names())
+    episode = drawn[index]
+    obs, info = env.reset(seed=reset_seed(seed, index), options={"episode": episode})
+    return obs, info, episode
+
+
 def run_episodes(env: LegManipEnv, policy, n: int, seed: int, progress: bool = False) -> list[EpisodeOutcome]:
     """Returns the outcomes of `n` episodes of `env` under `policy` (episode i drawn from (seed, i))."""
     drawn = episodes(env.task, n, seed, object_names=env._object_names())
     outcomes = []
-    for i, episode in enumerate(drawn):
+    for i in range(n):
         started = time.perf_counter()
-        obs, info = env.reset(seed=reset_seed(seed, i), options={"episode": episode})
+        obs, info, episode = reset_to_episode(env, seed, i, drawn)
         # A start phase (EnvConfig.start_phase) acts before the policy; its steps and failures count.
         steps = info["steps"]
         falls, unreachable = info.get("start_falls", 0), info.get("start_unreachable", 0)
