@@ -134,3 +134,20 @@ def test_one_metre_push_reaches_the_goal_within_twenty_steps(capsys):
     assert report["walks"] >= 5  # 1 m is many leg reaches: the robot walked between pushes
     assert report["final_y_error_m"] < 0.20
     assert report["final_flow_m"] < 0.03
+
+
+def test_a_bundled_learned_policy_pushes_with_the_executor_settings_its_record_names(tmp_path, monkeypatch):
+    from legmanip import evaluate
+    from legmanip.executor import ExecutorConfig
+    from legmanip.long_horizon import bundled_policy_executor
+
+    assert bundled_policy_executor("planning", "box-push-random", None) == ExecutorConfig()
+    assert bundled_policy_executor("ours", "box-push-random", "my_policy.pt") == ExecutorConfig()
+    executor, _ = evaluate.bundled_acting_settings(evaluate.bundled_checkpoint("box-push-random", "ours"))
+    assert bundled_policy_executor("ours", "box-push-random", None) == ExecutorConfig(**dict(executor))
+    # a bundled policy that acts under the tip shield is refused, naming why
+    shielded = tmp_path / "box-push-random__ours.pt"
+    shielded.with_suffix(".json").write_text(json.dumps({"acts_with": {"tip_shield": True}}))
+    monkeypatch.setattr(evaluate, "bundled_checkpoint", lambda task, method: shielded)
+    with pytest.raises(ValueError, match="tip shield"):
+        bundled_policy_executor("ours", "box-push-random", None)

@@ -470,6 +470,20 @@ def make_policy(method: str, checkpoint: str | Path | None, motion_scale_m: floa
     return evaluate.make_policy(method, task, checkpoint, seed, motion_scale_m)
 
 
+def bundled_policy_executor(method: str, policy_task: str, checkpoint: str | Path | None) -> ExecutorConfig:
+    """Returns the executor a long push runs `method` with: the defaults, with the executor settings of the bundled
+    policy's record (`acts_with`) where a learned method loads the policy shipped for `policy_task`, as
+    `legmanip eval` applies them. Raises ValueError for a bundled policy that acts under the tip shield, which a long
+    push does not apply."""
+    if method == "planning" or checkpoint is not None:
+        return ExecutorConfig()
+    overrides, tip_shield = evaluate.bundled_acting_settings(evaluate.bundled_checkpoint(policy_task, method))
+    if tip_shield:
+        raise ValueError(f"the bundled {policy_task} {method} policy acts under the tip shield, which long-push "
+                         "does not apply")
+    return dataclasses.replace(ExecutorConfig(), **dict(overrides))
+
+
 def run_long_push(config: LongPushConfig, policy, episodes: int = 1, seed: int = 0, *, pose_source=None,
                   progress: bool = False) -> list[LongPushOutcome]:
     """Returns the outcomes of `episodes` long-horizon pushes (episode i depends only on (seed, i))."""
@@ -513,16 +527,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--progress", action="store_true", help="per-step lines on stderr")
     args = parser.parse_args(argv)
 
+    executor = bundled_policy_executor(args.method, args.policy_task, args.checkpoint)
     config = LongPushConfig(distance_m=args.distance, box_size=tuple(args.box), box_mass_kg=args.mass,
                             subgoal_step_m=args.subgoal_step, max_steps=args.max_steps, sim=args.sim,
-                            pose_source=args.pose_source, camera_noise=not args.no_camera_noise)
+                            pose_source=args.pose_source, camera_noise=not args.no_camera_noise, executor=executor)
     policy = make_policy(args.method, args.checkpoint, config.executor.motion_scale_m, task=args.policy_task,
                          seed=args.seed)
     method = args.method if not args.checkpoint else f"{args.method}:{Path(args.checkpoint).name}"
     outcomes = run_long_push(config, policy, args.episodes, args.seed, progress=args.progress)
     report = summarise(outcomes, with_log=args.log, distance_m=args.distance, box_size_m=list(args.box), sim=args.sim,
                        fidelity="full", method=method, pose_source=args.pose_source, seed=args.seed,
-                       max_steps=args.max_steps, subgoal_step_m=args.subgoal_step)
+                       max_steps=args.max_steps, subgoal_step_m=args.subgoal_step,
+                       executor=dataclasses.asdict(config.executor))
     evaluate.emit_json(report, compact=args.json, out=args.out)
     return 0
 
@@ -532,6 +548,7 @@ __all__ = [
     "LongPushOutcome",
     "LongPushRunner",
     "approach_pose",
+    "bundled_policy_executor",
     "goal_line_errors",
     "main",
     "make_policy",
