@@ -148,6 +148,6 @@ def test_a_bundled_learned_policy_pushes_with_the_executor_settings_its_record_n
     # a bundled policy that acts under the tip shield is refused, naming why
     shielded = tmp_path / "box-push-random__ours.pt"
     shielded.with_suffix(".json").write_text(json.dumps({"acts_with": {"tip_shield": True}}))
-    monkeypatch.setattr(evaluate, "bundled_checkpoint", lambda task, method: shielded)
+    monkeypatch.setattr(evaluate, "bundled_checkpoint", lambda task, method, variant=None: shielded)
     with pytest.raises(ValueError, match="tip shield"):
         bundled_policy_executor("ours", "box-push-random", None)

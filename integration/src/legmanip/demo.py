@@ -20,7 +20,14 @@ import numpy as np
 
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
-from legmanip.evaluate import acting_stack, bundled_acting_settings, bundled_checkpoint, make_policy, reset_to_episode
+from legmanip.evaluate import (
+    acting_stack,
+    bundled_acting_settings,
+    bundled_checkpoint,
+    bundled_checkpoint_of_run,
+    make_policy,
+    reset_to_episode,
+)
 from legmanip.methods import method_legs
 from legmanip.reach_filter import ReachabilityFilter
 
@@ -111,7 +118,8 @@ def main(argv: list[str] | None = None) -> int:
             "no learned policy is bundled for this task yet: running the planning baseline through the same "
             "camera, perception and controller loop")
     # A bundled policy acts with the executor settings and shield its record says it was measured with, as in eval
-    executor_overrides, tip_shield = bundled_acting_settings(None if args.checkpoint else checkpoint)
+    executor_overrides, tip_shield = bundled_acting_settings(bundled_checkpoint_of_run(args.task, method,
+                                                                                      args.checkpoint))
     config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(method),
                        executor_overrides=executor_overrides)
     learned = make_policy(method, args.task, checkpoint, args.seed, config.executor_config().motion_scale_m)

@@ -50,6 +50,15 @@ def bundled_checkpoint(task: str, method: str, variant: str | None = None) -> Pa
     return None
 
 
+def bundled_checkpoint_of_run(task: str, method: str, checkpoint: str | Path | None,
+                              variant: str | None = None) -> Path | None:
+    """Returns the bundled checkpoint a run of `method` on `task` acts with, whose record's `acts_with` then applies:
+    None for the planning baseline, for a run given its own `checkpoint`, and where none ships."""
+    if checkpoint is not None or method == "planning":
+        return None
+    return bundled_checkpoint(task, method, variant)
+
+
 def bundled_acting_settings(checkpoint: Path | None) -> tuple[tuple[tuple[str, object], ...], bool]:
     """Returns the executor settings ((name, value), ...) and whether the tip shield is on that a bundled policy
     acts with (its record's `acts_with`: what it was measured with), or ((), False) for a policy without them."""
@@ -273,8 +282,8 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as error:
         parser.error(str(error))
     # With a lateral offset, the policy trained with lateral offsets (where one ships) acts.
-    bundled = (bundled_checkpoint(args.task, args.method, LATERAL_VARIANT if args.lateral_offset else None)
-               if args.checkpoint is None and args.method != "planning" else None)
+    bundled = bundled_checkpoint_of_run(args.task, args.method, args.checkpoint,
+                                        LATERAL_VARIANT if args.lateral_offset else None)
     # A bundled policy acts with the executor settings and shield it was measured with; the command line wins.
     acting_executor, acting_shield = bundled_acting_settings(bundled)
     executor_overrides = tuple((dict(acting_executor) | dict(executor_overrides)).items())

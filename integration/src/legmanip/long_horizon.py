@@ -475,9 +475,8 @@ def bundled_policy_executor(method: str, policy_task: str, checkpoint: str | Pat
     policy's record (`acts_with`) where a learned method loads the policy shipped for `policy_task`, as
     `legmanip eval` applies them. Raises ValueError for a bundled policy that acts under the tip shield, which a long
     push does not apply."""
-    if method == "planning" or checkpoint is not None:
-        return ExecutorConfig()
-    overrides, tip_shield = evaluate.bundled_acting_settings(evaluate.bundled_checkpoint(policy_task, method))
+    overrides, tip_shield = evaluate.bundled_acting_settings(
+        evaluate.bundled_checkpoint_of_run(policy_task, method, checkpoint))
     if tip_shield:
         raise ValueError(f"the bundled {policy_task} {method} policy acts under the tip shield, which long-push "
                          "does not apply")
