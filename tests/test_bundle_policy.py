@@ -2,6 +2,7 @@
 and cuts the records it chains to the same way."""
 
 import importlib.util
+import json
 
 from tests._repo import ROOT
 
@@ -67,3 +68,14 @@ def test_the_record_of_a_replaced_starting_policy_is_not_taken_for_its_own(tmp_p
     (tmp_path / "start.json").write_text('{"checkpoint": "start.pt", "sha256": "bbbb", "evaluations": []}')
     chained = bundle_policy._init_from({"init_from": {"path": str(start), "sha256": "aaaa"}})
     assert chained["record"] is None and "another policy" in chained["record_note"]
+
+
+def test_a_bundled_file_is_added_to_its_name_history_once(tmp_path):
+    path = tmp_path / "history.json"
+    path.write_text('{"about": "x", "files": {"a__ours": [{"sha256": "1", "legmanip": "0.1.0"}]}}')
+    bundle_policy.append_history(path, "a__ours", "2", "0.1.5")
+    bundle_policy.append_history(path, "a__ours", "2", "0.1.6")  # bundled again: the same file
+    bundle_policy.append_history(path, "b__ours", "3", "0.1.6")
+    files = json.loads(path.read_text())["files"]
+    assert files["a__ours"] == [{"sha256": "1", "legmanip": "0.1.0"}, {"sha256": "2", "legmanip": "0.1.5"}]
+    assert files["b__ours"] == [{"sha256": "3", "legmanip": "0.1.6"}]

@@ -93,6 +93,16 @@ def _init_from(config: dict) -> dict | None:
     return start
 
 
+def append_history(path: Path, name: str, sha256: str, legmanip_version: str) -> None:
+    """Adds a file to bundled name `name`'s history (`legmanip report` tells rows of earlier files from it); a file
+    the name holds already (the same sha256 as its last) is not added again."""
+    history = json.loads(path.read_text())
+    files = history["files"].setdefault(name, [])
+    if not files or files[-1]["sha256"] != sha256:
+        files.append({"sha256": sha256, "legmanip": legmanip_version})
+    path.write_text(json.dumps(history, indent=2) + "\n")
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("run", type=Path)
@@ -148,7 +158,11 @@ def main() -> int:
         "note": args.note,
     }
     (CHECKPOINTS / f"{args.name}.json").write_text(json.dumps(record, indent=2) + "\n")
-    print(json.dumps({"wrote": [str(target), str(CHECKPOINTS / f"{args.name}.json")]}))
+    import legmanip  # the tree the file is bundled into (its version is bumped after the evaluations, if at all)
+
+    append_history(CHECKPOINTS / "history.json", args.name, record["sha256"], legmanip.__version__)
+    print(json.dumps({"wrote": [str(target), str(CHECKPOINTS / f"{args.name}.json"),
+                                str(CHECKPOINTS / "history.json")]}))
     return 0
 
 

@@ -1,5 +1,6 @@
 """The policies that ship as package data: each records how it was made, loads, and acts on a real observation."""
 
+import hashlib
 import json
 
 import pytest
@@ -34,6 +35,16 @@ def test_bundled_policy_records_its_making_and_acts(path):
     action = policy.act(pcpolicy.Observation.from_dict(obs))
     env.close()
     assert action.leg in policy.legs and 0 <= action.point_index < env.config.perception.n_object
+
+
+def test_the_history_of_each_bundled_name_ends_with_the_file_it_ships():
+    # `legmanip report` reads it to tell a row measured with an earlier file of a name from one measured with this.
+    history = json.loads((CHECKPOINT_DIR / "history.json").read_text())["files"]
+    assert set(history) == {path.stem for path in BUNDLED}
+    for path in BUNDLED:
+        shas = [entry["sha256"] for entry in history[path.stem]]
+        assert shas[-1] == hashlib.sha256(path.read_bytes()).hexdigest(), path.name
+        assert len(set(shas)) == len(shas), path.name
 
 
 def test_aliases_point_at_shipped_policies():

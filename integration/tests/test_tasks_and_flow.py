@@ -151,13 +151,40 @@ def test_report_tags_checkpoints_and_lateral_offsets(tmp_path):
     assert "| box-push-random (lateral -20 to -10 cm) | mujoco | full | ours | 40 | 60.0 %" in table
     variant = base | {"method": "ours", "bundled_checkpoint": "box-push-random__ours__lateral.pt", "success_rate": 0.8}
     assert report.method_label(variant) == "ours [lateral]"
-    assert report.method_label(base | {"method": "ours", "bundled_checkpoint": "box-push-random__ours.pt"}) == "ours"
+    shipped = report.bundled_history()["box-push-random__ours"][-1]["sha256"]
+    assert report.method_label(base | {"method": "ours", "bundled_checkpoint": "box-push-random__ours.pt",
+                                       "checkpoint_sha256": shipped}) == "ours"
     assert report.method_label(base | {"method": "planning", "executor_overrides": {"approach_clearance_m": 0.0}}) \
         == "planning (approach_clearance_m=0)"
     changed = base | {"task_overrides": {"object_friction": 1.0, "box_height": [0.05, 0.1]}}
     assert report.task_label(changed) == "box-push-random (box_height=0.05,0.1, object_friction=1)"
     # Distinct checkpoints are distinct bars, not one overwriting the other.
     assert report.main([str(tmp_path), "--out", str(tmp_path / "out")]) == 0
+
+
+def test_report_tags_a_row_of_a_bundled_name_that_now_holds_another_file(tmp_path, monkeypatch):
+    # A bundled name can ship another policy in a later release: the row says which file it acted with.
+    base = {"task": "box-push-random", "sim": "mujoco", "fidelity": "full", "episodes": 40, "success_rate": 0.5,
+            "reach_filter": True}
+    history = {"files": {"a__ours": [{"sha256": "1" * 64, "legmanip": "0.1.0"},
+                                     {"sha256": "2" * 64, "legmanip": "0.1.2"},
+                                     {"sha256": "3" * 64, "legmanip": "0.1.12"}],
+                         "b__ours": [{"sha256": "2" * 64, "legmanip": "0.1.12"}]}}
+    (tmp_path / "history.json").write_text(json.dumps(history))
+    monkeypatch.setattr(report, "HISTORY_PATH", tmp_path / "history.json")
+    bundled = base | {"method": "ours", "bundled_checkpoint": "a__ours.pt"}
+    assert report.method_label(bundled | {"checkpoint_sha256": "3" * 64}) == "ours"
+    earlier = "ours [a__ours of legmanip 0.1.2, now b__ours]"
+    assert report.method_label(bundled | {"checkpoint_sha256": "2" * 64}) == earlier
+    assert report.method_label(bundled | {"checkpoint_sha256": "9" * 64}) == "ours [a__ours (sha256 99999999)]"
+    assert report.method_label(bundled | {"versions": {"legmanip": "0.1.11"}}) == earlier
+    assert report.method_label(bundled | {"versions": {"legmanip": "0.1.12"}}) == "ours"
+    assert report.method_label(bundled) == "ours [a__ours, file not recorded]"  # before 0.1.10: two files
+    by_path = base | {"method": "ours", "checkpoint": "integration/src/legmanip/checkpoints/a__ours.pt"}
+    assert report.method_label(by_path) == "ours [a__ours, file not recorded]"
+    assert report.method_label(by_path | {"checkpoint_sha256": "3" * 64}) == "ours [a__ours]"
+    assert report.method_label(base | {"method": "ours", "bundled_checkpoint": "b__ours.pt"}) == "ours"
+    assert report.method_label(base | {"method": "ours", "checkpoint": "runs/x/a__ours.pt"}) == "ours [a__ours]"
 
 
 def test_report_coverage_names_every_missing_cell_and_ignores_ablations_and_proxy(tmp_path):

@@ -48,7 +48,8 @@ def method_label(result: dict) -> str:
     """Returns the method name, marked where the policy acted without the reachability filter it defaults to
     (results written before the filter existed carry no `reach_filter` key and are marked too), and tagged with
     the checkpoint where it was not the bundled policy, with the tip shield where it acted under one and with the
-    executor settings the run overrode."""
+    executor settings the run overrode. A bundled policy's tag notes an earlier file of its name (earlier_file_note):
+    a name can hold another policy in a later release."""
     label = result["method"]
     if result["method"] in RANKED_METHODS and not result.get("reach_filter", False):
         label += " (no reach filter)"
@@ -58,10 +59,70 @@ def method_label(result: dict) -> str:
         label += " (" + ", ".join(f"{name}={value:g}" if isinstance(value, (int, float)) else f"{name}={value}"
                                   for name, value in sorted(result["executor_overrides"].items())) + ")"
     if result.get("checkpoint"):
-        label += f" [{checkpoint_tag(result['checkpoint'])}]"
-    elif (result.get("bundled_checkpoint") or "").count("__") == 2:  # a bundled variant, e.g. task__ours__lateral.pt
-        label += f" [{Path(result['bundled_checkpoint']).stem.split('__')[2]}]"
+        tag = checkpoint_tag(result["checkpoint"])
+        if Path(result["checkpoint"]).parent.name == "checkpoints":  # a bundled file, named by its path
+            tag += earlier_file_note(tag, result)
+        label += f" [{tag}]"
+    elif result.get("bundled_checkpoint"):
+        name = Path(result["bundled_checkpoint"]).stem
+        note = earlier_file_note(name, result)
+        if note:
+            label += f" [{name}{note}]"
+        elif name.count("__") == 2:  # a bundled variant, e.g. task__ours__lateral.pt
+            label += f" [{name.split('__')[2]}]"
     return label
+
+
+#: Every file each bundled checkpoint name has held (`checkpoints/history.json`).
+HISTORY_PATH = Path(__file__).parent / "checkpoints" / "history.json"
+#: The first legmanip version whose eval results record their versions; older ones record none.
+FIRST_VERSIONED = (0, 1, 10)
+
+
+def _version_key(version: str) -> tuple[int, ...]:
+    return tuple(int(part) for part in version.split("."))
+
+
+def bundled_history() -> dict[str, list[dict]]:
+    """Returns, per bundled checkpoint name, every file it has held, oldest first: {"sha256", "legmanip"} with the
+    legmanip version of the tree that first held it."""
+    return json.loads(HISTORY_PATH.read_text())["files"]
+
+
+def file_of_result(name: str, result: dict, history: dict[str, list[dict]]) -> str | None:
+    """Returns the sha256 of the file a result acted with under bundled name `name`: the one it records, else the
+    only file the name held at the result's legmanip version (a result older than legmanip 0.1.10 records no
+    version: the only file the name held before it), else None."""
+    if result.get("checkpoint_sha256"):
+        return result["checkpoint_sha256"]
+    entries = history.get(name, [])
+    version = result.get("versions", {}).get("legmanip")
+    bound = _version_key(version) if version else FIRST_VERSIONED
+    held = [e for e in entries if _version_key(e["legmanip"]) <= bound]
+    if version:
+        return held[-1]["sha256"] if held else None
+    # before legmanip 0.1.10: any file first held before it, or the one held when it came
+    before = [e for e in entries if _version_key(e["legmanip"]) < FIRST_VERSIONED]
+    return before[0]["sha256"] if len(before) == 1 else None
+
+
+def earlier_file_note(name: str, result: dict) -> str:
+    """Returns "" where a result acted with the file that bundled name `name` holds now (or the name has held only
+    one); else " of legmanip V" (the version that first held the file it acted with), with ", now NAME2" where
+    that file ships under another name, or ", file not recorded" where the result cannot tell which file it was."""
+    history = bundled_history()
+    entries = history.get(name, [])
+    if not entries:
+        return ""
+    sha = file_of_result(name, result, history)
+    if sha is None:
+        return ", file not recorded" if len(entries) > 1 else ""
+    if sha == entries[-1]["sha256"]:
+        return ""
+    first = next((e["legmanip"] for e in entries if e["sha256"] == sha), None)
+    note = f" of legmanip {first}" if first else f" (sha256 {sha[:8]})"
+    now = next((other for other, files in history.items() if other != name and files[-1]["sha256"] == sha), None)
+    return note + (f", now {now}" if now else "")
 
 
 def checkpoint_tag(path: str) -> str:
