@@ -5,6 +5,8 @@
 # ACTING fixes the acting flags instead (e.g. "--executor contact_standoff_m=0.023"), for a screen that must run as
 # it was first run whatever the bundled policy becomes. Seed 1 by default, as seed 0 is kept for the report. Writes
 # OUT/NAME_TASK_seedSEED_fullEPISODES.json (OUT defaults to runs/screens).
+# PROBE=FILE.py runs `python FILE.py eval ...` instead of `legmanip eval ...`: a probe script that changes how the
+# policy acts (e.g. results/2026-12-21-s26/finish/finish_hybrid.py) and then calls legmanip's CLI with its arguments.
 set -euo pipefail
 task=${1:?usage: tools/screen_full.sh TASK NAME [PT]}
 name=${2:?usage: tools/screen_full.sh TASK NAME [PT]}
@@ -32,6 +34,8 @@ PY
 fi
 ckpt=()
 if [ -n "${3:-}" ]; then ckpt=(--checkpoint "$3"); fi
-OMP_NUM_THREADS=1 "$bin/legmanip" eval --task "$task" --method ours --sim mujoco --fidelity full \
+runner=("$bin/legmanip")
+if [ -n "${PROBE:-}" ]; then runner=("$py" "$PROBE"); fi
+OMP_NUM_THREADS=1 "${runner[@]}" eval --task "$task" --method ours --sim mujoco --fidelity full \
   --episodes "$episodes" --seed "$seed" --json "${acting[@]}" "${ckpt[@]}" \
   --out "$out/${name}_${task}_seed${seed}_full${episodes}.json" > /dev/null
