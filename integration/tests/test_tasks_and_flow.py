@@ -130,6 +130,34 @@ def test_report_writes_table_and_plot(tmp_path):
     assert "| ours (no reach filter) | 40 | 60.0 %" in table
     assert table.index("| ours |") < table.index("| ours (no reach filter) |") < table.index("| flow |")
     assert (out / "success_rates.png").stat().st_size > 1000
+    # the plot's bar for ours is the row behind the reachability filter, and the report names it
+    assert "| box-push-random | mujoco | ours | ours | 90.0 % |" in table
+
+
+def test_the_plot_shows_the_shipped_policy_and_baselines_acting_like_it(tmp_path, monkeypatch):
+    history = {"files": {"t__ours": [{"sha256": "1" * 64, "legmanip": "0.1.0"},
+                                     {"sha256": "2" * 64, "legmanip": "0.1.5"}]}}
+    (tmp_path / "history.json").write_text(json.dumps(history))
+    monkeypatch.setattr(report, "HISTORY_PATH", tmp_path / "history.json")
+    base = {"task": "box-push-random", "sim": "mujoco", "fidelity": "full", "episodes": 40, "reach_filter": True}
+    standoff = {"contact_standoff_m": 0.023}
+    rows = [
+        base | {"method": "ours", "success_rate": 0.9, "bundled_checkpoint": "t__ours.pt",
+                "checkpoint_sha256": "1" * 64, "versions": {"legmanip": "0.1.9"}},  # an earlier file, newer run
+        base | {"method": "ours", "success_rate": 0.8, "bundled_checkpoint": "t__ours.pt",
+                "checkpoint_sha256": "2" * 64, "executor_overrides": standoff, "versions": {"legmanip": "0.1.6"}},
+        base | {"method": "ours", "success_rate": 0.95, "checkpoint": "runs/x/policy.pt"},
+        base | {"method": "planning", "success_rate": 0.7, "versions": {"legmanip": "0.1.9"}},
+        base | {"method": "planning", "success_rate": 0.85, "executor_overrides": standoff},
+        base | {"method": "flow", "success_rate": 0.5},
+        base | {"method": "ours", "success_rate": 0.2, "fidelity": "proxy"},  # not in the comparison
+    ]
+    chosen = report.plotted_rows(rows)
+    assert set(chosen) == {("box-push-random", "mujoco", m) for m in ("ours", "planning", "flow")}
+    assert chosen["box-push-random", "mujoco", "ours"]["success_rate"] == 0.8  # the shipped file
+    assert chosen["box-push-random", "mujoco", "planning"]["success_rate"] == 0.85  # under the same executor
+    assert chosen["box-push-random", "mujoco", "flow"]["success_rate"] == 0.5  # the only row
+    assert report.bar_plot(rows, tmp_path / "plot.png").stat().st_size > 1000
 
 
 def test_report_tags_checkpoints_and_lateral_offsets(tmp_path):

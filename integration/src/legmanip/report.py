@@ -279,40 +279,89 @@ def _method_rank(method: str) -> int:
     return METHOD_ORDER.index(method) if method in METHOD_ORDER else len(METHOD_ORDER)
 
 
+def _newest_first(result: dict) -> tuple:
+    version = result.get("versions", {}).get("legmanip")
+    return tuple(-part for part in _version_key(version)) if version else (0,)
+
+
+def acts_with_shipped_file(result: dict) -> bool:
+    """Returns whether a result acted with the file its bundled name ships now (the bundled policy of this release)."""
+    name = Path(result.get("bundled_checkpoint") or "").stem
+    entries = bundled_history().get(name, [])
+    return bool(entries) and not result.get("checkpoint") and result.get("checkpoint_sha256") == entries[-1]["sha256"]
+
+
+def plotted_rows(results: list[dict]) -> dict[tuple[str, str, str], dict]:
+    """Returns the row each (task, sim, method) cell of the comparison plots, for the cells with any row.
+
+    ours: a row of the policy that ships now (acts_with_shipped_file), else of a bundled policy, else any. Every
+    other method: a row acting with the same executor settings as that cell's ours row where one exists (like for
+    like: the planner under the standoff the learned policy pushes with), else any. Ties go to rows behind the
+    reachability filter, then to the newest legmanip version, then to more episodes.
+    """
+    cells = coverage(results)
+
+    def best(rows: list[dict], *preferences) -> dict:
+        return min(rows, key=lambda r: (*(not prefer(r) for prefer in preferences),
+                                        r["method"] in RANKED_METHODS and not r.get("reach_filter", False),
+                                        _newest_first(r), -r["episodes"]))
+
+    chosen: dict[tuple[str, str, str], dict] = {}
+    for (task, sim, method), rows in cells.items():
+        if rows and method == "ours":
+            chosen[task, sim, method] = best(rows, acts_with_shipped_file, lambda r: not r.get("checkpoint"))
+    for (task, sim, method), rows in cells.items():
+        if rows and method != "ours":
+            ours = chosen.get((task, sim, "ours"))
+            settings = (ours or {}).get("executor_overrides") or {}
+            chosen[task, sim, method] = best(
+                rows, lambda r, settings=settings: (r.get("executor_overrides") or {}) == settings)
+    return chosen
+
+
+def plotted_rows_table(results: list[dict]) -> str:
+    """Returns a Markdown list of the row behind each bar of the plot (plotted_rows), with its label."""
+    lines = ["| task | sim | method | plotted row | success |", "|---|---|---|---|---|"]
+    for (task, sim, method), r in sorted(plotted_rows(results).items(),
+                                         key=lambda item: (item[0][0], item[0][1], _method_rank(item[0][2]))):
+        lines.append(f"| {task} | {sim} | {method} | {method_label(r)}{_version_note(r)} | "
+                     f"{100 * r['success_rate']:.1f} % |")
+    return "\n".join(lines) + "\n"
+
+
 def bar_plot(results: list[dict], path: Path) -> Path:
-    """Writes a grouped bar plot of success rate by task (groups) and method (bars), like the paper's Fig. 6."""
+    """Writes a grouped bar plot like the paper's Fig. 6: success rate at full fidelity by task (groups) and method
+    (bars), one panel per simulator, one row per bar (plotted_rows; the table lists them all)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    by_task: dict[str, dict[str, dict]] = defaultdict(dict)
-    for r in results:
-        # One bar per method, simulator and fidelity: MuJoCo at full fidelity is the plain method name.
-        where = [w for w in (r.get("sim", "mujoco"), r.get("fidelity", "full")) if w not in ("mujoco", "full")]
-        label = method_label(r) + (f" ({', '.join(where)})" if where else "")
-        by_task[task_label(r)][label] = r
-    tasks = sorted(by_task)
-    methods = sorted({m for t in by_task.values() for m in t}, key=lambda m: (_method_rank(m.split(" ")[0]), m))
-    width = 0.8 / max(1, len(methods))
-    fig, ax = plt.subplots(figsize=(max(6, 1.6 * len(tasks) + 2), 4))
-    for j, method in enumerate(methods):
-        xs, heights, errors = [], [], [[], []]
-        for i, task in enumerate(tasks):
-            if method not in by_task[task]:
-                continue
-            r = by_task[task][method]
-            lo, hi = r.get("ci95", (r["success_rate"], r["success_rate"]))
-            xs.append(i + (j - (len(methods) - 1) / 2) * width)
-            heights.append(100 * r["success_rate"])
-            errors[0].append(100 * (r["success_rate"] - lo))
-            errors[1].append(100 * (hi - r["success_rate"]))
-        ax.bar(xs, heights, width, yerr=errors, capsize=2, label=method)
-    ax.set_xticks(range(len(tasks)), tasks, rotation=15)
-    ax.set_ylabel("success rate (%)")
-    ax.set_ylim(0, 105)
-    ax.legend(fontsize=8, ncol=2)
-    ax.set_title("Success rate by task and method (95 % Wilson intervals)")
+    chosen = plotted_rows(results)
+    sims = [sim for sim in COVERAGE_SIMS if any(key[1] == sim for key in chosen)] or list(COVERAGE_SIMS[:1])
+    width = 0.8 / len(COVERAGE_METHODS)
+    fig, axes = plt.subplots(1, len(sims), figsize=(6.5 * len(sims) + 1.5, 4.2), squeeze=False, sharey=True)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax, sim in zip(axes[0], sims, strict=True):
+        for j, method in enumerate(COVERAGE_METHODS):
+            xs, heights, errors = [], [], [[], []]
+            for i, task in enumerate(TASK_NAMES):
+                r = chosen.get((task, sim, method))
+                if r is None:
+                    continue
+                lo, hi = r.get("ci95", (r["success_rate"], r["success_rate"]))
+                xs.append(i + (j - (len(COVERAGE_METHODS) - 1) / 2) * width)
+                heights.append(100 * r["success_rate"])
+                errors[0].append(100 * (r["success_rate"] - lo))
+                errors[1].append(100 * (hi - r["success_rate"]))
+            ax.bar(xs, heights, width, yerr=errors, capsize=2, label=method, color=colours[j % len(colours)])
+        ax.set_xticks(range(len(TASK_NAMES)), TASK_NAMES, rotation=20, ha="right")
+        ax.set_ylim(0, 105)
+        ax.set_title(f"{sim}, full fidelity")
+        if not any(key[1] == sim for key in chosen):
+            ax.text(0.5, 0.5, "no full-fidelity rows of the comparison", transform=ax.transAxes, ha="center")
+    axes[0][0].set_ylabel("success rate (%), 95 % Wilson intervals")
+    axes[0][-1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120)
@@ -329,6 +378,7 @@ def main(argv: list[str] | None = None) -> int:
     results = load_results(args.inputs)
     args.out.mkdir(parents=True, exist_ok=True)
     table = markdown_table(results) + "\n## Coverage (full fidelity)\n\n" + coverage_table(results)
+    table += "\n## Plotted rows (success_rates.png)\n\n" + plotted_rows_table(results)
     objects = per_object_tables(results)
     if objects:
         table += "\n## Multi-object results by object (successes / episodes)\n\n" + objects
