@@ -149,14 +149,16 @@ def test_the_plot_shows_the_shipped_policy_and_baselines_acting_like_it(tmp_path
         base | {"method": "ours", "success_rate": 0.95, "checkpoint": "runs/x/policy.pt"},
         base | {"method": "planning", "success_rate": 0.7, "versions": {"legmanip": "0.1.9"}},
         base | {"method": "planning", "success_rate": 0.85, "executor_overrides": standoff},
-        base | {"method": "flow", "success_rate": 0.5},
+        base | {"method": "flow", "success_rate": 0.4},  # records no version: older than the next
+        base | {"method": "flow", "success_rate": 0.5, "versions": {"legmanip": "0.1.3"}},
+        base | {"method": "flow", "success_rate": 0.45, "versions": {"legmanip": "0.1.2"}},
         base | {"method": "ours", "success_rate": 0.2, "fidelity": "proxy"},  # not in the comparison
     ]
     chosen = report.plotted_rows(rows)
     assert set(chosen) == {("box-push-random", "mujoco", m) for m in ("ours", "planning", "flow")}
     assert chosen["box-push-random", "mujoco", "ours"]["success_rate"] == 0.8  # the shipped file
     assert chosen["box-push-random", "mujoco", "planning"]["success_rate"] == 0.85  # under the same executor
-    assert chosen["box-push-random", "mujoco", "flow"]["success_rate"] == 0.5  # the only row
+    assert chosen["box-push-random", "mujoco", "flow"]["success_rate"] == 0.5  # the newest
     assert report.bar_plot(rows, tmp_path / "plot.png").stat().st_size > 1000
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 from collections import defaultdict
 from pathlib import Path
 
@@ -80,7 +81,8 @@ FIRST_VERSIONED = (0, 1, 10)
 
 
 def _version_key(version: str) -> tuple[int, ...]:
-    return tuple(int(part) for part in version.split("."))
+    """Returns a version's numbers, (0, 1, 24) for "0.1.24", for ordering."""
+    return tuple(int(part) for part in re.findall(r"\d+", version))
 
 
 def bundled_history() -> dict[str, list[dict]]:
@@ -97,11 +99,9 @@ def file_of_result(name: str, result: dict, history: dict[str, list[dict]]) -> s
         return result["checkpoint_sha256"]
     entries = history.get(name, [])
     version = result.get("versions", {}).get("legmanip")
-    bound = _version_key(version) if version else FIRST_VERSIONED
-    held = [e for e in entries if _version_key(e["legmanip"]) <= bound]
     if version:
+        held = [e for e in entries if _version_key(e["legmanip"]) <= _version_key(version)]
         return held[-1]["sha256"] if held else None
-    # before legmanip 0.1.10: any file first held before it, or the one held when it came
     before = [e for e in entries if _version_key(e["legmanip"]) < FIRST_VERSIONED]
     return before[0]["sha256"] if len(before) == 1 else None
 
@@ -280,8 +280,9 @@ def _method_rank(method: str) -> int:
 
 
 def _newest_first(result: dict) -> tuple:
+    """Sort key: newer legmanip versions first, results that record none last."""
     version = result.get("versions", {}).get("legmanip")
-    return tuple(-part for part in _version_key(version)) if version else (0,)
+    return (0, *(-part for part in _version_key(version))) if version else (1,)
 
 
 def acts_with_shipped_file(result: dict) -> bool:
