@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import math
 import re
@@ -88,7 +89,13 @@ def _version_key(version: str) -> tuple[int, ...]:
 def bundled_history() -> dict[str, list[dict]]:
     """Returns, per bundled checkpoint name, every file it has held, oldest first: {"sha256", "legmanip"} with the
     legmanip version of the tree that first held it."""
-    return json.loads(HISTORY_PATH.read_text())["files"]
+    return _read_history(HISTORY_PATH)
+
+
+@functools.lru_cache(maxsize=4)
+def _read_history(path: Path) -> dict[str, list[dict]]:
+    # read once per report: every row's label asks
+    return json.loads(path.read_text())["files"]
 
 
 def file_of_result(name: str, result: dict, history: dict[str, list[dict]]) -> str | None:
@@ -286,10 +293,12 @@ def _newest_first(result: dict) -> tuple:
 
 
 def acts_with_shipped_file(result: dict) -> bool:
-    """Returns whether a result acted with the file its bundled name ships now (the bundled policy of this release)."""
+    """Returns whether a result acted with the file its bundled name ships now (the bundled policy of this release),
+    as far as it tells (file_of_result, as the labels read it)."""
     name = Path(result.get("bundled_checkpoint") or "").stem
-    entries = bundled_history().get(name, [])
-    return bool(entries) and not result.get("checkpoint") and result.get("checkpoint_sha256") == entries[-1]["sha256"]
+    history = bundled_history()
+    return (name in history and not result.get("checkpoint")
+            and file_of_result(name, result, history) == history[name][-1]["sha256"])
 
 
 def plotted_rows(results: list[dict]) -> dict[tuple[str, str, str], dict]:
