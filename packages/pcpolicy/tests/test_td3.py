@@ -1,4 +1,5 @@
 import dataclasses
+import tempfile
 
 import numpy as np
 import pytest
@@ -422,3 +423,13 @@ def test_a_buffer_pickled_without_prior_marks_loads_unmarked():
     loaded = pickle.loads(pickle.dumps(legacy))
     assert loaded.from_prior.shape == (old.buffer_size, old.n_envs) and not loaded.from_prior.any()
     assert loaded.sample(4).from_prior.tolist() == [0.0] * 4
+
+
+def test_learn_without_a_logger_writes_no_folder(tmp_path, monkeypatch):
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    monkeypatch.delenv("SB3_LOGDIR", raising=False)
+    model, _ = _tiny_model()
+    model.learn(6)
+    model.learn(6, reset_num_timesteps=False)
+    assert list(tmp_path.iterdir()) == []
+    assert model.logger.dir is None

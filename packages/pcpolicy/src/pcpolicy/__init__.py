@@ -10,7 +10,7 @@ Public API:
     testing                                   -- PushBoxEnv, a small fast env speaking these spaces
 """
 
-__version__ = "0.1.8"
+__version__ = "0.1.9"
 
 from . import spaces  # noqa: E402
 from .config import (  # noqa: E402

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import dataclasses
 import pathlib
+import sys
 from collections.abc import Callable
 from typing import Any, ClassVar, NamedTuple
 
@@ -33,6 +34,7 @@ import numpy as np
 import torch
 from gymnasium import spaces
 from stable_baselines3.common.buffers import DictReplayBuffer
+from stable_baselines3.common.logger import HumanOutputFormat, Logger
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import Schedule
 from stable_baselines3.common.utils import polyak_update
@@ -508,6 +510,10 @@ class HybridTD3(TD3):
         tb_log_name: str = "run",
         progress_bar: bool = False,
     ) -> tuple[int, Any]:
+        if not self._custom_logger and self.tensorboard_log is None:
+            # SB3's default logger makes an empty /tmp/SB3-<date> folder on every learn(); log nowhere instead.
+            outputs = [HumanOutputFormat(sys.stdout)] if self.verbose >= 1 else []
+            self.set_logger(Logger(folder=None, output_formats=outputs))
         previous_obs = self._last_obs
         result = super()._setup_learn(
             total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar
