@@ -186,6 +186,9 @@ def test_report_tags_checkpoints_and_lateral_offsets(tmp_path):
                                        "checkpoint_sha256": shipped}) == "ours"
     assert report.method_label(base | {"method": "planning", "executor_overrides": {"approach_clearance_m": 0.0}}) \
         == "planning (approach_clearance_m=0)"
+    camera = base | {"method": "ours", "pose_source": "tracking:multi-rpmnet+icp"}
+    assert report.method_label(camera) == "ours (pose: tracking:multi-rpmnet+icp)"
+    assert report.method_label(base | {"method": "ours", "pose_source": "ground_truth"}) == "ours"
     changed = base | {"task_overrides": {"object_friction": 1.0, "box_height": [0.05, 0.1]}}
     assert report.task_label(changed) == "box-push-random (box_height=0.05,0.1, object_friction=1)"
     # Distinct checkpoints are distinct bars, not one overwriting the other.
@@ -225,7 +228,8 @@ def test_report_coverage_names_every_missing_cell_and_ignores_ablations_and_prox
             base | {"success_rate": 0.6, "lateral_offset_m": [-0.2, -0.1], "task": "box-flip-push"},
             base | {"success_rate": 0.8, "fidelity": "proxy", "task": "multi-push-fixed"},
             base | {"success_rate": 0.2, "task": "box-flip-push", "task_overrides": {"object_friction": 0.7}},
-            base | {"success_rate": 0.7, "task": "multi-push-fixed", "split": "test", "objects_dir": "my_meshes"}]
+            base | {"success_rate": 0.7, "task": "multi-push-fixed", "split": "test", "objects_dir": "my_meshes"},
+            base | {"success_rate": 0.5, "pose_source": "registration:multi-rpmnet+icp"}]
     multi_flow = base | {"method": "flow", "sim": "pybullet", "task": "multi-push-random"}
     rows += [multi_flow | {"success_rate": 0.9, "split": "train"}, multi_flow | {"success_rate": 0.3, "split": "test"}]
     cells = report.coverage(rows)

@@ -49,7 +49,9 @@ class EnvConfig:
     # ExecutorConfig fields (name, value) applied after the task's own executor_overrides, so that a caller can
     # change a setting a task fixes (e.g. ("approach_clearance_m", 0.0) for the straight approach on box-flip-push).
     executor_overrides: tuple[tuple[str, object], ...] = ()
-    pose_source: str = "ground_truth"  # or "registration[:<ptreg method>]": goal flow from the camera alone
+    # or "registration[:<ptreg method>]" (every frame on its own, as the paper) or "tracking[:<ptreg method>]"
+    # (registration near the last estimate, from the task's relative goal at the start): goal flow from the camera
+    pose_source: str = "ground_truth"
     # A first phase for flip tasks, run by reset() before the caller acts: the flip, by another policy than the
     # caller's push. "planning-flip": the planning baseline; "policy-flip": the trained policy `start_checkpoint`
     # (behind the reachability filter). It acts with the task's own executor (no executor_overrides) while the
@@ -220,6 +222,7 @@ class LegManipEnv(gym.Env):
                                              seed=int(self._rng.integers(2**31)))
             self._steps = 0
             self.frames = []
+            self.pose_source.start_episode(self.scene)
             self._observation = self._observe()
             if not self.config.start_phase:
                 break

@@ -240,7 +240,9 @@ def main(argv: list[str] | None = None) -> int:
                         help="extra lateral object offset range (m), for the leg-selection ablation")
     parser.add_argument("--checkpoint", default=None)
     parser.add_argument("--pose-source", default="ground_truth",
-                        help="'ground_truth' or 'registration[:<ptreg method>]' (goal flow from the camera alone)")
+                        help="'ground_truth', 'registration[:<ptreg method>]' (goal flow from the camera alone, every "
+                             "frame on its own, as the paper) or 'tracking[:<ptreg method>]' (the same, near the last "
+                             "estimate, from the task's relative goal at the start)")
     parser.add_argument("--no-reach-filter", action="store_true",
                         help="act on the critic map's top pair even when the leg cannot reach it "
                              "(default for ours/ours-left-leg/flow: the best reachable pair)")

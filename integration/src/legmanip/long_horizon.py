@@ -219,6 +219,9 @@ class LongPushRunner:
         self.config = config
         self.policy = policy
         self.pose_source = pose_source or make_pose_source(config.pose_source)
+        if getattr(self.pose_source, "name", "") == "tracking":
+            # long-push registers near its own last estimate already (_observe), on moved references
+            raise ValueError("long-push tracks the object itself; use pose source 'registration[:<ptreg method>]'")
         self.executor = FullExecutor(config.executor)
         self.task = config.task()
         self.progress = progress

@@ -1,7 +1,10 @@
 """Perception glue: a camera frame becomes the policy's observation (object + background points, goal flow).
 
-The pose source is pluggable: the simulator's ground truth (training, the paper's simulation results) or
-registration of the observed object points against the object's full scan placed at its goal (deployment).
+The pose source is pluggable: the simulator's ground truth (training, the paper's simulation results),
+registration of the observed object points against the object's full scan placed at its goal in every frame
+(deployment, as the paper does), or the same registration tracked from the episode's start (a box's symmetric
+poses look alike in one frame; the tracker keeps the one it started on). A pose source has
+`start_episode(scene)`, called once the episode's scene has settled, and `relative_goal_base(scene, points)`.
 """
 
 from __future__ import annotations
@@ -91,6 +94,9 @@ class GroundTruthPose:
 
     name = "ground_truth"
 
+    def start_episode(self, scene) -> None:
+        """Nothing to reset: the simulator knows every pose."""
+
     def relative_goal_base(self, scene, observed_points_base: np.ndarray | None = None) -> np.ndarray:
         """Returns T_goal_current in the base frame (4x4) from the simulator's object pose.
 
@@ -118,6 +124,10 @@ class RegistrationPose:
         self.options = options
         self.last_result = None
 
+    def start_episode(self, scene) -> None:
+        """Nothing to reset: every frame is registered on its own."""
+        self.last_result = None
+
     def relative_goal_base(self, scene, observed_points_base: np.ndarray | None = None) -> np.ndarray:
         """Returns T_goal_current in the base frame (4x4) registered from the observed points.
 
@@ -140,14 +150,70 @@ class RegistrationPose:
         return result.transform
 
 
+class TrackingPose:
+    """Pose source that tracks the object by registration from the episode's start.
+
+    The first frame's relative goal is the task's command (the goal pose relative to the start pose, exact by
+    definition). Every later frame is registered to the full scan at the goal (`ptreg.register_near`), near the
+    last estimate: of the candidates that fit, the one that turned least. A box's symmetric poses fit a frame
+    equally well; tracking keeps the one the episode started on while the object turns less than half its
+    symmetry angle per step.
+    """
+
+    name = "tracking"
+
+    def __init__(self, method: str = "multi-rpmnet+icp", fit_tolerance: float = 0.1, **options):
+        """`method`, `fit_tolerance` and `options` go to `ptreg.register_near`."""
+        self.method = method
+        self.fit_tolerance = fit_tolerance
+        self.options = options
+        self.last_result = None
+        self._scene = None
+        self._relative_world = None  # the last estimate of T_goal_current, world frame
+        self._at_start = False
+
+    def start_episode(self, scene) -> None:
+        """Starts tracking from the settled start pose: the relative goal is then the task's command."""
+        self._scene = scene
+        self._relative_world = scene.goal_pose @ invert(scene.start_pose)
+        self._at_start = True
+        self.last_result = None
+
+    def relative_goal_base(self, scene, observed_points_base: np.ndarray | None = None) -> np.ndarray:
+        """Returns T_goal_current in the base frame (4x4), tracked by registration from the start.
+
+        Args:
+          scene: the live EpisodeScene this tracker was started on (`start_episode`).
+          observed_points_base: (M, 3) the object points the camera sees, base frame (m).
+        """
+        if scene is None or scene is not self._scene:
+            raise RuntimeError("call start_episode(scene) before tracking an episode's object")
+        if observed_points_base is None:
+            raise ValueError("registration needs the observed object points")
+        base = scene.base_pose()
+        if self._at_start:  # the object has not moved since the start pose
+            self._at_start = False
+            return invert(base) @ self._relative_world @ base
+        target = transform_points(invert(base) @ scene.goal_pose, scene.model_points)
+        prior = invert(base) @ self._relative_world @ base
+        options = {"camera_position": scene.sim.camera_pose_base("head")[:3, 3]} | self.options
+        result = ptreg.register_near(np.asarray(observed_points_base, dtype=np.float64), target, prior,
+                                     method=self.method, fit_tolerance=self.fit_tolerance, **options)
+        self.last_result = result
+        self._relative_world = base @ result.transform @ invert(base)
+        return result.transform
+
+
 def make_pose_source(name: str, **options):
-    """Returns a pose source by name: 'ground_truth', or 'registration[:<ptreg method>]'."""
+    """Returns a pose source by name: 'ground_truth', 'registration[:<ptreg method>]' or 'tracking[:<method>]'."""
     if name == "ground_truth":
         return GroundTruthPose()
-    if name.startswith("registration"):
-        method = name.split(":", 1)[1] if ":" in name else "multi-rpmnet+icp"
-        return RegistrationPose(method, **options)
-    raise ValueError(f"unknown pose source {name!r}; expected 'ground_truth' or 'registration[:method]'")
+    for prefix, kind in (("registration", RegistrationPose), ("tracking", TrackingPose)):
+        if name == prefix or name.startswith(prefix + ":"):
+            method = name.split(":", 1)[1] if ":" in name else "multi-rpmnet+icp"
+            return kind(method, **options)
+    raise ValueError(f"unknown pose source {name!r}; expected 'ground_truth', 'registration[:method]' or "
+                     "'tracking[:method]'")
 
 
 def observation_flow(points_base: np.ndarray, relative_goal_base: np.ndarray) -> np.ndarray:

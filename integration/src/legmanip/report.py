@@ -49,14 +49,17 @@ def load_results(paths: list[Path]) -> list[dict]:
 def method_label(result: dict) -> str:
     """Returns the method name, marked where the policy acted without the reachability filter it defaults to
     (results written before the filter existed carry no `reach_filter` key and are marked too), and tagged with
-    the checkpoint where it was not the bundled policy, with the tip shield where it acted under one and with the
-    executor settings the run overrode. A bundled policy's tag notes an earlier file of its name (earlier_file_note):
+    the checkpoint where it was not the bundled policy, with the tip shield where it acted under one, with the pose
+    source where the goal flow came from the camera (`legmanip eval --pose-source`) and with the executor settings
+    the run overrode. A bundled policy's tag notes an earlier file of its name (earlier_file_note):
     a name can hold another policy in a later release."""
     label = result["method"]
     if result["method"] in RANKED_METHODS and not result.get("reach_filter", False):
         label += " (no reach filter)"
     if result.get("tip_shield"):  # acted under legmanip.tip_shield.TipShield (`legmanip eval --tip-shield`)
         label += " (tip shield)"
+    if result.get("pose_source", "ground_truth") != "ground_truth":  # goal flow from the camera, not the simulator
+        label += f" (pose: {result['pose_source']})"
     if result.get("executor_overrides"):
         label += " (" + ", ".join(f"{name}={value:g}" if isinstance(value, (int, float)) else f"{name}={value}"
                                   for name, value in sorted(result["executor_overrides"].items())) + ")"
@@ -193,15 +196,16 @@ def markdown_table(results: list[dict]) -> str:
 def coverage(results: list[dict]) -> dict[tuple[str, str, str], list[dict]]:
     """Returns the full-fidelity rows of each (task, sim, method) cell of the paper's comparison; a cell with no
     row maps to []. Left out: lateral-offset ablations, multi-object rows not on the held-out objects, and rows on
-    another object directory or with changed task settings (they are not the paper's task), and rows with a start
-    phase (another method acted first)."""
+    another object directory or with changed task settings (they are not the paper's task), rows with a start
+    phase (another method acted first), and rows whose goal flow came from the camera (the paper's simulation
+    results use the simulator's poses)."""
     cells: dict[tuple[str, str, str], list[dict]] = {
         (task, sim, method): [] for task in TASK_NAMES for sim in COVERAGE_SIMS for method in COVERAGE_METHODS}
     for r in results:
         key = (r["task"], r.get("sim", "mujoco"), r["method"])
         held_out = not r["task"].startswith("multi-") or r.get("split") == "test"
         standard_task = not (r.get("lateral_offset_m") or r.get("objects_dir") or r.get("task_overrides")
-                             or r.get("start_phase"))
+                             or r.get("start_phase") or r.get("pose_source", "ground_truth") != "ground_truth")
         if key in cells and r.get("fidelity", "full") == "full" and standard_task and held_out:
             cells[key].append(r)
     return cells

@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
-from ptreg import register, rotation_error_deg
+from ptreg import register, register_near, rotation_error_deg
 from ptreg.evaluate import object_frame_errors
 from ptreg.geometry import axis_angle_to_matrix, make_transform, rotation_about_point
 from ptreg.shapes import HELDOUT_URDF_INDICES, random_urdf_shape
-from ptreg.views import RegistrationCase, make_case
+from ptreg.views import RegistrationCase, make_case, render_partial_view
 
 
 @pytest.fixture(scope="module")
@@ -150,3 +150,52 @@ def test_rotation_error_of_result_is_consistent(shapes):
     case = case_with_rotation(shapes[2], rng, np.eye(3), translation=(0.0, 0.0, 0.0))
     result = register(case.source, case.target, "icp", camera_position=case.camera_position)
     assert rotation_error_deg(result.transform, np.eye(4)) < 5.0
+
+
+def _box_surface(size, n, rng):
+    """n points uniform on the surface of a box of `size` (3,) m centred at the origin."""
+    size = np.asarray(size)
+    areas = np.array([size[1] * size[2], size[0] * size[2], size[0] * size[1]]).repeat(2)
+    face = rng.choice(6, size=n, p=areas / areas.sum())
+    points = (rng.random((n, 3)) - 0.5) * size
+    axis = face // 2
+    points[np.arange(n), axis] = np.where(face % 2 == 0, -0.5, 0.5) * size[axis]
+    return points
+
+
+def _symmetric_box_case(seed):
+    """A partial view of a box, its full scan 12 cm ahead turned 30 deg, and the box's own 180-deg turn.
+
+    Returns (source, target, camera, truth, twin): twin = truth composed with the box's half turn about its
+    vertical axis, a pose the view cannot tell from the truth. The view and the scan are independent samples.
+    """
+    rng = np.random.default_rng(seed)
+    size = rng.uniform(0.05, 0.10, size=3)
+    view = render_partial_view(_box_surface(size, 4000, rng), rng, distance=(0.4, 0.5), depth_noise=0.001)
+    truth = make_transform(axis_angle_to_matrix(np.array([0.0, 0.0, 1.0]), np.radians(30.0)), [0.12, 0.02, 0.0])
+    half_turn = make_transform(axis_angle_to_matrix(np.array([0.0, 0.0, 1.0]), np.pi), np.zeros(3))
+    target = _box_surface(size, 1000, rng) @ truth[:3, :3].T + truth[:3, 3]
+    source = view.points[rng.choice(len(view.points), size=400, replace=False)]
+    return source, target, view.camera_position, truth, truth @ half_turn
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_register_near_keeps_the_branch_of_its_prior_on_a_symmetric_box(seed):
+    source, target, camera, truth, twin = _symmetric_box_case(seed)
+    nudge = make_transform(axis_angle_to_matrix(np.array([0.0, 0.0, 1.0]), np.radians(20.0)), [0.01, -0.01, 0.0])
+    for expected in (truth, twin):
+        result = register_near(source, target, expected @ nudge, "multi-icp+icp", camera_position=camera)
+        assert rotation_error_deg(result.transform, expected) < 3.0
+        assert np.linalg.norm(result.transform[:3, 3] - expected[:3, 3]) < 0.005
+        assert result.hypotheses[-1].index == -1  # the candidate started at the prior
+        assert np.isfinite(result.hypotheses[result.chosen].score)
+
+
+def test_register_near_refuses_bad_priors_and_tolerances():
+    source, target, camera, truth, _ = _symmetric_box_case(0)
+    with pytest.raises(ValueError, match="prior must have shape"):
+        register_near(source, target, np.eye(3))
+    with pytest.raises(ValueError, match="prior contains NaN"):
+        register_near(source, target, np.full((4, 4), np.nan))
+    with pytest.raises(ValueError, match="fit_tolerance"):
+        register_near(source, target, truth, fit_tolerance=-0.1)

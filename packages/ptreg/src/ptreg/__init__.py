@@ -1,6 +1,6 @@
 """Point-cloud processing and registration (ICP, FPFH, KISS-ICP, RPM-Net, multi-hypothesis)."""
 
-__version__ = "0.1.4"
+__version__ = "0.1.5"
 
 from .metrics import chamfer_distance, mean_flow, mean_flow_error, rotation_error_deg, translation_error
 from .processing import (
@@ -14,7 +14,7 @@ from .processing import (
     segment_plane,
     voxel_downsample,
 )
-from .registration import Hypothesis, RegistrationResult, available_methods, register
+from .registration import Hypothesis, RegistrationResult, available_methods, register, register_near
 
 __all__ = [
     "__version__",
@@ -31,6 +31,7 @@ __all__ = [
     "mean_flow",
     "mean_flow_error",
     "register",
+    "register_near",
     "rotation_error_deg",
     "segment_objects",
     "segment_plane",

@@ -16,6 +16,9 @@ one frame, e.g. the robot base frame):
           rotation. multi-rpmnet runs all copies as one batch with shared target features.
   <m>+icp  Any of the above followed by point-to-plane ICP refinement (for multi: every candidate is
           refined before ranking).
+
+`register_near(source, target, prior, method=...)` is the tracking form: the same candidates plus ICP started
+at an expected transform, and, among the candidates that fit, the one that turns least from it.
 """
 
 from __future__ import annotations
@@ -38,7 +41,11 @@ BASE_METHODS = ("icp", "fpfh", "kiss", "rpmnet")
 
 @dataclass(frozen=True, kw_only=True)
 class Hypothesis:
-    """One candidate: its start rotation index, T_target_source (4, 4), flow (m), Chamfer (m), rank score."""
+    """One candidate: its start rotation index, T_target_source (4, 4), flow (m), Chamfer (m), rank score.
+
+    In `register_near`'s results the score is the turn (deg) from the prior, inf where the candidate does not
+    fit, and index -1 marks the candidate started at the prior.
+    """
 
     index: int
     transform: np.ndarray
@@ -209,6 +216,72 @@ def register(
         transform=transform, fitness=fitness, inlier_rmse=rmse, method=method,
         seconds=time.perf_counter() - start, hypotheses=tuple(hypotheses), chosen=chosen,
     )
+
+
+def register_near(
+    source,
+    target,
+    prior,
+    method: str = "multi-rpmnet+icp",
+    *,
+    fit_tolerance: float = 0.1,
+    seed: int = 0,
+    **opts,
+) -> RegistrationResult:
+    """Register a partial `source` (N, 3) onto a full `target` (M, 3) near an expected T_target_source.
+
+    The tracking form of `register`, for a pose that moves little between calls. The candidates are
+    `register(source, target, method, seed=seed, **opts)`'s hypotheses plus point-to-point ICP started at
+    `prior`. Of those whose one-sided Chamfer (source -> target) is within (1 + fit_tolerance) times the
+    least, the one whose rotation differs least from the prior's wins (ties by Chamfer). A symmetric object's
+    symmetric poses fit equally well, and one view cannot tell them apart (flow and Chamfer ranks then pick
+    one of them by chance); the prior keeps the branch it is on, so a tracker started from a known pose
+    stays on it while the object turns by less than half its symmetry angle between calls.
+
+    Args:
+      source: (N, 3) observed points (m), e.g. the robot base frame.
+      target: (M, 3) the full scan, in the same frame.
+      prior: (4, 4) the expected T_target_source, e.g. the last estimate of a tracker.
+      method: any `register` method (see `available_methods`).
+      fit_tolerance: relative Chamfer margin (>= 0) within which candidates count as fitting.
+      seed, opts: as `register`.
+    Returns:
+      a RegistrationResult whose `seconds` cover both stages.
+    """
+    start = time.perf_counter()
+    prior = as_transform(prior, "prior")
+    fit_tolerance = float(fit_tolerance)
+    if not np.isfinite(fit_tolerance) or fit_tolerance < 0:
+        raise ValueError(f"fit_tolerance must be a finite number >= 0, got {fit_tolerance!r}")
+    result = register(source, target, method, seed=seed, **opts)
+
+    # One more candidate: ICP from the prior itself
+    source, target = as_points(source, "source"), as_points(target, "target")
+    radius = float(np.max(np.linalg.norm(target - target.mean(axis=0), axis=1)))  # register() checked it is > 0
+    problem = _Problem(source=source, target=target, source_normals=None, target_normals=None,
+                       camera_position=np.zeros(3), radius=radius, estimate_missing=False)  # point-to-point: no normals
+    from_prior = _icp(problem, source, prior, estimation="point_to_point")
+    candidates = [(h.index, h.transform) for h in result.hypotheses] + [(-1, from_prior)]
+
+    # Of the fitting candidates, the least turn from the prior
+    chamfers = np.asarray([_one_sided_chamfer(problem, transform) for _, transform in candidates])
+    flows = [float(np.mean(np.linalg.norm(apply_transform(t, source) - source, axis=1))) for _, t in candidates]
+    fits = chamfers <= (1.0 + fit_tolerance) * chamfers.min()
+    turns = np.asarray([_rotation_angle_deg(transform[:3, :3] @ prior[:3, :3].T) for _, transform in candidates])
+    scores = np.where(fits, turns, np.inf)
+    chosen = int(np.lexsort((chamfers, scores))[0])
+    hypotheses = tuple(
+        Hypothesis(index=index, transform=transform, flow=flows[i], chamfer=float(chamfers[i]), score=float(scores[i]))
+        for i, (index, transform) in enumerate(candidates)
+    )
+    transform = hypotheses[chosen].transform
+    fitness, rmse = _fitness(problem, transform, float(opts.get("inlier_threshold", 0.1 * problem.radius)))
+    return RegistrationResult(transform=transform, fitness=fitness, inlier_rmse=rmse, method=method,
+                              seconds=time.perf_counter() - start, hypotheses=hypotheses, chosen=chosen)
+
+
+def _rotation_angle_deg(rotation: np.ndarray) -> float:
+    return float(np.degrees(np.arccos(np.clip((np.trace(rotation) - 1.0) / 2.0, -1.0, 1.0))))
 
 
 def _rank(problem: _Problem, candidates: list[np.ndarray], chamfer_weight: float):
