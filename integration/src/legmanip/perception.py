@@ -154,10 +154,11 @@ class TrackingPose:
     """Pose source that tracks the object by registration from the episode's start.
 
     The first frame's relative goal is the task's command (the goal pose relative to the start pose, exact by
-    definition). Every later frame is registered to the full scan at the goal (`ptreg.register_near`), near the
-    last estimate: of the candidates that fit, the one that turned least. A box's symmetric poses fit a frame
-    equally well; tracking keeps the one the episode started on while the object turns less than half its
-    symmetry angle per step.
+    definition). Every later frame is registered to the full scan at the goal (`ptreg.register_near`) near two
+    priors, the last estimate and the goal itself: of the candidates that fit, the one that turned least from
+    where the object was or from where it was sent. A box's symmetric poses fit a frame equally well; tracking
+    keeps the one the episode started on while the object turns less than half its symmetry angle per step,
+    and the goal prior catches a commanded flip, which turns it 90 degrees in one step.
     """
 
     name = "tracking"
@@ -197,7 +198,8 @@ class TrackingPose:
         target = transform_points(invert(base) @ scene.goal_pose, scene.model_points)
         prior = invert(base) @ self._relative_world @ base
         options = {"camera_position": scene.sim.camera_pose_base("head")[:3, 3]} | self.options
-        result = ptreg.register_near(np.asarray(observed_points_base, dtype=np.float64), target, prior,
+        result = ptreg.register_near(np.asarray(observed_points_base, dtype=np.float64), target,
+                                     np.stack([prior, np.eye(4)]),
                                      method=self.method, fit_tolerance=self.fit_tolerance, **options)
         self.last_result = result
         self._relative_world = base @ result.transform @ invert(base)

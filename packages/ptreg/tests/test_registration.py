@@ -191,11 +191,22 @@ def test_register_near_keeps_the_branch_of_its_prior_on_a_symmetric_box(seed):
         assert np.isfinite(result.hypotheses[result.chosen].score)
 
 
+def test_register_near_takes_the_pose_nearest_any_of_its_priors():
+    source, target, camera, truth, twin = _symmetric_box_case(0)
+    tipped = twin @ make_transform(axis_angle_to_matrix(np.array([1.0, 0.0, 0.0]), np.pi / 2), np.zeros(3))
+    nudge = make_transform(axis_angle_to_matrix(np.array([0.0, 0.0, 1.0]), np.radians(20.0)), np.zeros(3))
+    result = register_near(source, target, np.stack([tipped, truth @ nudge]), "multi-icp+icp", camera_position=camera)
+    assert rotation_error_deg(result.transform, truth) < 3.0
+    assert [h.index for h in result.hypotheses[-2:]] == [-1, -2]
+
+
 def test_register_near_refuses_bad_priors_and_tolerances():
     source, target, camera, truth, _ = _symmetric_box_case(0)
-    with pytest.raises(ValueError, match="prior must have shape"):
+    with pytest.raises(ValueError, match="prior 0 must have shape"):
         register_near(source, target, np.eye(3))
-    with pytest.raises(ValueError, match="prior contains NaN"):
-        register_near(source, target, np.full((4, 4), np.nan))
+    with pytest.raises(ValueError, match="prior 1 contains NaN"):
+        register_near(source, target, np.stack([truth, np.full((4, 4), np.nan)]))
+    with pytest.raises(ValueError, match="priors must have shape"):
+        register_near(source, target, np.zeros((0, 4, 4)))
     with pytest.raises(ValueError, match="fit_tolerance"):
         register_near(source, target, truth, fit_tolerance=-0.1)

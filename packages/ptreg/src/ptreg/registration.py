@@ -17,8 +17,8 @@ one frame, e.g. the robot base frame):
   <m>+icp  Any of the above followed by point-to-plane ICP refinement (for multi: every candidate is
           refined before ranking).
 
-`register_near(source, target, prior, method=...)` is the tracking form: the same candidates plus ICP started
-at an expected transform, and, among the candidates that fit, the one that turns least from it.
+`register_near(source, target, priors, method=...)` is the tracking form: the same candidates plus ICP started
+at each expected transform, and, among the candidates that fit, the one that turns least from one of them.
 """
 
 from __future__ import annotations
@@ -43,8 +43,8 @@ BASE_METHODS = ("icp", "fpfh", "kiss", "rpmnet")
 class Hypothesis:
     """One candidate: its start rotation index, T_target_source (4, 4), flow (m), Chamfer (m), rank score.
 
-    In `register_near`'s results the score is the turn (deg) from the prior, inf where the candidate does not
-    fit, and index -1 marks the candidate started at the prior.
+    In `register_near`'s results the score is the turn (deg) from the nearest prior, inf where the candidate does
+    not fit, and index -1 - k marks the candidate started at prior k.
     """
 
     index: int
@@ -221,27 +221,29 @@ def register(
 def register_near(
     source,
     target,
-    prior,
+    priors,
     method: str = "multi-rpmnet+icp",
     *,
     fit_tolerance: float = 0.1,
     seed: int = 0,
     **opts,
 ) -> RegistrationResult:
-    """Register a partial `source` (N, 3) onto a full `target` (M, 3) near an expected T_target_source.
+    """Register a partial `source` (N, 3) onto a full `target` (M, 3) near expected values of T_target_source.
 
-    The tracking form of `register`, for a pose that moves little between calls. The candidates are
-    `register(source, target, method, seed=seed, **opts)`'s hypotheses plus point-to-point ICP started at
-    `prior`. Of those whose one-sided Chamfer (source -> target) is within (1 + fit_tolerance) times the
-    least, the one whose rotation differs least from the prior's wins (ties by Chamfer). A symmetric object's
-    symmetric poses fit equally well, and one view cannot tell them apart (flow and Chamfer ranks then pick
-    one of them by chance); the prior keeps the branch it is on, so a tracker started from a known pose
-    stays on it while the object turns by less than half its symmetry angle between calls.
+    The tracking form of `register`, for a pose that moves little between calls or ends where it was sent.
+    The candidates are `register(source, target, method, seed=seed, **opts)`'s hypotheses plus point-to-point
+    ICP started at each prior. Of those whose one-sided Chamfer (source -> target) is within
+    (1 + fit_tolerance) times the least, the one whose rotation differs least from one of the priors' wins
+    (ties by Chamfer). A symmetric object's symmetric poses fit equally well, and one view cannot tell them
+    apart (flow and Chamfer ranks then pick one of them by chance); a prior keeps the branch it is on, so a
+    tracker started from a known pose stays on it while the object turns by less than half its symmetry angle
+    between calls, or ends near another prior (e.g. the goal, for a commanded flip).
 
     Args:
       source: (N, 3) observed points (m), e.g. the robot base frame.
       target: (M, 3) the full scan, in the same frame.
-      prior: (4, 4) the expected T_target_source, e.g. the last estimate of a tracker.
+      priors: (4, 4) or (K, 4, 4) expected T_target_source, e.g. a tracker's last estimate and the identity
+        (the source already at the target's pose).
       method: any `register` method (see `available_methods`).
       fit_tolerance: relative Chamfer margin (>= 0) within which candidates count as fitting.
       seed, opts: as `register`.
@@ -249,25 +251,31 @@ def register_near(
       a RegistrationResult whose `seconds` cover both stages.
     """
     start = time.perf_counter()
-    prior = as_transform(prior, "prior")
+    priors = np.asarray(priors, dtype=np.float64)
+    priors = priors[None] if priors.ndim == 2 else priors
+    if priors.ndim != 3 or len(priors) == 0:
+        raise ValueError(f"priors must have shape (4, 4) or (K, 4, 4) with K >= 1, got {priors.shape}")
+    priors = np.stack([as_transform(prior, f"prior {k}") for k, prior in enumerate(priors)])
     fit_tolerance = float(fit_tolerance)
     if not np.isfinite(fit_tolerance) or fit_tolerance < 0:
         raise ValueError(f"fit_tolerance must be a finite number >= 0, got {fit_tolerance!r}")
     result = register(source, target, method, seed=seed, **opts)
 
-    # One more candidate: ICP from the prior itself
+    # One more candidate per prior: ICP from it
     source, target = as_points(source, "source"), as_points(target, "target")
     radius = float(np.max(np.linalg.norm(target - target.mean(axis=0), axis=1)))  # register() checked it is > 0
     problem = _Problem(source=source, target=target, source_normals=None, target_normals=None,
                        camera_position=np.zeros(3), radius=radius, estimate_missing=False)  # point-to-point: no normals
-    from_prior = _icp(problem, source, prior, estimation="point_to_point")
-    candidates = [(h.index, h.transform) for h in result.hypotheses] + [(-1, from_prior)]
+    candidates = [(h.index, h.transform) for h in result.hypotheses]
+    candidates += [(-1 - k, _icp(problem, source, prior, estimation="point_to_point"))
+                   for k, prior in enumerate(priors)]
 
-    # Of the fitting candidates, the least turn from the prior
+    # Of the fitting candidates, the least turn from a prior
     chamfers = np.asarray([_one_sided_chamfer(problem, transform) for _, transform in candidates])
     flows = [float(np.mean(np.linalg.norm(apply_transform(t, source) - source, axis=1))) for _, t in candidates]
     fits = chamfers <= (1.0 + fit_tolerance) * chamfers.min()
-    turns = np.asarray([_rotation_angle_deg(transform[:3, :3] @ prior[:3, :3].T) for _, transform in candidates])
+    turns = np.asarray([min(_rotation_angle_deg(transform[:3, :3] @ prior[:3, :3].T) for prior in priors)
+                        for _, transform in candidates])
     scores = np.where(fits, turns, np.inf)
     chosen = int(np.lexsort((chamfers, scores))[0])
     hypotheses = tuple(
