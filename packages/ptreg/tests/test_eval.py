@@ -59,3 +59,11 @@ def test_missing_objects_dir_and_reserved_indices_raise(tmp_path):
         evaluate(["icp"], n=1, seed=0, objects_dir=str(tmp_path))
     with pytest.raises(ValueError, match="reserved for legsim"):
         random_urdf_shape(42)
+
+
+def test_bench_times_every_method_in_both_forms(capsys):
+    assert main(["bench", "--methods", "icp", "--n", "2", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert set(result["methods"]) == {"icp"} and set(result["register_near"]) == {"icp"}
+    assert result["methods"]["icp"]["ms_per_call"] > 0 and result["register_near"]["icp"]["ms_per_call"] > 0
+    assert all(ms > 0 for ms in result["processing"].values())

@@ -13,7 +13,7 @@ import numpy as np
 
 from .geometry import apply_transform
 from .metrics import rotation_error_deg, translation_error
-from .registration import register
+from .registration import register, register_near
 from .shapes import HELDOUT_URDF_INDICES, Shape, load_obj_shape, random_urdf_shape
 from .views import RegistrationCase, make_case
 
@@ -111,7 +111,8 @@ def evaluate(methods: list[str], n: int, seed: int, objects_dir: str | None = No
 
 
 def bench(methods: list[str], n: int = 10, seed: int = 0) -> dict:
-    """Median milliseconds per call of each registration method and of the processing steps."""
+    """Median milliseconds per call of each registration method, of `register_near` on each, and of the processing
+    steps."""
     from .processing import downsample_to_count, estimate_normals, hidden_point_removal, segment_objects
 
     cases = benchmark_cases(n, seed)
@@ -141,6 +142,14 @@ def bench(methods: list[str], n: int = 10, seed: int = 0) -> dict:
             fn(case)
             times.append(time.perf_counter() - start)
         return 1000 * float(np.median(times))
+
+    # The tracking form on each method, near two priors (the truth and the identity), as legmanip's tracker calls it
+    out["register_near"] = {
+        method: {"ms_per_call": timed(lambda c, m=method: register_near(
+            c.source, c.target, np.stack([c.T_target_source, np.eye(4)]), m, camera_position=c.camera_position,
+            seed=seed))}
+        for method in methods
+    }
 
     rng = np.random.default_rng(seed)
     ground = np.column_stack(
