@@ -49,8 +49,9 @@ class EnvConfig:
     # ExecutorConfig fields (name, value) applied after the task's own executor_overrides, so that a caller can
     # change a setting a task fixes (e.g. ("approach_clearance_m", 0.0) for the straight approach on box-flip-push).
     executor_overrides: tuple[tuple[str, object], ...] = ()
-    # or "registration[:<ptreg method>]" (every frame on its own, as the paper) or "tracking[:<ptreg method>]"
-    # (registration near the last estimate, from the task's relative goal at the start): goal flow from the camera
+    # Where the goal flow's pose comes from: "ground_truth" (the simulator), or from the camera alone,
+    # "registration[:<ptreg method>]" (every frame on its own, as the paper) or "tracking[:<ptreg method>]" (from the
+    # task's relative goal at the start, then registration near the last estimate and the goal; perception.py)
     pose_source: str = "ground_truth"
     # A first phase for flip tasks, run by reset() before the caller acts: the flip, by another policy than the
     # caller's push. "planning-flip": the planning baseline; "policy-flip": the trained policy `start_checkpoint`

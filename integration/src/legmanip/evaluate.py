@@ -241,8 +241,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--checkpoint", default=None)
     parser.add_argument("--pose-source", default="ground_truth",
                         help="'ground_truth', 'registration[:<ptreg method>]' (goal flow from the camera alone, every "
-                             "frame on its own, as the paper) or 'tracking[:<ptreg method>]' (the same, near the last "
-                             "estimate, from the task's relative goal at the start)")
+                             "frame on its own, as the paper) or 'tracking[:<ptreg method>]' (from the task's "
+                             "relative goal at the start, then registration near the last estimate and the goal)")
     parser.add_argument("--no-reach-filter", action="store_true",
                         help="act on the critic map's top pair even when the leg cannot reach it "
                              "(default for ours/ours-left-leg/flow: the best reachable pair)")
