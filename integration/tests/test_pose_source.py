@@ -66,3 +66,49 @@ def test_tracking_refuses_a_scene_it_was_not_started_on():
         from legmanip.long_horizon import LongPushConfig, LongPushRunner
 
         LongPushRunner(LongPushConfig(pose_source="tracking"), policy=None)
+
+
+def test_push_turn_sign_reads_the_lever_of_a_push():
+    from legmanip.perception import push_turn_sign
+
+    centroid, forward = np.zeros(3), np.array([0.05, 0.0, 0.0])
+    # Pushed forward on its left side (+y) a box turns clockwise, on its right side counter-clockwise
+    assert push_turn_sign(np.array([-0.03, 0.02, 0.0]), centroid, forward, 0.01) == -1
+    assert push_turn_sign(np.array([-0.03, -0.02, 0.0]), centroid, forward, 0.01) == 1
+    assert push_turn_sign(np.array([-0.03, 0.005, 0.0]), centroid, forward, 0.01) == 0  # lever too short to tell
+    assert push_turn_sign(np.array([-0.03, 0.02, 0.0]), centroid, np.array([0.01, 0.0, 0.05]), 0.01) == 0  # a flip
+    assert push_turn_sign(np.array([-0.03, 0.02, 0.0]), centroid, np.zeros(3), 0.01) == 0
+
+
+def test_yaw_about_deg_is_the_signed_turn_about_an_axis():
+    from legmanip.geometry import rotation_about_axis
+    from legmanip.perception import yaw_about_deg
+
+    up = np.array([0.0, 0.0, 1.0])
+    for degrees in (-120.0, -20.0, 0.0, 35.0, 179.0):
+        rotation = rotation_about_axis("z", np.radians(degrees))[:3, :3]
+        assert yaw_about_deg(rotation, up) == pytest.approx(degrees, abs=1e-6)
+    assert yaw_about_deg(rotation_about_axis("x", np.radians(60.0))[:3, :3], up) == pytest.approx(0.0, abs=1e-6)
+    assert yaw_about_deg(rotation_about_axis("z", np.pi)[:3, :3], up) == pytest.approx(180.0, abs=1e-6)
+
+
+def test_tracking_drops_candidates_turned_against_the_push():
+    """A near-cube turned +70 degrees by a push fits its 90-degree twin turned -20 degrees as well; the push's lever
+    says the object turned counter-clockwise, so the tracker keeps the +70."""
+    import ptreg
+    from legmanip.geometry import make_transform, rotation_about_axis
+    from legmanip.perception import TrackingPose
+
+    def turned(degrees, score):  # T_goal_current of an object turned by `degrees` from the goal's pose
+        transform = make_transform(rotation_about_axis("z", np.radians(-degrees)), np.zeros(3))
+        return ptreg.Hypothesis(index=0, transform=transform, flow=0.0, chamfer=0.004, score=score)
+
+    twin, truth = turned(-20.0, 20.0), turned(70.0, 70.0)
+    result = ptreg.RegistrationResult(transform=twin.transform, fitness=1.0, inlier_rmse=0.0, method="test",
+                                      seconds=0.0, hypotheses=(twin, truth), chosen=0)
+    tracker = TrackingPose()
+    tracker._relative_world = np.eye(4)
+    tracker._expected_turn = (1, np.array([0.0, 0.0, 1.0]))
+    np.testing.assert_allclose(tracker._agreeing_with_push(result, np.eye(4)), truth.transform)
+    tracker._expected_turn = (-1, np.array([0.0, 0.0, 1.0]))
+    np.testing.assert_allclose(tracker._agreeing_with_push(result, np.eye(4)), twin.transform)

@@ -241,6 +241,8 @@ class LegManipEnv(gym.Env):
 
         # Execute the primitive, then let the object come to rest
         self.frames = []
+        self.pose_source.expect_push(self.scene, self._observation.object_points, contact,
+                                     motion * self.executor_config.motion_scale_m)
         result = self.executor.execute(self.scene, decoded.leg, contact.astype(np.float64), motion,
                                        frames=self.frames if self.render_mode else None)
         self._steps += 1
@@ -289,6 +291,8 @@ class LegManipEnv(gym.Env):
                 return False
             action = self._start_policy.act(observation)
             contact = observation.object_points[action.point_index].astype(np.float64)
+            self.pose_source.expect_push(self.scene, observation.object_points, contact,
+                                         np.asarray(action.motion) * self._start_executor.config.motion_scale_m)
             result = self._start_executor.execute(self.scene, action.leg, contact,
                                                   np.asarray(action.motion, dtype=np.float64))
             self._steps += 1

@@ -4,7 +4,8 @@ The pose source is pluggable: the simulator's ground truth (training, the paper'
 registration of the observed object points against the object's full scan placed at its goal in every frame
 (deployment, as the paper does), or the same registration tracked from the episode's start (a box's symmetric
 poses look alike in one frame; the tracker keeps the one it started on). A pose source has
-`start_episode(scene)`, called once the episode's scene has settled, and `relative_goal_base(scene, points)`.
+`start_episode(scene)`, called once the episode's scene has settled, `expect_push(scene, object_points, contact,
+push)`, called before each primitive, and `relative_goal_base(scene, points)`.
 """
 
 from __future__ import annotations
@@ -97,6 +98,9 @@ class GroundTruthPose:
     def start_episode(self, scene) -> None:
         """Nothing to reset: the simulator knows every pose."""
 
+    def expect_push(self, scene, object_points_base, contact_base, push_base) -> None:
+        """Nothing to predict: the simulator knows every pose."""
+
     def relative_goal_base(self, scene, observed_points_base: np.ndarray | None = None) -> np.ndarray:
         """Returns T_goal_current in the base frame (4x4) from the simulator's object pose.
 
@@ -128,6 +132,9 @@ class RegistrationPose:
         """Nothing to reset: every frame is registered on its own."""
         self.last_result = None
 
+    def expect_push(self, scene, object_points_base, contact_base, push_base) -> None:
+        """Nothing to predict: every frame is registered on its own."""
+
     def relative_goal_base(self, scene, observed_points_base: np.ndarray | None = None) -> np.ndarray:
         """Returns T_goal_current in the base frame (4x4) registered from the observed points.
 
@@ -158,27 +165,49 @@ class TrackingPose:
     priors, the last estimate and the goal itself: of the candidates that fit, the one that turned least from
     where the object was or from where it was sent. A box's symmetric poses fit a frame equally well; tracking
     keeps the one the episode started on while the object turns less than half its symmetry angle per step,
-    and the goal prior catches a commanded flip, which turns it 90 degrees in one step.
+    and the goal prior catches a commanded flip, which turns it 90 degrees in one step. A push can turn a box by
+    more than that; the push's lever about the object's centroid says which way, so candidates that turned the
+    other way by more than `min_turn_deg` are dropped first (`expect_push`).
     """
 
     name = "tracking"
 
-    def __init__(self, method: str = "multi-rpmnet+icp", fit_tolerance: float = 0.1, **options):
-        """`method`, `fit_tolerance` and `options` go to `ptreg.register_near`."""
+    def __init__(self, method: str = "multi-rpmnet+icp", fit_tolerance: float = 0.1, *, min_lever_m: float = 0.01,
+                 min_turn_deg: float = 10.0, **options):
+        """`method`, `fit_tolerance` and `options` go to `ptreg.register_near`; `min_lever_m` is the smallest lever of
+        a push (m) whose turn direction is trusted, `min_turn_deg` the turn against it that rules a candidate out."""
         self.method = method
         self.fit_tolerance = fit_tolerance
+        self.min_lever_m = min_lever_m
+        self.min_turn_deg = min_turn_deg
         self.options = options
         self.last_result = None
         self._scene = None
         self._relative_world = None  # the last estimate of T_goal_current, world frame
         self._at_start = False
+        self._expected_turn = None  # (sign, world axis) of the yaw the last push should have caused, or None
 
     def start_episode(self, scene) -> None:
         """Starts tracking from the settled start pose: the relative goal is then the task's command."""
         self._scene = scene
         self._relative_world = scene.goal_pose @ invert(scene.start_pose)
         self._at_start = True
+        self._expected_turn = None
         self.last_result = None
+
+    def expect_push(self, scene, object_points_base, contact_base, push_base) -> None:
+        """Notes which way the primitive about to run should turn the object about the vertical, if it can tell.
+
+        Args:
+          scene: the live EpisodeScene.
+          object_points_base: (N, 3) the object points the primitive was chosen on, base frame (m).
+          contact_base: (3,) the commanded contact point, base frame (m).
+          push_base: (3,) the commanded push, base frame (m).
+        """
+        centroid = np.asarray(object_points_base, dtype=np.float64).mean(axis=0)
+        sign = push_turn_sign(np.asarray(contact_base, dtype=np.float64), centroid,
+                              np.asarray(push_base, dtype=np.float64), self.min_lever_m)
+        self._expected_turn = (sign, scene.base_pose()[:3, 2].copy()) if sign else None
 
     def relative_goal_base(self, scene, observed_points_base: np.ndarray | None = None) -> np.ndarray:
         """Returns T_goal_current in the base frame (4x4), tracked by registration from the start.
@@ -202,8 +231,56 @@ class TrackingPose:
                                      np.stack([prior, np.eye(4)]),
                                      method=self.method, fit_tolerance=self.fit_tolerance, **options)
         self.last_result = result
-        self._relative_world = base @ result.transform @ invert(base)
-        return result.transform
+        chosen = result.transform
+        if self._expected_turn is not None:
+            chosen = self._agreeing_with_push(result, base)
+            self._expected_turn = None
+        self._relative_world = base @ chosen @ invert(base)
+        return chosen
+
+    def _agreeing_with_push(self, result, base: np.ndarray) -> np.ndarray:
+        """Of the fitting candidates, the least turn from a prior among those not turned against the push."""
+        sign, axis = self._expected_turn
+        fitting = [h for h in result.hypotheses if np.isfinite(h.score)]
+
+        def against(hypothesis) -> bool:
+            # The object's rotation since the last estimate, world frame: P_k P_{k-1}^-1 = T_k^-1 T_{k-1}
+            moved = invert(base @ hypothesis.transform @ invert(base)) @ self._relative_world
+            yaw = yaw_about_deg(moved[:3, :3], axis)
+            return np.sign(yaw) == -sign and abs(yaw) > self.min_turn_deg
+
+        pool = [h for h in fitting if not against(h)] or fitting
+        return min(pool, key=lambda h: (h.score, h.chamfer)).transform
+
+
+def push_turn_sign(contact: np.ndarray, centroid: np.ndarray, push: np.ndarray, min_lever_m: float) -> int:
+    """Returns which way a push turns an object about the vertical: +1 (counter-clockwise), -1, or 0 if it cannot
+    tell (a lever under `min_lever_m`, no horizontal push, or a push more up or down than across: a flip).
+
+    Args:
+      contact: (3,) the contact point; centroid: (3,) the object's; push: (3,) the push vector; one frame, z up (m).
+    """
+    lever, across = (contact - centroid)[:2], push[:2]
+    length = float(np.linalg.norm(across))
+    if length == 0.0 or abs(push[2]) > length:
+        return 0
+    torque = float(lever[0] * across[1] - lever[1] * across[0])
+    return int(np.sign(torque)) if abs(torque) / length > min_lever_m else 0
+
+
+def yaw_about_deg(rotation: np.ndarray, axis: np.ndarray) -> float:
+    """Returns the signed angle (deg) of a rotation (3, 3) about a unit `axis` (3,): its rotation vector along it.
+
+    A half turn's direction is arbitrary; it counts as positive.
+    """
+    angle = float(np.arccos(np.clip((np.trace(rotation) - 1.0) / 2.0, -1.0, 1.0)))
+    if angle < 1e-9:
+        return 0.0
+    if np.pi - angle < 1e-6:
+        axis_of_turn = np.sqrt(np.clip((np.diag(rotation) + 1.0) / 2.0, 0.0, None))
+        return float(np.degrees(angle * abs(axis_of_turn @ axis)))
+    skew = np.array([rotation[2, 1] - rotation[1, 2], rotation[0, 2] - rotation[2, 0], rotation[1, 0] - rotation[0, 1]])
+    return float(np.degrees(angle * (skew / (2.0 * np.sin(angle))) @ axis))
 
 
 def make_pose_source(name: str, **options):
