@@ -14,11 +14,14 @@ run box-push-random bpr registration:multi-icp+icp reg_multi-icp+icp
 for t in multi-push-random:mpr multi-push-fixed:mpf box-flip-push:flip; do
   run "${t%%:*}" "${t##*:}" registration:multi-rpmnet+icp reg_multi-rpmnet+icp
 done
-# Tracking, legmanip 0.1.25 as shipped (two priors: the last estimate and the goal)
+# Tracking, legmanip 0.1.26 as shipped (two priors, the last estimate and the goal, and the push's turn direction)
 for t in box-push-random:bpr multi-push-random:mpr multi-push-fixed:mpf box-flip-push:flip; do
   run "${t%%:*}" "${t##*:}" tracking tracking
 done
-# The *_tracking1prior_* files: the same command at commit 1d1b84e (one prior, the last estimate), renamed.
+# The *_tracking1prior_* files: the same command at commit 1d1b84e (one prior, the last estimate), renamed; the
+# *_tracking2prior_* files at 3cb2954 (legmanip 0.1.25: the last estimate and the goal), renamed.
+# The torque_* files: torque_probe.py (the push's turn direction as a probe, on 0.1.25):
+#   python results/2026-12-22-s27/registration/torque_probe.py eval ... --pose-source tracking
 # The trackprobe_* files: track_probe.py, that tracker as a probe before it went into the library
 #   (python results/2026-12-22-s27/registration/track_probe.py eval ... --pose-source registration:multi-rpmnet+icp);
 #   their pose_source field says registration, as the probe patched RegistrationPose.

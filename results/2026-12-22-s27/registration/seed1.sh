@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Seed 1 (a second set of 40 starts) for box-push-random and multi-push-random, per-frame registration against
-# tracking; read against the shipped policies' seed-1 rows with the simulator's pose (summ.py).
+# tracking (legmanip 0.1.26; its *_tracking2prior_* files ran at 3cb2954, legmanip 0.1.25); read against the shipped
+# policies' seed-1 rows with the simulator's pose (summ.py).
 set -euo pipefail
 d=results/2026-12-22-s27/registration
 [ $# -gt 0 ] || set -- box-push-random:bpr multi-push-random:mpr

@@ -1,7 +1,7 @@
 #!/bin/sh
 # Regenerates the full table: session 25's inputs (results/2026-12-21-s25/report/command.sh) plus session 27's
-# camera-pose rows (registration/: the paper's per-frame registration and legmanip 0.1.25's tracking; the probe and
-# one-prior files stay out). The camera rows are labelled "(pose: SOURCE)" and stay out of the coverage table and the
+# camera-pose rows (registration/: the paper's per-frame registration and legmanip 0.1.26's tracking; the probe and
+# one- and two-prior files stay out). The camera rows are labelled "(pose: SOURCE)" and stay out of the coverage table and the
 # plot, so those are unchanged.
 set -e
 inputs=$(results/2026-12-21-s22/report/inputs.sh | grep -v '^results/2026-12-21-s22/full/multi-push-')
