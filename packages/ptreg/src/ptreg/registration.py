@@ -34,6 +34,7 @@ from scipy.spatial import cKDTree
 from ._checks import as_normals, as_points, as_transform, as_vector3
 from ._rpm_input import normal_radius, prepare_inputs
 from .geometry import apply_transform, make_transform, rotation_about_point, rotation_set
+from .metrics import rotation_error_deg
 from .processing import estimate_normals, voxel_downsample
 
 BASE_METHODS = ("icp", "fpfh", "kiss", "rpmnet")
@@ -266,30 +267,28 @@ def register_near(
     radius = float(np.max(np.linalg.norm(target - target.mean(axis=0), axis=1)))  # register() checked it is > 0
     problem = _Problem(source=source, target=target, source_normals=None, target_normals=None,
                        camera_position=np.zeros(3), radius=radius, estimate_missing=False)  # point-to-point: no normals
-    candidates = [(h.index, h.transform) for h in result.hypotheses]
-    candidates += [(-1 - k, _icp(problem, source, prior, estimation="point_to_point"))
-                   for k, prior in enumerate(priors)]
+    from_priors = [_icp(problem, source, prior, estimation="point_to_point") for prior in priors]
+    # register() measured its own candidates' flow and one-sided Chamfer already; only the priors' need it
+    candidates = [(h.index, h.transform, h.flow, h.chamfer) for h in result.hypotheses]
+    for k, transform in enumerate(from_priors):
+        flow = float(np.mean(np.linalg.norm(apply_transform(transform, source) - source, axis=1)))
+        candidates.append((-1 - k, transform, flow, _one_sided_chamfer(problem, transform)))
 
     # Of the fitting candidates, the least turn from a prior
-    chamfers = np.asarray([_one_sided_chamfer(problem, transform) for _, transform in candidates])
-    flows = [float(np.mean(np.linalg.norm(apply_transform(t, source) - source, axis=1))) for _, t in candidates]
+    chamfers = np.asarray([chamfer for *_, chamfer in candidates])
     fits = chamfers <= (1.0 + fit_tolerance) * chamfers.min()
-    turns = np.asarray([min(_rotation_angle_deg(transform[:3, :3] @ prior[:3, :3].T) for prior in priors)
-                        for _, transform in candidates])
+    turns = np.asarray([min(rotation_error_deg(transform, prior) for prior in priors)
+                        for _, transform, _, _ in candidates])
     scores = np.where(fits, turns, np.inf)
     chosen = int(np.lexsort((chamfers, scores))[0])
     hypotheses = tuple(
-        Hypothesis(index=index, transform=transform, flow=flows[i], chamfer=float(chamfers[i]), score=float(scores[i]))
-        for i, (index, transform) in enumerate(candidates)
+        Hypothesis(index=index, transform=transform, flow=flow, chamfer=chamfer, score=float(scores[i]))
+        for i, (index, transform, flow, chamfer) in enumerate(candidates)
     )
     transform = hypotheses[chosen].transform
     fitness, rmse = _fitness(problem, transform, float(opts.get("inlier_threshold", 0.1 * problem.radius)))
     return RegistrationResult(transform=transform, fitness=fitness, inlier_rmse=rmse, method=method,
                               seconds=time.perf_counter() - start, hypotheses=hypotheses, chosen=chosen)
-
-
-def _rotation_angle_deg(rotation: np.ndarray) -> float:
-    return float(np.degrees(np.arccos(np.clip((np.trace(rotation) - 1.0) / 2.0, -1.0, 1.0))))
 
 
 def _rank(problem: _Problem, candidates: list[np.ndarray], chamfer_weight: float):
