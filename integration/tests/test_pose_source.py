@@ -112,3 +112,67 @@ def test_tracking_drops_candidates_turned_against_the_push():
     np.testing.assert_allclose(tracker._agreeing_with_push(result, np.eye(4)), truth.transform)
     tracker._expected_turn = (-1, np.array([0.0, 0.0, 1.0]))
     np.testing.assert_allclose(tracker._agreeing_with_push(result, np.eye(4)), twin.transform)
+
+
+def test_push_flips_needs_a_goal_tilt_a_high_contact_and_a_torque_the_goal_way():
+    from legmanip.perception import push_flips
+
+    up, centroid = np.array([0.0, 0.0, 1.0]), np.zeros(3)
+    goal_up = np.array([0.0, -1.0, 0.0])  # the goal lays the object's up axis along -y: a flip to the right
+    top_left, right = np.array([0.0, 0.02, 0.03]), np.array([0.0, -0.04, 0.0])
+    assert push_flips(top_left, centroid, right, up, goal_up, 45.0)
+    assert not push_flips(top_left, centroid, -right, up, goal_up, 45.0)  # tips it the other way
+    assert not push_flips(top_left * [1, 1, -1], centroid, right, up, goal_up, 45.0)  # below the centroid: a push
+    assert not push_flips(top_left, centroid, right, up, up, 45.0)  # the goal keeps it upright
+    tilted_30 = np.array([0.0, -np.sin(np.radians(30.0)), np.cos(np.radians(30.0))])
+    assert not push_flips(top_left, centroid, right, up, tilted_30, 45.0)
+
+
+def test_tracking_expects_a_flip_from_a_tipping_push_and_then_trusts_its_last_estimate_less(monkeypatch):
+    """On box-flip-push's first frame the goal still tilts the box by 90 degrees; a push at its top toward the flip
+    sets the penalty on the last estimate for the next frame only, a push low on its back does not. In a flip
+    episode ICP also starts at the goal's rotation, centred, in every frame; in a push episode neither happens."""
+    import ptreg
+    from legmanip.geometry import transform_points
+
+    env = LegManipEnv(EnvConfig(task="box-flip-push", fidelity="proxy", pose_source="tracking:icp"))
+    obs, _ = env.reset(seed=0)
+    tracker, scene = env.pose_source, env.scene
+    points = obs["object_points"].astype(np.float64)
+    base = scene.base_pose()
+    relative = np.linalg.inv(base) @ tracker._relative_world @ base
+    top = points[np.argmax(points[:, 2])]
+    # where the top goes at the goal, relative to the centroid's move: the flip's direction
+    flow_top = transform_points(relative, top[None])[0] - top
+    flow_mean = (transform_points(relative, points) - points).mean(axis=0)
+    flip_way = np.array([*(flow_top - flow_mean)[:2], 0.0])
+    tracker.expect_push(scene, points, top, 0.05 * flip_way / np.linalg.norm(flip_way))
+    assert tracker._flip_expected
+    tracker.expect_push(scene, points, points[np.argmin(points[:, 2])], np.array([0.05, 0.0, 0.0]))
+    assert not tracker._flip_expected
+    tracker.expect_push(scene, points, top, 0.05 * flip_way / np.linalg.norm(flip_way))
+    calls = []
+    register_near = ptreg.register_near
+
+    def spy(*args, **kwargs):
+        calls.append((kwargs["prior_penalty_deg"], kwargs["recentre"]))
+        return register_near(*args, **kwargs)
+
+    monkeypatch.setattr(ptreg, "register_near", spy)
+    tracker._at_start = False
+    tracker.relative_goal_base(scene, points)
+    tracker.relative_goal_base(scene, points)
+    assert calls == [([tracker.flip_bias_deg, 0.0], [False, True]), ([0.0, 0.0], [False, True])]
+    tracker.start_episode(scene)
+    assert tracker._flip_goal  # the goal of box-flip-push flips the box
+    push_env = LegManipEnv(EnvConfig(task="box-push-random", fidelity="proxy", pose_source="tracking:icp"))
+    push_obs, _ = push_env.reset(seed=0)
+    assert not push_env.pose_source._flip_goal
+    push_points = push_obs["object_points"].astype(np.float64)
+    push_env.pose_source.expect_push(push_env.scene, push_points, push_points[np.argmax(push_points[:, 2])],
+                                     np.array([0.05, 0.0, 0.0]))
+    assert not push_env.pose_source._flip_expected  # no flip is expected where the goal flips nothing
+    push_env.close()
+    with pytest.raises(ValueError, match="flip_bias_deg"):
+        make_pose_source("tracking:icp", flip_bias_deg=-1.0)
+    env.close()

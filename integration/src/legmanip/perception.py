@@ -167,25 +167,38 @@ class TrackingPose:
     keeps the one the episode started on while the object turns less than half its symmetry angle per step,
     and the goal prior catches a commanded flip, which turns it 90 degrees in one step. A push can turn a box by
     more than that; the push's lever about the object's centroid says which way, so candidates that turned the
-    other way by more than `min_turn_deg` are dropped first (`expect_push`).
+    other way by more than `min_turn_deg` are dropped first (`expect_push`). A push that tips the object the
+    In an episode whose goal flips the object (tilts its up axis by more than `flip_tilt_deg`), ICP also starts
+    at the goal's rotation with the centroids aligned: a flipped box is still 10-20 cm short of its goal, and ICP
+    from the goal itself settles on a wrong fit. There a push that tips the object the way its goal still tilts
+    it is expected to flip it: for the next frame a turn from the last estimate counts `flip_bias_deg` more,
+    since a box whose sides are nearly equal looks the same flipped or not, and the flip mostly comes up.
     """
 
     name = "tracking"
 
     def __init__(self, method: str = "multi-rpmnet+icp", fit_tolerance: float = 0.1, *, min_lever_m: float = 0.01,
-                 min_turn_deg: float = 10.0, **options):
+                 min_turn_deg: float = 10.0, flip_tilt_deg: float = 45.0, flip_bias_deg: float = 45.0, **options):
         """`method`, `fit_tolerance` and `options` go to `ptreg.register_near`; `min_lever_m` is the smallest lever of
-        a push (m) whose turn direction is trusted, `min_turn_deg` the turn against it that rules a candidate out."""
+        a push (m) whose turn direction is trusted, `min_turn_deg` the turn against it that rules a candidate out;
+        `flip_tilt_deg` the goal's tilt (deg) above which a tipping push is a flip, `flip_bias_deg` what a turn from
+        the last estimate then costs (deg; 0: nothing)."""
+        if not (np.isfinite(flip_bias_deg) and flip_bias_deg >= 0.0):
+            raise ValueError(f"flip_bias_deg must be a finite angle >= 0 (deg), got {flip_bias_deg!r}")
         self.method = method
         self.fit_tolerance = fit_tolerance
         self.min_lever_m = min_lever_m
         self.min_turn_deg = min_turn_deg
+        self.flip_tilt_deg = flip_tilt_deg
+        self.flip_bias_deg = flip_bias_deg
         self.options = options
         self.last_result = None
         self._scene = None
         self._relative_world = None  # the last estimate of T_goal_current, world frame
         self._at_start = False
         self._expected_turn = None  # (sign, world axis) of the yaw the last push should have caused, or None
+        self._flip_expected = False  # whether the last push should have flipped the object
+        self._flip_goal = False  # whether the episode's goal flips the object
 
     def start_episode(self, scene) -> None:
         """Starts tracking from the settled start pose: the relative goal is then the task's command."""
@@ -193,10 +206,14 @@ class TrackingPose:
         self._relative_world = scene.goal_pose @ invert(scene.start_pose)
         self._at_start = True
         self._expected_turn = None
+        self._flip_expected = False
+        goal_up = self._relative_world[:3, :3] @ np.array([0.0, 0.0, 1.0])
+        self._flip_goal = bool(np.degrees(np.arccos(np.clip(goal_up[2], -1.0, 1.0))) > self.flip_tilt_deg)
         self.last_result = None
 
     def expect_push(self, scene, object_points_base, contact_base, push_base) -> None:
-        """Notes which way the primitive about to run should turn the object about the vertical, if it can tell.
+        """Notes which way the primitive about to run should turn the object about the vertical, if it can tell,
+        and whether it should flip it.
 
         Args:
           scene: the live EpisodeScene.
@@ -204,10 +221,14 @@ class TrackingPose:
           contact_base: (3,) the commanded contact point, base frame (m).
           push_base: (3,) the commanded push, base frame (m).
         """
+        contact, push = np.asarray(contact_base, dtype=np.float64), np.asarray(push_base, dtype=np.float64)
         centroid = np.asarray(object_points_base, dtype=np.float64).mean(axis=0)
-        sign = push_turn_sign(np.asarray(contact_base, dtype=np.float64), centroid,
-                              np.asarray(push_base, dtype=np.float64), self.min_lever_m)
-        self._expected_turn = (sign, scene.base_pose()[:3, 2].copy()) if sign else None
+        sign = push_turn_sign(contact, centroid, push, self.min_lever_m)
+        base = scene.base_pose()
+        self._expected_turn = (sign, base[:3, 2].copy()) if sign else None
+        goal_up_base = (invert(base) @ self._relative_world @ base)[:3, :3] @ base[:3, :3].T @ np.array([0.0, 0.0, 1.0])
+        self._flip_expected = self._flip_goal and push_flips(
+            contact, centroid, push, base[:3, :3].T @ np.array([0.0, 0.0, 1.0]), goal_up_base, self.flip_tilt_deg)
 
     def relative_goal_base(self, scene, observed_points_base: np.ndarray | None = None) -> np.ndarray:
         """Returns T_goal_current in the base frame (4x4), tracked by registration from the start.
@@ -227,9 +248,14 @@ class TrackingPose:
         target = transform_points(invert(base) @ scene.goal_pose, scene.model_points)
         prior = invert(base) @ self._relative_world @ base
         options = {"camera_position": scene.sim.camera_pose_base("head")[:3, 3]} | self.options
+        # The priors: the last estimate and the goal. Once a box has flipped, the goal's rotation is near right
+        # while the box is still short of it, so in a flip episode ICP also starts there with the centroids aligned.
+        flip, self._flip_expected = self._flip_expected, False
         result = ptreg.register_near(np.asarray(observed_points_base, dtype=np.float64), target,
-                                     np.stack([prior, np.eye(4)]),
-                                     method=self.method, fit_tolerance=self.fit_tolerance, **options)
+                                     np.stack([prior, np.eye(4)]), method=self.method,
+                                     fit_tolerance=self.fit_tolerance,
+                                     prior_penalty_deg=[self.flip_bias_deg if flip else 0.0, 0.0],
+                                     recentre=[False, self._flip_goal], **options)
         self.last_result = result
         chosen = result.transform
         if self._expected_turn is not None:
@@ -266,6 +292,23 @@ def push_turn_sign(contact: np.ndarray, centroid: np.ndarray, push: np.ndarray, 
         return 0
     torque = float(lever[0] * across[1] - lever[1] * across[0])
     return int(np.sign(torque)) if abs(torque) / length > min_lever_m else 0
+
+
+def push_flips(contact: np.ndarray, centroid: np.ndarray, push: np.ndarray, up: np.ndarray, goal_up: np.ndarray,
+               min_tilt_deg: float) -> bool:
+    """Returns whether a push should flip an object: its goal tilts the object's up axis by more than
+    `min_tilt_deg`, the contact is above the centroid, and the push's torque about the centroid tips the object
+    the way the goal tilts it.
+
+    Args:
+      contact: (3,) the contact point; centroid: (3,) the object's; push: (3,) the push vector (m).
+      up: (3,) the unit vertical; goal_up: (3,) where the goal takes the object's present up axis (unit); one frame.
+    """
+    tilt = float(np.degrees(np.arccos(np.clip(goal_up @ up, -1.0, 1.0))))
+    lever = contact - centroid
+    if tilt <= min_tilt_deg or lever @ up <= 0.0:
+        return False
+    return float(np.cross(lever, push) @ np.cross(up, goal_up)) > 0.0
 
 
 def yaw_about_deg(rotation: np.ndarray, axis: np.ndarray) -> float:

@@ -187,7 +187,7 @@ def test_register_near_keeps_the_branch_of_its_prior_on_a_symmetric_box(seed):
         result = register_near(source, target, expected @ nudge, "multi-icp+icp", camera_position=camera)
         assert rotation_error_deg(result.transform, expected) < 3.0
         assert np.linalg.norm(result.transform[:3, 3] - expected[:3, 3]) < 0.005
-        assert result.hypotheses[-1].index == -1  # the candidate started at the prior
+        assert [h.index for h in result.hypotheses[-2:]] == [-1, -2]  # from the prior, and its rotation centred
         assert np.isfinite(result.hypotheses[result.chosen].score)
 
 
@@ -197,7 +197,43 @@ def test_register_near_takes_the_pose_nearest_any_of_its_priors():
     nudge = make_transform(axis_angle_to_matrix(np.array([0.0, 0.0, 1.0]), np.radians(20.0)), np.zeros(3))
     result = register_near(source, target, np.stack([tipped, truth @ nudge]), "multi-icp+icp", camera_position=camera)
     assert rotation_error_deg(result.transform, truth) < 3.0
-    assert [h.index for h in result.hypotheses[-2:]] == [-1, -2]
+    assert [h.index for h in result.hypotheses[-4:]] == [-1, -2, -3, -4]
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_register_near_uses_a_priors_rotation_when_its_translation_is_far_off(seed):
+    """The goal as prior for an object that has turned as commanded but not yet arrived: 15 cm short."""
+    rng = np.random.default_rng(seed)
+    size = np.array([0.09, 0.07, 0.05])
+    view = render_partial_view(_box_surface(size, 4000, rng), rng, distance=(0.4, 0.5), depth_noise=0.001)
+    source = view.points[rng.choice(len(view.points), size=400, replace=False)]
+    flipped = axis_angle_to_matrix(np.array([1.0, 0.0, 0.0]), np.pi / 2) @ axis_angle_to_matrix(
+        np.array([0.0, 0.0, 1.0]), np.radians(20.0))
+    truth = make_transform(flipped, [0.15, 0.02, 0.0])
+    target = _box_surface(size, 1000, rng) @ truth[:3, :3].T + truth[:3, 3]
+    short = truth.copy()
+    short[:3, 3] += [-0.15, 0.04, 0.0]
+    result = register_near(source, target, short, "icp", camera_position=view.camera_position)
+    assert rotation_error_deg(result.transform, truth) < 3.0
+    assert np.linalg.norm(result.transform[:3, 3] - truth[:3, 3]) < 0.005
+    assert result.hypotheses[result.chosen].index == -2  # the start at the prior's rotation, centred
+    # Recentring only the second of two priors adds only its candidate
+    both = register_near(source, target, np.stack([short, short]), "icp", recentre=[False, True],
+                         camera_position=view.camera_position)
+    assert [h.index for h in both.hypotheses[-3:]] == [-1, -2, -4]
+    assert rotation_error_deg(both.transform, truth) < 3.0
+
+
+def test_register_near_penalised_prior_gives_way_to_the_other():
+    """The truth and its twin, each near one prior: the pick follows whichever prior is not penalised."""
+    source, target, camera, truth, twin = _symmetric_box_case(1)
+    nudge = make_transform(axis_angle_to_matrix(np.array([0.0, 0.0, 1.0]), np.radians(10.0)), np.zeros(3))
+    priors = np.stack([truth @ nudge, twin @ nudge])
+    for penalty, expected in (([60.0, 0.0], twin), ([0.0, 60.0], truth)):
+        result = register_near(source, target, priors, "multi-icp+icp", prior_penalty_deg=penalty,
+                               camera_position=camera)
+        assert rotation_error_deg(result.transform, expected) < 3.0, penalty
+        assert result.hypotheses[result.chosen].score < 20.0
 
 
 def test_register_near_refuses_bad_priors_and_tolerances():
@@ -210,3 +246,9 @@ def test_register_near_refuses_bad_priors_and_tolerances():
         register_near(source, target, np.zeros((0, 4, 4)))
     with pytest.raises(ValueError, match="fit_tolerance"):
         register_near(source, target, truth, fit_tolerance=-0.1)
+    with pytest.raises(ValueError, match="prior_penalty_deg must be 2"):
+        register_near(source, target, np.stack([truth, truth]), prior_penalty_deg=[1.0])
+    with pytest.raises(ValueError, match="prior_penalty_deg"):
+        register_near(source, target, truth, prior_penalty_deg=[-5.0])
+    with pytest.raises(ValueError, match="recentre must be"):
+        register_near(source, target, np.stack([truth, truth]), recentre=[True])

@@ -1,6 +1,6 @@
 """Point-cloud processing and registration (ICP, FPFH, KISS-ICP, RPM-Net, multi-hypothesis)."""
 
-__version__ = "0.1.5"
+__version__ = "0.1.6"
 
 from .metrics import chamfer_distance, mean_flow, mean_flow_error, rotation_error_deg, translation_error
 from .processing import (

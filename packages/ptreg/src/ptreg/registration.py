@@ -45,7 +45,8 @@ class Hypothesis:
     """One candidate: its start rotation index, T_target_source (4, 4), flow (m), Chamfer (m), rank score.
 
     In `register_near`'s results the score is the turn (deg) from the nearest prior, inf where the candidate does
-    not fit, and index -1 - k marks the candidate started at prior k.
+    not fit; index -1 - k marks the candidate started at prior k, and -1 - K - k (K priors) the one started at
+    prior k's rotation with the source's centroid moved onto the target's.
     """
 
     index: int
@@ -226,6 +227,8 @@ def register_near(
     method: str = "multi-rpmnet+icp",
     *,
     fit_tolerance: float = 0.1,
+    prior_penalty_deg=None,
+    recentre=True,
     seed: int = 0,
     **opts,
 ) -> RegistrationResult:
@@ -233,12 +236,15 @@ def register_near(
 
     The tracking form of `register`, for a pose that moves little between calls or ends where it was sent.
     The candidates are `register(source, target, method, seed=seed, **opts)`'s hypotheses plus point-to-point
-    ICP started at each prior. Of those whose one-sided Chamfer (source -> target) is within
-    (1 + fit_tolerance) times the least, the one whose rotation differs least from one of the priors' wins
-    (ties by Chamfer). A symmetric object's symmetric poses fit equally well, and one view cannot tell them
-    apart (flow and Chamfer ranks then pick one of them by chance); a prior keeps the branch it is on, so a
-    tracker started from a known pose stays on it while the object turns by less than half its symmetry angle
-    between calls, or ends near another prior (e.g. the goal, for a commanded flip).
+    ICP started at each prior, and at each prior's rotation with the centroids aligned (`recentre`): a prior's
+    rotation can be right while its translation is not (the goal, for an object that has turned but not yet
+    arrived), and ICP from a pose many centimetres off settles on a wrong fit. Of those whose one-sided Chamfer
+    (source -> target) is within (1 + fit_tolerance) times the least, the one whose rotation differs least from
+    one of the priors' wins (ties by Chamfer); a Hypothesis's `score` is that turn (deg, plus the prior's
+    penalty; inf if it does not fit). A symmetric object's symmetric poses fit equally well, and one view cannot
+    tell them apart (flow and Chamfer ranks then pick one of them by chance); a prior keeps the branch it is on,
+    so a tracker started from a known pose stays on it while the object turns by less than half its symmetry
+    angle between calls, or ends near another prior (e.g. the goal, for a commanded flip).
 
     Args:
       source: (N, 3) observed points (m), e.g. the robot base frame.
@@ -247,6 +253,11 @@ def register_near(
         (the source already at the target's pose).
       method: any `register` method (see `available_methods`).
       fit_tolerance: relative Chamfer margin (>= 0) within which candidates count as fitting.
+      prior_penalty_deg: optional (K,) degrees (>= 0) added to a candidate's turn from each prior: a prior the
+        caller trusts less, e.g. the last estimate when the object was just pushed to flip over.
+      recentre: True, False, or (K,) bools: which priors also start a candidate at their rotation with the
+        centroids aligned (index -1 - K - k). One whose translation is right anyway gains little from it and
+        adds a candidate that fits nearly as well with no turn at all.
       seed, opts: as `register`.
     Returns:
       a RegistrationResult whose `seconds` cover both stages.
@@ -260,6 +271,14 @@ def register_near(
     fit_tolerance = float(fit_tolerance)
     if not np.isfinite(fit_tolerance) or fit_tolerance < 0:
         raise ValueError(f"fit_tolerance must be a finite number >= 0, got {fit_tolerance!r}")
+    recentred = np.asarray(recentre)
+    recentred = np.full(len(priors), bool(recentre)) if recentred.ndim == 0 and recentred.dtype == bool else recentred
+    if recentred.shape != (len(priors),) or recentred.dtype != bool:
+        raise ValueError(f"recentre must be a bool or {len(priors)} bools (one per prior), got {recentre!r}")
+    penalties = np.zeros(len(priors)) if prior_penalty_deg is None else np.asarray(prior_penalty_deg, dtype=np.float64)
+    if penalties.shape != (len(priors),) or not np.all(np.isfinite(penalties)) or np.any(penalties < 0):
+        raise ValueError(f"prior_penalty_deg must be {len(priors)} finite degrees >= 0 (one per prior), "
+                         f"got {prior_penalty_deg!r}")
     result = register(source, target, method, seed=seed, **opts)
 
     # One more candidate per prior: ICP from it
@@ -267,17 +286,23 @@ def register_near(
     radius = float(np.max(np.linalg.norm(target - target.mean(axis=0), axis=1)))  # register() checked it is > 0
     problem = _Problem(source=source, target=target, source_normals=None, target_normals=None,
                        camera_position=np.zeros(3), radius=radius, estimate_missing=False)  # point-to-point: no normals
-    from_priors = [_icp(problem, source, prior, estimation="point_to_point") for prior in priors]
+    centred = [(k, prior.copy()) for k, prior in enumerate(priors) if recentred[k]]
+    for _, start in centred:
+        start[:3, 3] = target.mean(axis=0) - start[:3, :3] @ source.mean(axis=0)
+    starts = [(-1 - k, prior) for k, prior in enumerate(priors)]
+    starts += [(-1 - len(priors) - k, start) for k, start in centred]
     # register() measured its own candidates' flow and one-sided Chamfer already; only the priors' need it
     candidates = [(h.index, h.transform, h.flow, h.chamfer) for h in result.hypotheses]
-    for k, transform in enumerate(from_priors):
+    for index, start in starts:
+        transform = _icp(problem, source, start, estimation="point_to_point")
         flow = float(np.mean(np.linalg.norm(apply_transform(transform, source) - source, axis=1)))
-        candidates.append((-1 - k, transform, flow, _one_sided_chamfer(problem, transform)))
+        candidates.append((index, transform, flow, _one_sided_chamfer(problem, transform)))
 
     # Of the fitting candidates, the least turn from a prior
     chamfers = np.asarray([chamfer for *_, chamfer in candidates])
     fits = chamfers <= (1.0 + fit_tolerance) * chamfers.min()
-    turns = np.asarray([min(rotation_error_deg(transform, prior) for prior in priors)
+    turns = np.asarray([min(rotation_error_deg(transform, prior) + penalty
+                            for prior, penalty in zip(priors, penalties, strict=True))
                         for _, transform, _, _ in candidates])
     scores = np.where(fits, turns, np.inf)
     chosen = int(np.lexsort((chamfers, scores))[0])
