@@ -224,6 +224,22 @@ def test_register_near_uses_a_priors_rotation_when_its_translation_is_far_off(se
     assert rotation_error_deg(both.transform, truth) < 3.0
 
 
+def test_register_near_recentres_on_the_visible_part_of_the_scan():
+    """A camera frame of legmanip's box-flip-push (MuJoCo, full fidelity, seed 0, episode 6) right after the flip: the
+    box has turned as its goal asked (6 degrees off) but stands 6 cm short of it. The view's centroid sits 5 cm from
+    the whole scan's, beyond ICP's reach; centred on the scan's camera-visible part, ICP finds the box."""
+    from pathlib import Path
+
+    from ptreg.metrics import mean_flow_error
+
+    frame = np.load(Path(__file__).parent / "data" / "flipped_box_view.npz")
+    source, target = frame["source"].astype(np.float64), frame["target"].astype(np.float64)
+    result = register_near(source, target, np.eye(4), "icp", camera_position=frame["camera"])
+    centred = next(h for h in result.hypotheses if h.index == -2)
+    assert mean_flow_error(source, centred.transform, frame["truth"]) < 0.01
+    assert mean_flow_error(source, result.transform, frame["truth"]) < 0.01
+
+
 def test_register_near_penalised_prior_gives_way_to_the_other():
     """The truth and its twin, each near one prior: the pick follows whichever prior is not penalised."""
     source, target, camera, truth, twin = _symmetric_box_case(1)

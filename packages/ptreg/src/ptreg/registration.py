@@ -35,7 +35,7 @@ from ._checks import as_normals, as_points, as_transform, as_vector3
 from ._rpm_input import normal_radius, prepare_inputs
 from .geometry import apply_transform, make_transform, rotation_about_point, rotation_set
 from .metrics import rotation_error_deg
-from .processing import estimate_normals, voxel_downsample
+from .processing import estimate_normals, hidden_point_removal, voxel_downsample
 
 BASE_METHODS = ("icp", "fpfh", "kiss", "rpmnet")
 
@@ -236,9 +236,10 @@ def register_near(
 
     The tracking form of `register`, for a pose that moves little between calls or ends where it was sent.
     The candidates are `register(source, target, method, seed=seed, **opts)`'s hypotheses plus point-to-point
-    ICP started at each prior, and at each prior's rotation with the centroids aligned (`recentre`): a prior's
-    rotation can be right while its translation is not (the goal, for an object that has turned but not yet
-    arrived), and ICP from a pose many centimetres off settles on a wrong fit. Of those whose one-sided Chamfer
+    ICP started at each prior, and at each prior's rotation with the source's centroid on that of the target's
+    camera-visible part (`recentre`): a prior's rotation can be right while its translation is not (the goal, for
+    an object that has turned but not yet arrived), and ICP from a pose many centimetres off settles on a wrong
+    fit. Of those whose one-sided Chamfer
     (source -> target) is within (1 + fit_tolerance) times the least, the one whose rotation differs least from
     one of the priors' wins (ties by Chamfer); a Hypothesis's `score` is that turn (deg, plus the prior's
     penalty; inf if it does not fit). A symmetric object's symmetric poses fit equally well, and one view cannot
@@ -256,7 +257,8 @@ def register_near(
       prior_penalty_deg: optional (K,) degrees (>= 0) added to a candidate's turn from each prior: a prior the
         caller trusts less, e.g. the last estimate when the object was just pushed to flip over.
       recentre: True, False, or (K,) bools: which priors also start a candidate at their rotation with the
-        centroids aligned (index -1 - K - k). One whose translation is right anyway gains little from it and
+        centroids aligned (index -1 - K - k; the target's part visible from `camera_position` in opts, default
+        the frame origin). One whose translation is right anyway gains little from it and
         adds a candidate that fits nearly as well with no turn at all.
       seed, opts: as `register`.
     Returns:
@@ -286,9 +288,10 @@ def register_near(
     radius = float(np.max(np.linalg.norm(target - target.mean(axis=0), axis=1)))  # register() checked it is > 0
     problem = _Problem(source=source, target=target, source_normals=None, target_normals=None,
                        camera_position=np.zeros(3), radius=radius, estimate_missing=False)  # point-to-point: no normals
-    centred = [(k, prior.copy()) for k, prior in enumerate(priors) if recentred[k]]
-    for _, start in centred:
-        start[:3, 3] = target.mean(axis=0) - start[:3, :3] @ source.mean(axis=0)
+    camera = opts.get("camera_position")
+    camera = np.zeros(3) if camera is None else as_vector3(camera, "camera_position")
+    centred = [(k, _centred_start(source, target, prior[:3, :3], camera)) for k, prior in enumerate(priors)
+               if recentred[k]]
     starts = [(-1 - k, prior) for k, prior in enumerate(priors)]
     starts += [(-1 - len(priors) - k, start) for k, start in centred]
     # register() measured its own candidates' flow and one-sided Chamfer already; only the priors' need it
@@ -334,6 +337,19 @@ def _rank(problem: _Problem, candidates: list[np.ndarray], chamfer_weight: float
         for i in range(len(candidates))
     ]
     return hypotheses, int(order[0])
+
+
+def _centred_start(source: np.ndarray, target: np.ndarray, rotation: np.ndarray, camera: np.ndarray,
+                   rounds: int = 2) -> np.ndarray:
+    """T_target_source with `rotation` (3, 3) that puts the source's centroid on the centroid of the part of the
+    target the camera would see: a partial view's centroid sits several centimetres from the whole scan's, towards
+    the camera, farther than ICP's correspondence distance reaches."""
+    start = make_transform(rotation, target.mean(axis=0) - rotation @ source.mean(axis=0))
+    for _ in range(rounds):  # the visible part depends on where the target sits relative to the camera
+        in_source_frame = apply_transform(np.linalg.inv(start), target)
+        visible = target[hidden_point_removal(in_source_frame, camera)]
+        start[:3, 3] = visible.mean(axis=0) - rotation @ source.mean(axis=0)
+    return start
 
 
 def _one_sided_chamfer(problem: _Problem, transform: np.ndarray) -> float:
