@@ -155,7 +155,7 @@ def test_tracking_expects_a_flip_from_a_tipping_push_and_then_trusts_its_last_es
     register_near = ptreg.register_near
 
     def spy(*args, **kwargs):
-        calls.append((kwargs["prior_penalty_deg"], kwargs["recentre"]))
+        calls.append((kwargs["prior_penalty_deg"][:2], kwargs["recentre"][:2]))  # the last estimate, the goal
         return register_near(*args, **kwargs)
 
     monkeypatch.setattr(ptreg, "register_near", spy)
@@ -176,3 +176,26 @@ def test_tracking_expects_a_flip_from_a_tipping_push_and_then_trusts_its_last_es
     with pytest.raises(ValueError, match="flip_bias_deg"):
         make_pose_source("tracking:icp", flip_bias_deg=-1.0)
     env.close()
+
+
+def test_tracking_follows_a_big_turn_from_its_turned_priors():
+    """An object turned 65 degrees (and moved 3 cm) since the last frame: plain ICP from the last estimate is a
+    centimetre or more off (10-53 mm on seeds 0-3), the turned priors' recentred starts track it."""
+    from legmanip.geometry import rotation_about_axis
+
+    for seed in range(2):
+        env = LegManipEnv(EnvConfig(task="multi-push-fixed", fidelity="proxy", pose_source="tracking:icp"))
+        assert env.pose_source.turn_samples_deg == (45.0, 90.0)
+        env.reset(seed=seed)
+        scene = env.scene
+        turned = scene.object_pose()
+        turned[:3, :3] = rotation_about_axis("z", np.radians(65.0)) @ turned[:3, :3]
+        turned[:3, 3] += [0.03, 0.01, 0.0]
+        scene.sim.set_object_pose(scene.object_name, turned)
+        observation = env._observe()
+        points = observation.object_points.astype(np.float64)
+        error = np.linalg.norm(observation.goal_flow - _true_flow(env, points), axis=1).mean()
+        assert error < 0.006, f"tracked flow {error * 1000:.1f} mm off after a 65-degree turn (seed {seed})"
+        env.close()
+    with pytest.raises(ValueError, match="turn_samples_deg"):
+        make_pose_source("tracking:icp", turn_samples_deg=(0.0,))

@@ -16,7 +16,7 @@ import numpy as np
 
 import ptreg
 from legmanip.flow import goal_flow
-from legmanip.geometry import invert, transform_points
+from legmanip.geometry import invert, make_transform, rotation_about_axis, transform_points
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -173,16 +173,23 @@ class TrackingPose:
     from the goal itself settles on a wrong fit. There a push that tips the object the way its goal still tilts
     it is expected to flip it: for the next frame a turn from the last estimate counts `flip_bias_deg` more,
     since a box whose sides are nearly equal looks the same flipped or not, and the flip mostly comes up.
+    A push can also turn an object by 40-95 degrees, beyond what ICP from the last estimate reaches, so ICP also
+    starts at the last estimate turned about the vertical by each of `turn_samples_deg`, both ways, recentred; such
+    a start's turn counts its angle, so the least-turn rule still compares turns from the last estimate.
     """
 
     name = "tracking"
 
     def __init__(self, method: str = "multi-rpmnet+icp", fit_tolerance: float = 0.1, *, min_lever_m: float = 0.01,
-                 min_turn_deg: float = 10.0, flip_tilt_deg: float = 45.0, flip_bias_deg: float = 45.0, **options):
+                 min_turn_deg: float = 10.0, flip_tilt_deg: float = 45.0, flip_bias_deg: float = 45.0,
+                 turn_samples_deg: tuple[float, ...] = (45.0, 90.0), **options):
         """`method`, `fit_tolerance` and `options` go to `ptreg.register_near`; `min_lever_m` is the smallest lever of
         a push (m) whose turn direction is trusted, `min_turn_deg` the turn against it that rules a candidate out;
         `flip_tilt_deg` the goal's tilt (deg) above which a tipping push is a flip, `flip_bias_deg` what a turn from
-        the last estimate then costs (deg; 0: nothing)."""
+        the last estimate then costs (deg; 0: nothing); `turn_samples_deg` the turns about the vertical (deg, each
+        both ways) by which the last estimate is also turned to start ICP, recentred (() for none)."""
+        if not all(np.isfinite(turn) and turn > 0.0 for turn in turn_samples_deg):
+            raise ValueError(f"turn_samples_deg must be finite angles > 0 (deg), got {turn_samples_deg!r}")
         if not (np.isfinite(flip_bias_deg) and flip_bias_deg >= 0.0):
             raise ValueError(f"flip_bias_deg must be a finite angle >= 0 (deg), got {flip_bias_deg!r}")
         self.method = method
@@ -191,6 +198,7 @@ class TrackingPose:
         self.min_turn_deg = min_turn_deg
         self.flip_tilt_deg = flip_tilt_deg
         self.flip_bias_deg = flip_bias_deg
+        self.turn_samples_deg = tuple(float(turn) for turn in turn_samples_deg)
         self.options = options
         self.last_result = None
         self._scene = None
@@ -251,11 +259,17 @@ class TrackingPose:
         # The priors: the last estimate and the goal. Once a box has flipped, the goal's rotation is near right
         # while the box is still short of it, so in a flip episode ICP also starts there with the centroids aligned.
         flip, self._flip_expected = self._flip_expected, False
-        result = ptreg.register_near(np.asarray(observed_points_base, dtype=np.float64), target,
-                                     np.stack([prior, np.eye(4)]), method=self.method,
-                                     fit_tolerance=self.fit_tolerance,
-                                     prior_penalty_deg=[self.flip_bias_deg if flip else 0.0, 0.0],
-                                     recentre=[False, self._flip_goal], **options)
+        last_penalty = self.flip_bias_deg if flip else 0.0
+        priors, penalties, recentre = [prior, np.eye(4)], [last_penalty, 0.0], [False, self._flip_goal]
+        for turn in self.turn_samples_deg:  # the last estimate turned about the vertical, a turn costing its angle
+            for signed in (turn, -turn):
+                turn_back = make_transform(rotation_about_axis("z", -np.radians(signed)), np.zeros(3))
+                priors.append(invert(base) @ self._relative_world @ turn_back @ base)
+                penalties.append(last_penalty + turn)
+                recentre.append(True)
+        result = ptreg.register_near(np.asarray(observed_points_base, dtype=np.float64), target, np.stack(priors),
+                                     method=self.method, fit_tolerance=self.fit_tolerance,
+                                     prior_penalty_deg=penalties, recentre=recentre, **options)
         self.last_result = result
         chosen = result.transform
         if self._expected_turn is not None:
