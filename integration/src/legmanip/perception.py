@@ -167,12 +167,14 @@ class TrackingPose:
     keeps the one the episode started on while the object turns less than half its symmetry angle per step,
     and the goal prior catches a commanded flip, which turns it 90 degrees in one step. A push can turn a box by
     more than that; the push's lever about the object's centroid says which way, so candidates that turned the
-    other way by more than `min_turn_deg` are dropped first (`expect_push`). A push that tips the object the
+    other way by more than `min_turn_deg` are dropped first (`expect_push`).
+
     In an episode whose goal flips the object (tilts its up axis by more than `flip_tilt_deg`), ICP also starts
     at the goal's rotation with the centroids aligned: a flipped box is still 10-20 cm short of its goal, and ICP
     from the goal itself settles on a wrong fit. There a push that tips the object the way its goal still tilts
     it is expected to flip it: for the next frame a turn from the last estimate counts `flip_bias_deg` more,
     since a box whose sides are nearly equal looks the same flipped or not, and the flip mostly comes up.
+
     A push can also turn an object by 40-95 degrees, beyond what ICP from the last estimate reaches, so ICP also
     starts at the last estimate turned about the vertical by each of `turn_samples_deg`, both ways, recentred; such
     a start's turn counts its angle, so the least-turn rule still compares turns from the last estimate.
@@ -256,8 +258,9 @@ class TrackingPose:
         target = transform_points(invert(base) @ scene.goal_pose, scene.model_points)
         prior = invert(base) @ self._relative_world @ base
         options = {"camera_position": scene.sim.camera_pose_base("head")[:3, 3]} | self.options
-        # The priors: the last estimate and the goal. Once a box has flipped, the goal's rotation is near right
-        # while the box is still short of it, so in a flip episode ICP also starts there with the centroids aligned.
+        # The priors: the last estimate, the goal, and the last estimate turned about the vertical. Once a box has
+        # flipped, the goal's rotation is near right while the box is still short of it, so in a flip episode ICP
+        # also starts there with the centroids aligned.
         flip, self._flip_expected = self._flip_expected, False
         last_penalty = self.flip_bias_deg if flip else 0.0
         priors, penalties, recentre = [prior, np.eye(4)], [last_penalty, 0.0], [False, self._flip_goal]

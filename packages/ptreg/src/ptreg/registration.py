@@ -46,7 +46,7 @@ class Hypothesis:
 
     In `register_near`'s results the score is the turn (deg) from the nearest prior, inf where the candidate does
     not fit; index -1 - k marks the candidate started at prior k, and -1 - K - k (K priors) the one started at
-    prior k's rotation with the source's centroid moved onto the target's.
+    prior k's rotation with the source's centroid moved onto that of the target's camera-visible part.
     """
 
     index: int
@@ -235,17 +235,16 @@ def register_near(
     """Register a partial `source` (N, 3) onto a full `target` (M, 3) near expected values of T_target_source.
 
     The tracking form of `register`, for a pose that moves little between calls or ends where it was sent.
-    The candidates are `register(source, target, method, seed=seed, **opts)`'s hypotheses plus point-to-point
-    ICP started at each prior, and at each prior's rotation with the source's centroid on that of the target's
-    camera-visible part (`recentre`): a prior's rotation can be right while its translation is not (the goal, for
-    an object that has turned but not yet arrived), and ICP from a pose many centimetres off settles on a wrong
-    fit. Of those whose one-sided Chamfer
-    (source -> target) is within (1 + fit_tolerance) times the least, the one whose rotation differs least from
-    one of the priors' wins (ties by Chamfer); a Hypothesis's `score` is that turn (deg, plus the prior's
-    penalty; inf if it does not fit). A symmetric object's symmetric poses fit equally well, and one view cannot
-    tell them apart (flow and Chamfer ranks then pick one of them by chance); a prior keeps the branch it is on,
-    so a tracker started from a known pose stays on it while the object turns by less than half its symmetry
-    angle between calls, or ends near another prior (e.g. the goal, for a commanded flip).
+    The candidates are `register(source, target, method, seed=seed, **opts)`'s hypotheses plus point-to-point ICP
+    started at each prior, and at each prior's rotation with the source's centroid on that of the target's
+    camera-visible part (`recentre`): a prior's rotation can be right while its translation is not (the goal, for an
+    object that has turned but not yet arrived), and ICP from a pose many centimetres off settles on a wrong fit. Of
+    those whose one-sided Chamfer (source -> target) is within (1 + fit_tolerance) times the least, the one whose
+    rotation differs least from one of the priors' wins (ties by Chamfer); a Hypothesis's `score` is that turn (deg,
+    plus the prior's penalty; inf if it does not fit). A symmetric object's symmetric poses fit equally well, and
+    one view cannot tell them apart (flow and Chamfer ranks then pick one of them by chance); a prior keeps the
+    branch it is on, so a tracker started from a known pose stays on it while the object turns by less than half its
+    symmetry angle between calls, or ends near another prior (e.g. the goal, for a commanded flip).
 
     Args:
       source: (N, 3) observed points (m), e.g. the robot base frame.
@@ -258,8 +257,8 @@ def register_near(
         caller trusts less, e.g. the last estimate when the object was just pushed to flip over.
       recentre: True, False, or (K,) bools: which priors also start a candidate at their rotation with the
         centroids aligned (index -1 - K - k; the target's part visible from `camera_position` in opts, default
-        the frame origin). One whose translation is right anyway gains little from it and
-        adds a candidate that fits nearly as well with no turn at all.
+        the frame origin). One whose translation is right anyway gains little from it and adds a candidate that
+        fits nearly as well with no turn at all.
       seed, opts: as `register`.
     Returns:
       a RegistrationResult whose `seconds` cover both stages.
