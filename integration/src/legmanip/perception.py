@@ -176,8 +176,8 @@ class TrackingPose:
     since a box whose sides are nearly equal looks the same flipped or not, and the flip mostly comes up.
 
     A push can also turn an object by 40-95 degrees, beyond what ICP from the last estimate reaches, so ICP also
-    starts at the last estimate turned about the vertical by each of `turn_samples_deg`, both ways, recentred; such
-    a start's turn counts its angle, so the least-turn rule still compares turns from the last estimate.
+    starts at the last estimate turned about the vertical by each of `turn_samples_deg`, both ways, recentred (ptreg
+    `start_rotations`: starts, not priors, so turns are still measured from the last estimate and the goal).
     """
 
     name = "tracking"
@@ -217,8 +217,8 @@ class TrackingPose:
         self._at_start = True
         self._expected_turn = None
         self._flip_expected = False
-        goal_up = self._relative_world[:3, :3] @ np.array([0.0, 0.0, 1.0])
-        self._flip_goal = bool(np.degrees(np.arccos(np.clip(goal_up[2], -1.0, 1.0))) > self.flip_tilt_deg)
+        up = np.array([0.0, 0.0, 1.0])
+        self._flip_goal = tilt_deg(up, self._relative_world[:3, :3] @ up) > self.flip_tilt_deg
         self.last_result = None
 
     def expect_push(self, scene, object_points_base, contact_base, push_base) -> None:
@@ -236,9 +236,10 @@ class TrackingPose:
         sign = push_turn_sign(contact, centroid, push, self.min_lever_m)
         base = scene.base_pose()
         self._expected_turn = (sign, base[:3, 2].copy()) if sign else None
-        goal_up_base = (invert(base) @ self._relative_world @ base)[:3, :3] @ base[:3, :3].T @ np.array([0.0, 0.0, 1.0])
-        self._flip_expected = self._flip_goal and push_flips(
-            contact, centroid, push, base[:3, :3].T @ np.array([0.0, 0.0, 1.0]), goal_up_base, self.flip_tilt_deg)
+        if self._flip_goal:  # the vertical, and where the goal takes the object's up axis, in the base frame
+            up_base = base[:3, :3].T @ np.array([0.0, 0.0, 1.0])
+            goal_up_base = base[:3, :3].T @ self._relative_world[:3, :3] @ np.array([0.0, 0.0, 1.0])
+            self._flip_expected = push_flips(contact, centroid, push, up_base, goal_up_base, self.flip_tilt_deg)
 
     def relative_goal_base(self, scene, observed_points_base: np.ndarray | None = None) -> np.ndarray:
         """Returns T_goal_current in the base frame (4x4), tracked by registration from the start.
@@ -258,21 +259,20 @@ class TrackingPose:
         target = transform_points(invert(base) @ scene.goal_pose, scene.model_points)
         prior = invert(base) @ self._relative_world @ base
         options = {"camera_position": scene.sim.camera_pose_base("head")[:3, 3]} | self.options
-        # The priors: the last estimate, the goal, and the last estimate turned about the vertical. Once a box has
-        # flipped, the goal's rotation is near right while the box is still short of it, so in a flip episode ICP
-        # also starts there with the centroids aligned.
+        # The priors: the last estimate and the goal. Once a box has flipped, the goal's rotation is near right while
+        # the box is still short of it, so in a flip episode ICP also starts there with the centroids aligned; and
+        # at the last estimate turned about the vertical, for a push that turned the object more than ICP reaches.
         flip, self._flip_expected = self._flip_expected, False
-        last_penalty = self.flip_bias_deg if flip else 0.0
-        priors, penalties, recentre = [prior, np.eye(4)], [last_penalty, 0.0], [False, self._flip_goal]
-        for turn in self.turn_samples_deg:  # the last estimate turned about the vertical, a turn costing its angle
+        turned = []
+        for turn in self.turn_samples_deg:
             for signed in (turn, -turn):
                 turn_back = make_transform(rotation_about_axis("z", -np.radians(signed)), np.zeros(3))
-                priors.append(invert(base) @ self._relative_world @ turn_back @ base)
-                penalties.append(last_penalty + turn)
-                recentre.append(True)
-        result = ptreg.register_near(np.asarray(observed_points_base, dtype=np.float64), target, np.stack(priors),
-                                     method=self.method, fit_tolerance=self.fit_tolerance,
-                                     prior_penalty_deg=penalties, recentre=recentre, **options)
+                turned.append((invert(base) @ self._relative_world @ turn_back @ base)[:3, :3])
+        result = ptreg.register_near(np.asarray(observed_points_base, dtype=np.float64), target,
+                                     np.stack([prior, np.eye(4)]), method=self.method,
+                                     fit_tolerance=self.fit_tolerance,
+                                     prior_penalty_deg=[self.flip_bias_deg if flip else 0.0, 0.0],
+                                     recentre=[False, self._flip_goal], start_rotations=turned or None, **options)
         self.last_result = result
         chosen = result.transform
         if self._expected_turn is not None:
@@ -321,11 +321,15 @@ def push_flips(contact: np.ndarray, centroid: np.ndarray, push: np.ndarray, up: 
       contact: (3,) the contact point; centroid: (3,) the object's; push: (3,) the push vector (m).
       up: (3,) the unit vertical; goal_up: (3,) where the goal takes the object's present up axis (unit); one frame.
     """
-    tilt = float(np.degrees(np.arccos(np.clip(goal_up @ up, -1.0, 1.0))))
     lever = contact - centroid
-    if tilt <= min_tilt_deg or lever @ up <= 0.0:
+    if tilt_deg(up, goal_up) <= min_tilt_deg or lever @ up <= 0.0:
         return False
     return float(np.cross(lever, push) @ np.cross(up, goal_up)) > 0.0
+
+
+def tilt_deg(up: np.ndarray, goal_up: np.ndarray) -> float:
+    """Returns the angle (deg) between two unit vectors (3,), e.g. the vertical and where a goal takes it."""
+    return float(np.degrees(np.arccos(np.clip(up @ goal_up, -1.0, 1.0))))
 
 
 def yaw_about_deg(rotation: np.ndarray, axis: np.ndarray) -> float:

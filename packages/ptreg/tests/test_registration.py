@@ -240,6 +240,26 @@ def test_register_near_recentres_on_the_visible_part_of_the_scan():
     assert mean_flow_error(source, result.transform, frame["truth"]) < 0.01
 
 
+@pytest.mark.parametrize("seed", [0, 1])
+def test_register_near_start_rotations_reach_a_big_turn_measured_from_the_prior(seed):
+    """A box turned 70 degrees since its prior: ICP from the prior settles 64-96 degrees off (seeds 0-3); a start
+    rotation 10 degrees short of the turn finds it, and its turn is still measured from the prior."""
+    rng = np.random.default_rng(seed)
+    size = np.array([0.09, 0.06, 0.05])
+    view = render_partial_view(_box_surface(size, 4000, rng), rng, distance=(0.4, 0.5), depth_noise=0.001)
+    source = view.points[rng.choice(len(view.points), size=400, replace=False)]
+    up = np.array([0.0, 0.0, 1.0])
+    truth = make_transform(axis_angle_to_matrix(up, np.radians(70.0)), [0.15, 0.02, 0.0])
+    target = _box_surface(size, 1000, rng) @ truth[:3, :3].T + truth[:3, 3]
+    prior = make_transform(np.eye(3), truth[:3, 3])
+    result = register_near(source, target, prior, "icp", start_rotations=[axis_angle_to_matrix(up, np.radians(60.0))],
+                           camera_position=view.camera_position)
+    assert rotation_error_deg(result.transform, truth) < 3.0
+    assert np.linalg.norm(result.transform[:3, 3] - truth[:3, 3]) < 0.005
+    chosen = result.hypotheses[result.chosen]
+    assert chosen.index == -3 and chosen.score == pytest.approx(70.0, abs=3.0)  # K = 1: -1 - 2K - m
+
+
 def test_register_near_penalised_prior_gives_way_to_the_other():
     """The truth and its twin, each near one prior: the pick follows whichever prior is not penalised."""
     source, target, camera, truth, twin = _symmetric_box_case(1)
@@ -268,3 +288,7 @@ def test_register_near_refuses_bad_priors_and_tolerances():
         register_near(source, target, truth, prior_penalty_deg=[-5.0])
     with pytest.raises(ValueError, match="recentre must be"):
         register_near(source, target, np.stack([truth, truth]), recentre=[True])
+    with pytest.raises(ValueError, match="start_rotations must have shape"):
+        register_near(source, target, truth, start_rotations=np.eye(3))
+    with pytest.raises(ValueError, match="start rotation 0 contains NaN"):
+        register_near(source, target, truth, start_rotations=np.full((1, 3, 3), np.nan))

@@ -31,7 +31,7 @@ import numpy as np
 import open3d as o3d
 from scipy.spatial import cKDTree
 
-from ._checks import as_normals, as_points, as_transform, as_vector3
+from ._checks import as_normals, as_points, as_rotation, as_transform, as_vector3
 from ._rpm_input import normal_radius, prepare_inputs
 from .geometry import apply_transform, make_transform, rotation_about_point, rotation_set
 from .metrics import rotation_error_deg
@@ -45,8 +45,9 @@ class Hypothesis:
     """One candidate: its start rotation index, T_target_source (4, 4), flow (m), Chamfer (m), rank score.
 
     In `register_near`'s results the score is the turn (deg) from the nearest prior, inf where the candidate does
-    not fit; index -1 - k marks the candidate started at prior k, and -1 - K - k (K priors) the one started at
-    prior k's rotation with the source's centroid moved onto that of the target's camera-visible part.
+    not fit; index -1 - k marks the candidate started at prior k, -1 - K - k (K priors) the one started at prior
+    k's rotation with the source's centroid moved onto that of the target's camera-visible part, and -1 - 2K - m
+    the one started, recentred so, at the m-th of `start_rotations`.
     """
 
     index: int
@@ -229,6 +230,7 @@ def register_near(
     fit_tolerance: float = 0.1,
     prior_penalty_deg=None,
     recentre=True,
+    start_rotations=None,
     seed: int = 0,
     **opts,
 ) -> RegistrationResult:
@@ -259,6 +261,9 @@ def register_near(
         centroids aligned (index -1 - K - k; the target's part visible from `camera_position` in opts, default
         the frame origin). One whose translation is right anyway gains little from it and adds a candidate that
         fits nearly as well with no turn at all.
+      start_rotations: optional (M, 3, 3) more rotations of T_target_source to start ICP at, each recentred as
+        above, e.g. the last estimate turned by a push more than ICP reaches. They are starts, not priors: their
+        candidates' turns are still measured from the priors.
       seed, opts: as `register`.
     Returns:
       a RegistrationResult whose `seconds` cover both stages.
@@ -273,27 +278,32 @@ def register_near(
     if not np.isfinite(fit_tolerance) or fit_tolerance < 0:
         raise ValueError(f"fit_tolerance must be a finite number >= 0, got {fit_tolerance!r}")
     recentred = np.asarray(recentre)
-    recentred = np.full(len(priors), bool(recentre)) if recentred.ndim == 0 and recentred.dtype == bool else recentred
-    if recentred.shape != (len(priors),) or recentred.dtype != bool:
+    if recentred.dtype != bool or recentred.shape not in ((), (len(priors),)):
         raise ValueError(f"recentre must be a bool or {len(priors)} bools (one per prior), got {recentre!r}")
+    recentred = np.broadcast_to(recentred, (len(priors),))
+    rotations = np.zeros((0, 3, 3)) if start_rotations is None else np.asarray(start_rotations, dtype=np.float64)
+    if rotations.ndim != 3 or rotations.shape[1:] != (3, 3):
+        raise ValueError(f"start_rotations must have shape (M, 3, 3), got {rotations.shape}")
+    rotations = [as_rotation(rotation, f"start rotation {m}") for m, rotation in enumerate(rotations)]
     penalties = np.zeros(len(priors)) if prior_penalty_deg is None else np.asarray(prior_penalty_deg, dtype=np.float64)
     if penalties.shape != (len(priors),) or not np.all(np.isfinite(penalties)) or np.any(penalties < 0):
         raise ValueError(f"prior_penalty_deg must be {len(priors)} finite degrees >= 0 (one per prior), "
                          f"got {prior_penalty_deg!r}")
     result = register(source, target, method, seed=seed, **opts)
 
-    # One more candidate per prior: ICP from it
+    # More candidates: ICP from each prior, and recentred from the priors asked for and the start rotations
     source, target = as_points(source, "source"), as_points(target, "target")
     radius = float(np.max(np.linalg.norm(target - target.mean(axis=0), axis=1)))  # register() checked it is > 0
     problem = _Problem(source=source, target=target, source_normals=None, target_normals=None,
                        camera_position=np.zeros(3), radius=radius, estimate_missing=False)  # point-to-point: no normals
     camera = opts.get("camera_position")
     camera = np.zeros(3) if camera is None else as_vector3(camera, "camera_position")
-    centred = [(k, _centred_start(source, target, prior[:3, :3], camera)) for k, prior in enumerate(priors)
-               if recentred[k]]
     starts = [(-1 - k, prior) for k, prior in enumerate(priors)]
-    starts += [(-1 - len(priors) - k, start) for k, start in centred]
-    # register() measured its own candidates' flow and one-sided Chamfer already; only the priors' need it
+    starts += [(-1 - len(priors) - k, _centred_start(source, target, prior[:3, :3], camera))
+               for k, prior in enumerate(priors) if recentred[k]]
+    starts += [(-1 - 2 * len(priors) - m, _centred_start(source, target, rotation, camera))
+               for m, rotation in enumerate(rotations)]
+    # register() measured its own candidates' flow and one-sided Chamfer already; only the new starts' need it
     candidates = [(h.index, h.transform, h.flow, h.chamfer) for h in result.hypotheses]
     for index, start in starts:
         transform = _icp(problem, source, start, estimation="point_to_point")
