@@ -225,3 +225,21 @@ def test_low_push_prior_is_the_planner_pushing_low_and_horizontal():
     assert prior.flip_lift == train.LOW_PUSH_FLIP_LIFT == 0.55
     with pytest.raises(ValueError, match="unknown prior 'lowpush'"):
         train.make_prior("lowpush", "box-flip-push", ("FL",), None, 0, 0.12)
+
+
+def test_relabel_goals_stores_hindsight_transitions_beside_the_real_ones(tmp_path, capsys):
+    out = tmp_path / "her"
+    args = ["--task", "box-push-fixed", "--method", "ours-left-leg", "--steps", "8", "--learning-starts", "3",
+            "--n-envs", "1", "--seed", "0", "--out", str(out), "--checkpoint-every", "8", "--no-progress",
+            "--relabel-goals", "2"]
+    assert train.main(args) == 0
+    assert json.loads(capsys.readouterr().out.strip().splitlines()[-1])["env_steps"] == 8
+    assert json.loads((out / "train_config.json").read_text())["relabel_goals"] == 2
+    model = pcpolicy.HybridTD3.load_training_state(out / "checkpoint", None)
+    assert model.replay_buffer.buffer_size == 8 * 3  # sized for the real transitions and two relabelled each
+    # The first episode (7 steps) ended: its steps came back under the goals it reached, beside the 8 real ones.
+    stored = model.replay_buffer.pos
+    assert 8 < stored <= 8 + 2 * 7
+    with pytest.raises(SystemExit):
+        train.main([*args[:-1], "-1"])
+    assert "--relabel-goals must be >= 0" in capsys.readouterr().err

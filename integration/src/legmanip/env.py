@@ -64,6 +64,10 @@ class EnvConfig:
     start_checkpoint: str = ""
     start_tilt_deg: float = 30.0
     start_redraws: int = 8
+    # Whether each step's info carries "relabel": the simulator's object and base poses at the observation acted on
+    # and at the new one, the goal, the object's model points and the step's penalty, from which
+    # legmanip.relabel recomputes the step under another goal (hindsight relabelling in training).
+    relabel_info: bool = False
 
     def __post_init__(self):
         if self.start_phase not in START_PHASES:
@@ -165,6 +169,7 @@ class LegManipEnv(gym.Env):
         self._episode_seed = 0
         self.scene: EpisodeScene | None = None
         self._observation: pcpolicy.Observation | None = None
+        self._observed_poses: tuple[np.ndarray, np.ndarray] | None = None  # (T_world_base, T_world_object)
         self._steps = 0
         self.frames: list[np.ndarray] = []  # RGB frames of the last primitive (render_mode='rgb_array')
 
@@ -241,6 +246,7 @@ class LegManipEnv(gym.Env):
 
         # Execute the primitive, then let the object come to rest
         self.frames = []
+        poses_before = self._observed_poses
         self.pose_source.expect_push(self.scene, self._observation.object_points, contact,
                                      motion * self.executor_config.motion_scale_m)
         result = self.executor.execute(self.scene, decoded.leg, contact.astype(np.float64), motion,
@@ -248,11 +254,9 @@ class LegManipEnv(gym.Env):
         self._steps += 1
 
         flow = self.mean_flow()
-        reward = -flow
-        if result.unreachable:
-            reward -= self.config.unreachable_penalty
-        if result.fell:
-            reward -= self.config.fall_penalty
+        penalty = (self.config.unreachable_penalty if result.unreachable else 0.0) + (
+            self.config.fall_penalty if result.fell else 0.0)
+        reward = -flow - penalty
         success = flow < self.task.success_mean_flow_m
         try:
             self._observation = self._observe()
@@ -262,6 +266,8 @@ class LegManipEnv(gym.Env):
         terminated = bool(success or result.fell or lost_sight)
         truncated = bool(not terminated and self._steps >= self.task.max_steps)
         info = self._info(result) | {"lost_sight": lost_sight}
+        if self.config.relabel_info:
+            info["relabel"] = self._relabel_record(poses_before, penalty, ends=bool(result.fell or lost_sight))
         return self._observation.to_dict(), float(reward), terminated, truncated, info
 
     def render(self):
@@ -321,8 +327,21 @@ class LegManipEnv(gym.Env):
                                  seed=int(self._rng.integers(2**31)))
         relative = self.pose_source.relative_goal_base(scene, perceived.raw_object_points)
         flow = observation_flow(perceived.object_points, relative)
+        self._observed_poses = (scene.base_pose().copy(), scene.object_pose().copy())
         return pcpolicy.Observation(object_points=perceived.object_points,
                                     background_points=perceived.background_points, goal_flow=flow)
+
+    def _relabel_record(self, poses_before: tuple[np.ndarray, np.ndarray], penalty: float, ends: bool) -> dict:
+        """Returns what legmanip.relabel needs to recompute this step under another goal (world frame, m)."""
+        base_before, object_before = poses_before
+        scene = self.scene
+        # the poses now, at the new observation (after a lost sight the observation is the last one, but the step
+        # ends the episode, so that only its reward, from the pose now, counts)
+        return {"base_pose_before": base_before, "object_pose_before": object_before,
+                "base_pose": scene.base_pose().copy(), "object_pose": scene.object_pose().copy(),
+                "goal_pose": scene.goal_pose.copy(),
+                "model_points": scene.model_points.copy(), "penalty": float(penalty), "ends_episode": ends,
+                "success_mean_flow_m": self.task.success_mean_flow_m}
 
     def _info(self, result: PrimitiveResult | None) -> dict:
         flow = self.mean_flow()

@@ -30,6 +30,7 @@ from legmanip.evaluate import bundled_checkpoint, make_policy, run_episodes, sum
 from legmanip.executor import ExecutorConfig
 from legmanip.methods import RANKED_METHODS, TRAINABLE_METHODS, method_legs, tip_shield_error
 from legmanip.reach_filter import ReachabilityFilter, first_reachable
+from legmanip.relabel import FutureGoalRelabeller
 from legmanip.tasks import parse_task_overrides
 from legmanip.tip_shield import TipShieldConstraint
 from pcpolicy import spaces as pc_spaces
@@ -211,6 +212,8 @@ class TrainingCallback(BaseCallback):
             self.logger.record("rollout/reach_kept_unreachable", reach_filter.kept_unreachable)
         if getattr(self.model, "behaviour_prior", None) is not None:
             self.logger.record("rollout/prior_actions", self.model.prior_actions)
+        if getattr(self.model, "goal_relabeller", None) is not None:
+            self.logger.record("rollout/relabelled_transitions", self.model.relabelled_transitions)
         if self.checkpoint_every and self.num_timesteps - self._last_checkpoint >= self.checkpoint_every:
             self._last_checkpoint = self.num_timesteps
             save_atomically(self.model, self.out / "checkpoint")
@@ -335,6 +338,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--learning-rate", type=float, default=None, metavar="LR",
                         help="Adam step size of actor and critic for a fresh run (default: pcpolicy's, 1e-4, the "
                              "paper's); recorded in train_config.json; a resumed run keeps the rate it saved")
+    parser.add_argument("--relabel-goals", type=int, default=0, metavar="K",
+                        help="hindsight relabelling (HER, 'future'): each ended episode's transitions are stored "
+                             "again under up to K poses the object reached at the same or a later step "
+                             "(legmanip.relabel); 0 (default): none. The default --buffer-size grows to hold them")
     parser.add_argument("--learner-threads", type=int, default=None,
                         help="torch threads for the gradient updates (default: every core; SB3 alternates "
                              "collecting and updating, so the env workers, one thread each, are idle then)")
@@ -359,6 +366,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("--prior-checkpoint names the policy of --prior flow; it needs --prior flow")
     if args.tip_shield and tip_shield_error(args.method):
         parser.error(tip_shield_error(args.method))
+    if args.relabel_goals < 0:
+        parser.error(f"--relabel-goals must be >= 0, got {args.relabel_goals}")
     if args.learning_rate is not None and not (np.isfinite(args.learning_rate) and 0.0 < args.learning_rate < 1.0):
         parser.error(f"--learning-rate must be a number in (0, 1), got {args.learning_rate}")
     shield = TipShieldConstraint() if args.tip_shield else None
@@ -371,7 +380,7 @@ def main(argv: list[str] | None = None) -> int:
     env_config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=legs,
                            executor=ExecutorConfig(proxy_dt=args.proxy_dt), task_overrides=tuple(overrides.items()),
                            executor_overrides=executor_overrides, start_phase=args.start_phase,
-                           start_checkpoint=str(args.start_checkpoint))
+                           start_checkpoint=str(args.start_checkpoint), relabel_info=args.relabel_goals > 0)
     motion_scale_m = env_config.executor_config().motion_scale_m
     checkpoint = args.out / "checkpoint"
     if args.resume and (checkpoint / "model.zip").exists():  # refused before any environment starts
@@ -415,11 +424,13 @@ def main(argv: list[str] | None = None) -> int:
         if args.resume:
             print(f"no checkpoint in {checkpoint}: starting fresh", file=sys.stderr)
         learning_starts = args.learning_starts if args.learning_starts is not None else min(10_000, args.steps // 5)
-        # The replay buffer holds every transition of the run (800 points x 3 per observation, twice): size it
-        # to the run rather than to SB3's 1M default, which would not fit in memory.
+        # The replay buffer holds every transition of the run (800 points x 3 per observation, twice), and up to
+        # --relabel-goals relabelled ones of each: size it to the run rather than to SB3's 1M default, which would
+        # not fit in memory.
         rate = {} if args.learning_rate is None else {"learning_rate": args.learning_rate}
+        capacity = args.buffer_size or args.steps * (1 + args.relabel_goals)
         agent_config = pcpolicy.default_config(legs=legs, scale=args.network, learning_starts=learning_starts,
-                                               buffer_size=max(args.buffer_size or args.steps, 1),
+                                               buffer_size=max(capacity, 1),
                                                **method_overrides(args.method, motion_scale_m), **rate)
         model = pcpolicy.HybridTD3("PointCloudPolicy", env, agent_config, seed=args.seed)
         if args.init_from is not None:
@@ -444,6 +455,7 @@ def main(argv: list[str] | None = None) -> int:
             "prior_checkpoint": None if prior_checkpoint is None else {
                 "path": str(prior_checkpoint), "sha256": _sha256(Path(prior_checkpoint))},
             "tip_shield": None if shield is None else shield.settings(),
+            "relabel_goals": args.relabel_goals,
             "init_from": None if args.init_from is None else {
                 "path": str(args.init_from), "sha256": _sha256(args.init_from)},
         }, indent=2))
@@ -456,6 +468,8 @@ def main(argv: list[str] | None = None) -> int:
         model.action_filter = RolloutReachFilter(env, legs, model.beta, model.config.exploration_noise,
                                                  seed=args.seed + int(model.num_timesteps))
     model.map_constraint = shield
+    if args.relabel_goals > 0:
+        model.goal_relabeller = FutureGoalRelabeller(args.relabel_goals, seed=args.seed + int(model.num_timesteps))
     if prior is not None:
         model.behaviour_prior = prior
         model.prior_fraction = args.prior_fraction

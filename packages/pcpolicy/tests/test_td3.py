@@ -433,3 +433,87 @@ def test_learn_without_a_logger_writes_no_folder(tmp_path, monkeypatch):
     model.learn(6, reset_num_timesteps=False)
     assert list(tmp_path.iterdir()) == []
     assert model.logger.dir is None
+
+
+class _RecordingRelabeller:
+    """Relabels each transition of an episode once, with a marked reward 10 + step and a zero flow, and records the
+    episodes it was given."""
+
+    def __init__(self, n_object, truncate=False):
+        self.n_object, self.truncate, self.episodes = n_object, truncate, []
+
+    def __call__(self, episode):
+        from pcpolicy import RelabelledTransition
+
+        self.episodes.append(episode)
+        zero = np.zeros((self.n_object, 3), dtype=np.float32)
+        return [RelabelledTransition(step=t, goal_flow=zero + 0.01 * t, next_goal_flow=zero - 0.01 * t,
+                                     reward=10.0 + t, terminated=not self.truncate, truncated=self.truncate)
+                for t in range(len(episode))]
+
+
+def test_goal_relabeller_sees_each_ended_episode_and_its_transitions_land_beside_the_real_ones():
+    model, _ = _tiny_model(n_envs=2, learning_starts=1000)
+    relabeller = _RecordingRelabeller(model.config.n_object)
+    model.goal_relabeller = relabeller
+    model.learn(30)
+    buffer, stored = model.replay_buffer, model.replay_buffer.pos
+    rewards = buffer.rewards[:stored]
+    relabelled = rewards >= 10.0
+    # Each ended episode was given once, in order: only its last transition ends it.
+    assert relabeller.episodes and all(1 <= len(episode) <= 3 for episode in relabeller.episodes)
+    for episode in relabeller.episodes:
+        assert all(not (t.terminated or t.truncated) for t in episode[:-1])
+        assert episode[-1].terminated or episode[-1].truncated
+        for before, after in zip(episode[:-1], episode[1:], strict=True):  # consecutive: one's next is the other
+            np.testing.assert_array_equal(before.next_observation["object_points"], after.observation["object_points"])
+    n_given = sum(len(episode) for episode in relabeller.episodes)
+    assert len(model._relabelled) < 2  # stored two at a time, one vector step of 2 envs
+    assert model.relabelled_transitions == relabelled.sum() == n_given - len(model._relabelled)
+    assert (~relabelled).sum() == 30  # the real transitions are all there too
+    # A relabelled transition keeps the real one's points, action and indices; its flow, reward and end are new.
+    real = {(buffer.actions[r, e].tobytes(), buffer.observations["object_points"][r, e].tobytes()): (r, e)
+            for r, e in zip(*np.nonzero(~relabelled), strict=True)}
+    for r, e in zip(*np.nonzero(relabelled), strict=True):
+        rr, ee = real[(buffer.actions[r, e].tobytes(), buffer.observations["object_points"][r, e].tobytes())]
+        step = round(float(rewards[r, e]) - 10.0)
+        np.testing.assert_allclose(buffer.observations["goal_flow"][r, e], 0.01 * step, atol=1e-7)
+        np.testing.assert_allclose(buffer.next_observations["goal_flow"][r, e], -0.01 * step, atol=1e-7)
+        np.testing.assert_array_equal(buffer.next_observations["object_points"][r, e],
+                                      buffer.next_observations["object_points"][rr, ee])
+        for name in buffer.indices:
+            np.testing.assert_array_equal(buffer.indices[name][r, e], buffer.indices[name][rr, ee])
+            np.testing.assert_array_equal(buffer.next_indices[name][r, e], buffer.next_indices[name][rr, ee])
+        assert buffer.dones[r, e] and not buffer.timeouts[r, e] and not buffer.from_prior[r, e]
+
+
+def test_truncated_relabelled_transitions_are_stored_as_time_limits():
+    model, _ = _tiny_model(n_envs=2, learning_starts=1000)
+    model.goal_relabeller = _RecordingRelabeller(model.config.n_object, truncate=True)
+    model.learn(20)
+    relabelled = model.replay_buffer.rewards[: model.replay_buffer.pos] >= 10.0
+    assert relabelled.any()
+    assert model.replay_buffer.dones[: model.replay_buffer.pos][relabelled].all()
+    assert model.replay_buffer.timeouts[: model.replay_buffer.pos][relabelled].all()  # bootstrapped, not terminal
+    assert model.replay_buffer.sample(32).dones.max() <= 1.0
+
+
+@pytest.mark.parametrize("bad, message", [
+    ({"step": 5}, "step 5"),
+    ({"goal_flow": np.zeros((3, 3))}, "goal_flow must have shape"),
+    ({"next_goal_flow": np.full((32, 3), np.nan)}, "next_goal_flow holds NaN"),
+    ({"reward": float("nan")}, "non-finite reward"),
+    ({"terminated": True, "truncated": True}, "either terminated or truncated"),
+])
+def test_a_bad_relabelled_transition_raises_naming_the_problem(bad, message):
+    from pcpolicy import RelabelledTransition
+
+    model, _ = _tiny_model(n_envs=1, learning_starts=1000)
+    good = {"step": 0, "goal_flow": np.zeros((32, 3)), "next_goal_flow": np.zeros((32, 3)), "reward": 0.0,
+            "terminated": True, "truncated": False}
+    model.goal_relabeller = lambda episode: [RelabelledTransition(**(good | bad))]
+    with pytest.raises(ValueError, match=message):
+        model.learn(10)
+    model.goal_relabeller = lambda episode: [("not", "a", "transition")]
+    with pytest.raises(TypeError, match="RelabelledTransition"):
+        model.learn(10)

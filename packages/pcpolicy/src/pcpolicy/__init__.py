@@ -10,7 +10,7 @@ Public API:
     testing                                   -- PushBoxEnv, a small fast env speaking these spaces
 """
 
-__version__ = "0.1.9"
+__version__ = "0.1.10"
 
 from . import spaces  # noqa: E402
 from .config import (  # noqa: E402
@@ -32,7 +32,14 @@ from .policy import (  # noqa: E402
     shipped_checkpoint,
 )
 from .spaces import Action, Observation, action_space, decode_action, encode_action, observation_space  # noqa: E402
-from .td3 import HybridReplayBuffer, HybridTD3, PointCloudTD3Policy  # noqa: E402
+from .td3 import (  # noqa: E402
+    EpisodeTransition,
+    GoalRelabeller,
+    HybridReplayBuffer,
+    HybridTD3,
+    PointCloudTD3Policy,
+    RelabelledTransition,
+)
 
 __all__ = [
     "__version__",
@@ -45,7 +52,10 @@ __all__ = [
     "action_space",
     "encode_action",
     "decode_action",
+    "EpisodeTransition",
+    "GoalRelabeller",
     "HybridTD3",
+    "RelabelledTransition",
     "HybridTD3Config",
     "HybridReplayBuffer",
     "PointCloudTD3Policy",

@@ -13,6 +13,9 @@ overridden extension points:
   loss over locations to the critic loss, so that the critic ranks the prior's contacts first.
 * ``_store_transition``: stores the PointNet++ sampling indices of both observations with the transition
   (each observation's indices are computed exactly once), and the real terminal observation of each episode.
+* ``goal_relabeller`` (optional, not saved): when an episode ends, it returns the episode's transitions again
+  under other goals (hindsight experience replay: new goal flows, rewards and ends, the same points and
+  actions); they are stored beside the real ones, ``n_envs`` at a time.
 * ``train``: critic target = r + γ(1 - done) Σ softmax(min(Q1', Q2')/β) · min(Q1', Q2') over points and legs
   at the target actor's noisy per-point motions, clamped to ``q_clamp``; critic loss at the stored point, leg
   and motion; actor loss -Σ softmax(Q1/β) · Q1 over object points and legs (weights not differentiated);
@@ -72,6 +75,43 @@ from .spaces import (
 )
 
 IndexArrays = dict[str, np.ndarray]
+
+
+class EpisodeTransition(NamedTuple):
+    """One real transition of an ended episode, as a goal relabeller is given it (one env's arrays)."""
+
+    #: observation and next observation: OBJECT_POINTS / BACKGROUND_POINTS / "goal_flow", (N, 3) float32 each
+    observation: dict[str, np.ndarray]
+    next_observation: dict[str, np.ndarray]
+    #: (5,) action vector [point, leg, motion x3]
+    action: np.ndarray
+    reward: float
+    #: whether the episode ended here for good (no bootstrap), or was cut off by its time limit
+    terminated: bool
+    truncated: bool
+    #: the env's info dict of this step
+    info: dict[str, Any]
+
+
+class RelabelledTransition(NamedTuple):
+    """One transition of an episode under another goal: what a goal relabeller returns.
+
+    Only what depends on the goal changes; points and action are the episode's transition ``step``'s.
+    """
+
+    #: index of the transition in its episode
+    step: int
+    #: (N_object, 3) goal flow of the observation and of the next observation under the new goal
+    goal_flow: np.ndarray
+    next_goal_flow: np.ndarray
+    reward: float
+    #: whether the new goal ends the episode here for good (reached, or a fall), or the time limit cuts it off
+    terminated: bool
+    truncated: bool
+
+
+#: A goal relabeller: an ended episode's transitions in order -> transitions of that episode under other goals.
+GoalRelabeller = Callable[[list[EpisodeTransition]], list[RelabelledTransition]]
 
 
 def critic_target_values(
@@ -410,6 +450,15 @@ class HybridTD3(TD3):
         #: by at least ``prior_margin``. 0 (default) is plain TD3. Not saved.
         self.prior_margin_weight = 0.0
         self.prior_margin = 0.1
+        #: Optional hindsight relabeller (GoalRelabeller): each ended episode's transitions are stored again under
+        #: the goals it returns. Not saved; the transitions of unfinished episodes, and fewer than n_envs relabelled
+        #: ones waiting to be stored, are not in a checkpoint. ``relabelled_transitions`` counts those stored in
+        #: this process.
+        self.goal_relabeller: GoalRelabeller | None = None
+        self.relabelled_transitions = 0
+        self._episodes: dict[int, list[tuple[EpisodeTransition, IndexArrays, IndexArrays]]] = {}
+        self._relabelled: list[tuple[dict[str, np.ndarray], dict[str, np.ndarray], np.ndarray, RelabelledTransition,
+                                     IndexArrays, IndexArrays]] = []
         self._last_from_prior: np.ndarray | None = None
         self._bc_losses: list[float] = []
         self._margin_losses: list[float] = []
@@ -519,9 +568,9 @@ class HybridTD3(TD3):
             total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar
         )
         if self._last_obs is not previous_obs:
-            self._last_obs_indices = (
-                None  # the env was reset: the cached indices belong to another observation
-            )
+            # the env was reset: the cached indices and unfinished episodes belong to other observations
+            self._last_obs_indices = None
+            self._episodes = {}
         return result
 
     def _sample_action(
@@ -613,10 +662,82 @@ class HybridTD3(TD3):
             next_obs_indices=next_indices,
             from_prior=self._last_from_prior,
         )
+        if self.goal_relabeller is not None:
+            self._collect_for_relabelling(replay_buffer, buffer_action, next_obs, next_indices, reward, dones, infos)
         self._last_from_prior = None
         self._last_obs = new_obs
         self._last_original_obs = new_obs
         self._last_obs_indices = new_indices
+
+    def _collect_for_relabelling(
+        self,
+        replay_buffer: HybridReplayBuffer,
+        buffer_action: np.ndarray,
+        next_obs: dict[str, np.ndarray],
+        next_indices: IndexArrays,
+        reward: np.ndarray,
+        dones: np.ndarray,
+        infos: list[dict[str, Any]],
+    ) -> None:
+        """Keeps each env's episode; relabels an ended one and stores its relabelled transitions n_envs at a time."""
+        last_obs, last_indices = self._last_obs, self._last_obs_indices
+        for i, done in enumerate(dones):
+            truncated = bool(done and infos[i].get("TimeLimit.truncated", False))
+            transition = EpisodeTransition(
+                observation={key: np.array(value[i], copy=True) for key, value in last_obs.items()},  # type: ignore[union-attr]
+                next_observation={key: value[i] for key, value in next_obs.items()},
+                action=np.array(buffer_action[i], copy=True), reward=float(reward[i]),
+                terminated=bool(done) and not truncated, truncated=truncated, info=infos[i])
+            self._episodes.setdefault(i, []).append((
+                transition,
+                {key: value[i].copy() for key, value in last_indices.items()},  # type: ignore[union-attr]
+                {key: value[i].copy() for key, value in next_indices.items()}))
+            if done:
+                self._queue_relabelled(self._episodes.pop(i))
+        while len(self._relabelled) >= self.n_envs:
+            batch, self._relabelled = self._relabelled[: self.n_envs], self._relabelled[self.n_envs:]
+            self._add_relabelled(replay_buffer, batch)
+
+    def _queue_relabelled(self, episode: list[tuple[EpisodeTransition, IndexArrays, IndexArrays]]) -> None:
+        """Asks the relabeller for the episode under other goals, checks what it returns and queues it."""
+        transitions = [item[0] for item in episode]
+        n_object = self.config.n_object
+        for relabelled in self.goal_relabeller(transitions):  # type: ignore[misc]
+            if not isinstance(relabelled, RelabelledTransition):
+                raise TypeError(f"the goal relabeller must return RelabelledTransition, got {type(relabelled)}")
+            if not 0 <= relabelled.step < len(episode):
+                raise ValueError(f"the goal relabeller returned step {relabelled.step} of an episode of "
+                                 f"{len(episode)} transitions")
+            for name in ("goal_flow", "next_goal_flow"):
+                flow = np.asarray(getattr(relabelled, name))
+                if flow.shape != (n_object, 3):
+                    raise ValueError(f"the goal relabeller's {name} must have shape ({n_object}, 3), got {flow.shape}")
+                if not np.all(np.isfinite(flow)):
+                    raise ValueError(f"the goal relabeller's {name} holds NaN or inf")
+            if not np.isfinite(relabelled.reward):
+                raise ValueError(f"the goal relabeller returned a non-finite reward {relabelled.reward}")
+            if relabelled.terminated and relabelled.truncated:
+                raise ValueError("a relabelled transition is either terminated or truncated, not both")
+            original, indices, next_indices = episode[relabelled.step]
+            observation = dict(original.observation) | {"goal_flow": np.asarray(relabelled.goal_flow, np.float32)}
+            next_observation = dict(original.next_observation) | {
+                "goal_flow": np.asarray(relabelled.next_goal_flow, np.float32)}
+            self._relabelled.append((observation, next_observation, original.action, relabelled, indices,
+                                     next_indices))
+
+    def _add_relabelled(self, replay_buffer: HybridReplayBuffer, batch: list) -> None:
+        """Stores n_envs relabelled transitions as one vector step (never marked as the prior's)."""
+        def stack(position: int) -> dict[str, np.ndarray]:
+            return {key: np.stack([item[position][key] for item in batch]) for key in batch[0][position]}
+
+        labels = [item[3] for item in batch]
+        replay_buffer.add(
+            stack(0), stack(1), np.stack([item[2] for item in batch]),
+            np.array([label.reward for label in labels], dtype=np.float32),
+            np.array([label.terminated or label.truncated for label in labels]),
+            [{"TimeLimit.truncated": label.truncated} for label in labels],
+            obs_indices=stack(4), next_obs_indices=stack(5), from_prior=np.zeros(len(batch), dtype=bool))
+        self.relabelled_transitions += len(batch)
 
     def predict(  # type: ignore[override]
         self,
@@ -797,7 +918,7 @@ class HybridTD3(TD3):
         # The rollout hooks and the prior's settings belong to a run, not to the model: set them after loading.
         return [*super()._excluded_save_params(), "_last_obs_indices", "action_filter", "behaviour_prior",
                 "prior_bc_weight", "prior_margin_weight", "prior_margin", "_last_from_prior", "_bc_losses",
-                "_margin_losses", "map_constraint"]
+                "_margin_losses", "map_constraint", "goal_relabeller", "_episodes", "_relabelled"]
 
     def to_policy(self) -> Any:
         """Inference :class:`pcpolicy.Policy` with a copy of the current actor and critic, acting under this
