@@ -77,6 +77,18 @@ def test_the_future_relabeller_draws_goals_from_the_same_or_later_steps(episode)
     assert all(isinstance(item, pcpolicy.RelabelledTransition) for item in relabelled)
     with pytest.raises(ValueError, match="k must be"):
         FutureGoalRelabeller(k=0)
+    with pytest.raises(ValueError, match="min_goal_flow_m"):
+        FutureGoalRelabeller(k=1, min_goal_flow_m=float("nan"))
     stripped = [transition._replace(info={}) for transition in episode]
     with pytest.raises(ValueError, match="relabel_info=True"):
         FutureGoalRelabeller(k=1)(stripped)
+
+
+def test_goals_nearer_than_the_minimum_are_left_out(episode):
+    first = episode[0]
+    reached = first.info["relabel"]["object_pose"]
+    displacement = np.linalg.norm(reached[:3, 3] - first.info["relabel"]["object_pose_before"][:3, 3])
+    assert relabel_step(first, 0, reached, last=False, min_goal_flow_m=displacement - 0.01) is not None
+    assert relabel_step(first, 0, reached, last=False, min_goal_flow_m=displacement + 0.01) is None
+    everything = FutureGoalRelabeller(k=2, seed=0)(episode)
+    assert FutureGoalRelabeller(k=2, seed=0, min_goal_flow_m=1.0)(episode) == [] != everything

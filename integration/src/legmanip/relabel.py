@@ -29,19 +29,22 @@ def goal_in_base(base_pose: np.ndarray, object_pose: np.ndarray, goal_pose: np.n
 
 
 def relabel_step(transition: pcpolicy.EpisodeTransition, step: int, goal_pose: np.ndarray, *,
-                 last: bool) -> pcpolicy.RelabelledTransition | None:
+                 last: bool, min_goal_flow_m: float | None = None) -> pcpolicy.RelabelledTransition | None:
     """Returns the transition `transition` (step `step` of its episode) under the goal `goal_pose`, or None when
-    that goal was already reached at its observation (the env would have ended the episode before it).
+    that goal is nearer than `min_goal_flow_m` (mean flow, m) at its observation. The default, the task's success
+    threshold, leaves out goals already reached there (the env would have ended the episode before it).
 
     Args:
       transition: a real transition whose info holds "relabel" (LegManipEnv with relabel_info=True).
       step: its index in the episode.
       goal_pose: (4, 4) the new goal, T_world_object (m).
       last: whether it is the episode's last transition (a goal not reached there is cut off by the time limit).
+      min_goal_flow_m: goals nearer than this at the observation are left out (default: the success threshold).
     """
     record = relabel_record(transition)
     threshold = record["success_mean_flow_m"]
-    if mean_flow(record["model_points"], record["object_pose_before"], goal_pose) < threshold:
+    nearest = threshold if min_goal_flow_m is None else max(min_goal_flow_m, threshold)
+    if mean_flow(record["model_points"], record["object_pose_before"], goal_pose) < nearest:
         return None
     flow = observation_flow(transition.observation["object_points"],
                             goal_in_base(record["base_pose_before"], record["object_pose_before"], goal_pose))
@@ -65,22 +68,28 @@ def relabel_record(transition: pcpolicy.EpisodeTransition) -> dict:
 
 class FutureGoalRelabeller:
     """pcpolicy GoalRelabeller: each transition again under up to `k` poses the object reached at that step or a
-    later one of its episode, drawn without replacement."""
+    later one of its episode, drawn without replacement; those nearer than `min_goal_flow_m` (mean flow at the
+    transition's observation, m; default: the success threshold) are left out, e.g. to keep goals as far as the
+    task's."""
 
-    def __init__(self, k: int = 2, seed: int = 0):
+    def __init__(self, k: int = 2, seed: int = 0, min_goal_flow_m: float | None = None):
         if k < 1:
             raise ValueError(f"k must be >= 1 relabelled goals per transition, got {k}")
+        if min_goal_flow_m is not None and not (np.isfinite(min_goal_flow_m) and min_goal_flow_m >= 0.0):
+            raise ValueError(f"min_goal_flow_m must be a finite distance >= 0 (m), got {min_goal_flow_m}")
         self.k = k
+        self.min_goal_flow_m = min_goal_flow_m
         self._rng = np.random.default_rng(seed)
 
     def __call__(self, episode: list[pcpolicy.EpisodeTransition]) -> list[pcpolicy.RelabelledTransition]:
-        """Returns the episode's transitions under hindsight goals (those already reached before acting left out)."""
+        """Returns the episode's transitions under hindsight goals (those nearer than the minimum left out)."""
         reached = [relabel_record(transition)["object_pose"] for transition in episode]
         relabelled = []
         for step, transition in enumerate(episode):
             later = np.arange(step, len(episode))
             for j in np.sort(self._rng.choice(later, size=min(self.k, len(later)), replace=False)):
-                item = relabel_step(transition, step, reached[j], last=step == len(episode) - 1)
+                item = relabel_step(transition, step, reached[j], last=step == len(episode) - 1,
+                                    min_goal_flow_m=self.min_goal_flow_m)
                 if item is not None:
                     relabelled.append(item)
         return relabelled

@@ -342,6 +342,9 @@ def main(argv: list[str] | None = None) -> int:
                         help="hindsight relabelling (HER, 'future'): each ended episode's transitions are stored "
                              "again under up to K poses the object reached at the same or a later step "
                              "(legmanip.relabel); 0 (default): none. The default --buffer-size grows to hold them")
+    parser.add_argument("--relabel-min-flow", type=float, default=None, metavar="M",
+                        help="--relabel-goals leaves out goals whose mean flow at the step's observation is under M "
+                             "(m; default: the task's success threshold, i.e. goals already reached)")
     parser.add_argument("--learner-threads", type=int, default=None,
                         help="torch threads for the gradient updates (default: every core; SB3 alternates "
                              "collecting and updating, so the env workers, one thread each, are idle then)")
@@ -368,6 +371,10 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(tip_shield_error(args.method))
     if args.relabel_goals < 0:
         parser.error(f"--relabel-goals must be >= 0, got {args.relabel_goals}")
+    if args.relabel_min_flow is not None and not (np.isfinite(args.relabel_min_flow) and args.relabel_min_flow >= 0):
+        parser.error(f"--relabel-min-flow must be a finite distance >= 0 (m), got {args.relabel_min_flow}")
+    if args.relabel_min_flow is not None and args.relabel_goals == 0:
+        parser.error("--relabel-min-flow filters the goals of --relabel-goals; it needs --relabel-goals K > 0")
     if args.learning_rate is not None and not (np.isfinite(args.learning_rate) and 0.0 < args.learning_rate < 1.0):
         parser.error(f"--learning-rate must be a number in (0, 1), got {args.learning_rate}")
     shield = TipShieldConstraint() if args.tip_shield else None
@@ -455,7 +462,7 @@ def main(argv: list[str] | None = None) -> int:
             "prior_checkpoint": None if prior_checkpoint is None else {
                 "path": str(prior_checkpoint), "sha256": _sha256(Path(prior_checkpoint))},
             "tip_shield": None if shield is None else shield.settings(),
-            "relabel_goals": args.relabel_goals,
+            "relabel_goals": args.relabel_goals, "relabel_min_flow_m": args.relabel_min_flow,
             "init_from": None if args.init_from is None else {
                 "path": str(args.init_from), "sha256": _sha256(args.init_from)},
         }, indent=2))
@@ -469,7 +476,8 @@ def main(argv: list[str] | None = None) -> int:
                                                  seed=args.seed + int(model.num_timesteps))
     model.map_constraint = shield
     if args.relabel_goals > 0:
-        model.goal_relabeller = FutureGoalRelabeller(args.relabel_goals, seed=args.seed + int(model.num_timesteps))
+        model.goal_relabeller = FutureGoalRelabeller(args.relabel_goals, seed=args.seed + int(model.num_timesteps),
+                                                     min_goal_flow_m=args.relabel_min_flow)
     if prior is not None:
         model.behaviour_prior = prior
         model.prior_fraction = args.prior_fraction
