@@ -27,10 +27,10 @@ for start in range(0, len(pairs), 64):
     chunk = np.array(pairs[start:start + 64])
     rows, buffer_env = chunk[:, 0], chunk[:, 1]
 
-    def take(arrays):
+    def take(arrays, rows=rows, buffer_env=buffer_env):
         return {k: v[rows, buffer_env] for k, v in arrays.items()}
 
-    def idx(arrays):
+    def idx(arrays, rows=rows, buffer_env=buffer_env):
         return {k: torch.as_tensor(v[rows, buffer_env]).long() if buffer.index_shapes[k][1] == "index"
                 else torch.as_tensor(v[rows, buffer_env]) for k, v in arrays.items()}
 
