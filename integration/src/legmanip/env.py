@@ -169,7 +169,8 @@ class LegManipEnv(gym.Env):
         self._episode_seed = 0
         self.scene: EpisodeScene | None = None
         self._observation: pcpolicy.Observation | None = None
-        self._observed_poses: tuple[np.ndarray, np.ndarray] | None = None  # (T_world_base, T_world_object)
+        # (T_world_base, T_world_object) at the last observation, kept only with relabel_info
+        self._observed_poses: tuple[np.ndarray, np.ndarray] | None = None
         self._steps = 0
         self.frames: list[np.ndarray] = []  # RGB frames of the last primitive (render_mode='rgb_array')
 
@@ -327,7 +328,8 @@ class LegManipEnv(gym.Env):
                                  seed=int(self._rng.integers(2**31)))
         relative = self.pose_source.relative_goal_base(scene, perceived.raw_object_points)
         flow = observation_flow(perceived.object_points, relative)
-        self._observed_poses = (scene.base_pose().copy(), scene.object_pose().copy())
+        if self.config.relabel_info:
+            self._observed_poses = (scene.base_pose().copy(), scene.object_pose().copy())
         return pcpolicy.Observation(object_points=perceived.object_points,
                                     background_points=perceived.background_points, goal_flow=flow)
 

@@ -18,6 +18,17 @@ def relative_goal_transform(object_pose: np.ndarray, goal_pose: np.ndarray) -> n
     return goal_pose @ invert(object_pose)
 
 
+def relative_goal_base(base_pose: np.ndarray, object_pose: np.ndarray, goal_pose: np.ndarray) -> np.ndarray:
+    """Returns T_goal_current expressed in the robot's base frame (4x4).
+
+    Args:
+      base_pose: (4, 4) T_world_base when the object is observed.
+      object_pose: (4, 4) T_world_object then.
+      goal_pose: (4, 4) T_world_object at the goal.
+    """
+    return invert(base_pose) @ relative_goal_transform(object_pose, goal_pose) @ base_pose
+
+
 def goal_flow(points: np.ndarray, relative_goal: np.ndarray) -> np.ndarray:
     """Returns the per-point goal flow `T_goal_current · x − x`, (N, 3), in the frame of `points`.
 

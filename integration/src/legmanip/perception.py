@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 import ptreg
-from legmanip.flow import goal_flow
+from legmanip.flow import goal_flow, relative_goal_base
 from legmanip.geometry import invert, make_transform, rotation_about_axis, transform_points
 
 
@@ -108,9 +108,7 @@ class GroundTruthPose:
           scene: the live EpisodeScene (simulator, object name, goal pose).
           observed_points_base: unused; the simulator knows the pose.
         """
-        base_pose = scene.base_pose()
-        relative_world = scene.goal_pose @ invert(scene.object_pose())
-        return invert(base_pose) @ relative_world @ base_pose
+        return relative_goal_base(scene.base_pose(), scene.object_pose(), scene.goal_pose)
 
 
 class RegistrationPose:

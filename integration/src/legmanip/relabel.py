@@ -12,20 +12,8 @@ from __future__ import annotations
 import numpy as np
 
 import pcpolicy
-from legmanip.flow import mean_flow
-from legmanip.geometry import invert
+from legmanip.flow import mean_flow, relative_goal_base
 from legmanip.perception import observation_flow
-
-
-def goal_in_base(base_pose: np.ndarray, object_pose: np.ndarray, goal_pose: np.ndarray) -> np.ndarray:
-    """Returns T_goal_current in the base frame (4x4), as the ground-truth pose source computes it.
-
-    Args:
-      base_pose: (4, 4) T_world_base at the observation.
-      object_pose: (4, 4) T_world_object at the observation.
-      goal_pose: (4, 4) T_world_object at the goal.
-    """
-    return invert(base_pose) @ goal_pose @ invert(object_pose) @ base_pose
 
 
 def relabel_step(transition: pcpolicy.EpisodeTransition, step: int, goal_pose: np.ndarray, *,
@@ -47,9 +35,9 @@ def relabel_step(transition: pcpolicy.EpisodeTransition, step: int, goal_pose: n
     if mean_flow(record["model_points"], record["object_pose_before"], goal_pose) < nearest:
         return None
     flow = observation_flow(transition.observation["object_points"],
-                            goal_in_base(record["base_pose_before"], record["object_pose_before"], goal_pose))
+                            relative_goal_base(record["base_pose_before"], record["object_pose_before"], goal_pose))
     next_flow = observation_flow(transition.next_observation["object_points"],
-                                 goal_in_base(record["base_pose"], record["object_pose"], goal_pose))
+                                 relative_goal_base(record["base_pose"], record["object_pose"], goal_pose))
     reached = mean_flow(record["model_points"], record["object_pose"], goal_pose)
     terminated = bool(reached < threshold or record["ends_episode"])
     return pcpolicy.RelabelledTransition(step=step, goal_flow=flow, next_goal_flow=next_flow,
