@@ -38,6 +38,7 @@ bench: setup
 	$(PY) -m legctl bench --json
 	$(PY) -m ptreg bench --json
 	$(PY) -m pcpolicy bench --json
+	$(PY) -m legmanip bench --json
 
 lint: setup
 	$(PY) -m ruff check .

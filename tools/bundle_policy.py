@@ -147,6 +147,7 @@ def main() -> int:
         "prior": config.get("prior"), "prior_fraction": config.get("prior_fraction"),
         "tip_shield_in_training": config.get("tip_shield"),
         "executor_overrides_in_training": config.get("executor_overrides"),
+        "step_cost_in_training": config.get("step_cost"),
         "acts_with": ({"executor": acts_with_executor, "tip_shield": args.acts_with_tip_shield}
                       if acts_with_executor or args.acts_with_tip_shield else None),
         "versions": config["legmanip"],

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import importlib
+import subprocess
+import sys
 
 import pytest
 
@@ -20,6 +22,14 @@ def test_help_and_unknown_command(capsys):
     assert "demo" in capsys.readouterr().out
     with pytest.raises(SystemExit):
         cli.main(["fly"])
+
+
+def test_python_dash_m_legmanip_runs_the_same_command_line():
+    done = subprocess.run([sys.executable, "-m", "legmanip", "bench", "--help"], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0 and "--updates" in done.stdout, done.stderr
+    done = subprocess.run([sys.executable, "-m", "legmanip", "fly"], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and "invalid choice: 'fly'" in done.stderr
 
 
 def test_eval_writes_the_issue_json_with_one_line_per_episode(tmp_path):

@@ -43,6 +43,21 @@ def test_one_forward_push_moves_the_box_toward_the_goal(sim):
     env.close()
 
 
+def test_a_step_cost_is_paid_by_unfinished_steps_only():
+    env = LegManipEnv(EnvConfig(task="box-push-fixed", fidelity="proxy", step_cost=0.1))
+    obs, _ = env.reset(seed=0)
+    action = pcpolicy.Action(leg="FL", point_index=_back_centre_index(obs["object_points"]),
+                             motion=np.array([0.5, 0.0, 0.0]))  # 6 cm of the 15: the goal is not reached
+    _, reward, terminated, _, info = env.step(pcpolicy.spaces.encode_action(action, ("FL",)))
+    assert not info["is_success"] and not terminated
+    assert reward == pytest.approx(-info["mean_flow_m"] - 0.1)
+    env.close()
+    with pytest.raises(ValueError, match="step_cost"):
+        EnvConfig(step_cost=-0.1)
+    with pytest.raises(ValueError, match="step_cost"):
+        EnvConfig(step_cost=float("nan"))
+
+
 def test_bad_actions_raise_clear_errors():
     env = LegManipEnv(EnvConfig(task="box-push-fixed", fidelity="proxy"))
     env.reset(seed=1)

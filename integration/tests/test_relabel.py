@@ -15,10 +15,11 @@ def _back_centre_index(points: np.ndarray) -> int:
     return int(back[np.argmin(np.linalg.norm(points[back] - points[back].mean(axis=0), axis=1))])
 
 
-@pytest.fixture(scope="module")
-def episode():
-    """Two forward pushes of box-push-fixed (proxy, MuJoCo) as EpisodeTransitions, with the env's flows."""
-    env = LegManipEnv(EnvConfig(task="box-push-fixed", fidelity="proxy", relabel_info=True))
+@pytest.fixture(scope="module", params=[0.0, 0.1], ids=["paper-reward", "step-cost"])
+def episode(request):
+    """Two forward pushes of box-push-fixed (proxy, MuJoCo) as EpisodeTransitions, with the env's flows; with the
+    paper's reward and with a cost per unfinished step (EnvConfig.step_cost), which the relabeller must apply too."""
+    env = LegManipEnv(EnvConfig(task="box-push-fixed", fidelity="proxy", relabel_info=True, step_cost=request.param))
     obs, _ = env.reset(seed=3)
     transitions = []
     for step in range(2):

@@ -243,3 +243,20 @@ def test_relabel_goals_stores_hindsight_transitions_beside_the_real_ones(tmp_pat
     with pytest.raises(SystemExit):
         train.main([*args[:-1], "-1"])
     assert "--relabel-goals must be >= 0" in capsys.readouterr().err
+
+
+def test_step_cost_lowers_every_unfinished_steps_reward_is_recorded_and_checked_on_resume(tmp_path, capsys):
+    out = tmp_path / "cost"
+    _train(out, 4, "--step-cost", "0.1")
+    assert json.loads((out / "train_config.json").read_text())["step_cost"] == 0.1
+    model = pcpolicy.HybridTD3.load_training_state(out / "checkpoint", None)
+    rewards = model.replay_buffer.rewards[: model.replay_buffer.pos].ravel()
+    # an unfinished step pays the cost beside its flow (> 0); only a step that reaches the goal (< 3 cm) does not
+    assert len(rewards) == 4 and all(r <= -0.1 or r > -0.03 for r in rewards), rewards
+    with pytest.raises(SystemExit, match=r"step_cost: 0\.1 -> 0\.0"):
+        _train(out, 6, "--resume")
+    for bad in ("-0.1", "nan", "inf"):
+        with pytest.raises(SystemExit):
+            train.main(["--task", "box-push-fixed", "--steps", "2", "--out", str(tmp_path / "bad"),
+                        f"--step-cost={bad}"])
+        assert "--step-cost must be" in capsys.readouterr().err

@@ -45,6 +45,10 @@ class EnvConfig:
     camera_noise: bool = True
     unreachable_penalty: float = 0.05  # subtracted from the reward when the contact is out of reach
     fall_penalty: float = 1.0
+    # Subtracted from the reward of every step that does not reach the goal; 0 is the paper's reward (minus the mean
+    # flow). A cost per step makes crossing the success threshold worth more than the flow it removes, where the
+    # paper's reward pays a push that ends at 3.1 cm nearly as much as one that ends at 2.9 cm and wins.
+    step_cost: float = 0.0
     task_overrides: tuple[tuple[str, object], ...] = ()
     # ExecutorConfig fields (name, value) applied after the task's own executor_overrides, so that a caller can
     # change a setting a task fixes (e.g. ("approach_clearance_m", 0.0) for the straight approach on box-flip-push).
@@ -70,6 +74,8 @@ class EnvConfig:
     relabel_info: bool = False
 
     def __post_init__(self):
+        if not (np.isfinite(self.step_cost) and self.step_cost >= 0.0):
+            raise ValueError(f"step_cost must be a finite reward >= 0, got {self.step_cost}")
         if self.start_phase not in START_PHASES:
             raise ValueError(f"unknown start_phase {self.start_phase!r}; expected one of {START_PHASES}")
         if not (np.isfinite(self.start_tilt_deg) and 0.0 < self.start_tilt_deg < 90.0):
@@ -257,8 +263,8 @@ class LegManipEnv(gym.Env):
         flow = self.mean_flow()
         penalty = (self.config.unreachable_penalty if result.unreachable else 0.0) + (
             self.config.fall_penalty if result.fell else 0.0)
-        reward = -flow - penalty
         success = flow < self.task.success_mean_flow_m
+        reward = -flow - penalty - (0.0 if success else self.config.step_cost)
         try:
             self._observation = self._observe()
             lost_sight = False
@@ -343,7 +349,7 @@ class LegManipEnv(gym.Env):
                 "base_pose": scene.base_pose().copy(), "object_pose": scene.object_pose().copy(),
                 "goal_pose": scene.goal_pose.copy(),
                 "model_points": scene.model_points.copy(), "penalty": float(penalty), "ends_episode": ends,
-                "success_mean_flow_m": self.task.success_mean_flow_m}
+                "success_mean_flow_m": self.task.success_mean_flow_m, "step_cost": self.config.step_cost}
 
     def _info(self, result: PrimitiveResult | None) -> dict:
         flow = self.mean_flow()

@@ -39,9 +39,11 @@ def relabel_step(transition: pcpolicy.EpisodeTransition, step: int, goal_pose: n
     next_flow = observation_flow(transition.next_observation["object_points"],
                                  relative_goal_base(record["base_pose"], record["object_pose"], goal_pose))
     reached = mean_flow(record["model_points"], record["object_pose"], goal_pose)
-    terminated = bool(reached < threshold or record["ends_episode"])
+    success = reached < threshold
+    terminated = bool(success or record["ends_episode"])
+    reward = -reached - record["penalty"] - (0.0 if success else record["step_cost"])
     return pcpolicy.RelabelledTransition(step=step, goal_flow=flow, next_goal_flow=next_flow,
-                                         reward=-reached - record["penalty"], terminated=terminated,
+                                         reward=reward, terminated=terminated,
                                          truncated=bool(last and not terminated))
 
 

@@ -345,6 +345,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--relabel-min-flow", type=float, default=None, metavar="M",
                         help="--relabel-goals leaves out goals whose mean flow at the step's observation is under M "
                              "(m; default: the task's success threshold, i.e. goals already reached)")
+    parser.add_argument("--step-cost", type=float, default=0.0, metavar="C",
+                        help="subtracted from the reward of every step that does not reach the goal "
+                             "(EnvConfig.step_cost; 0, the default, is the paper's reward); recorded in "
+                             "train_config.json and checked on --resume")
     parser.add_argument("--learner-threads", type=int, default=None,
                         help="torch threads for the gradient updates (default: every core; SB3 alternates "
                              "collecting and updating, so the env workers, one thread each, are idle then)")
@@ -369,6 +373,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("--prior-checkpoint names the policy of --prior flow; it needs --prior flow")
     if args.tip_shield and tip_shield_error(args.method):
         parser.error(tip_shield_error(args.method))
+    if not (np.isfinite(args.step_cost) and args.step_cost >= 0.0):
+        parser.error(f"--step-cost must be a finite number >= 0, got {args.step_cost}")
     if args.relabel_goals < 0:
         parser.error(f"--relabel-goals must be >= 0, got {args.relabel_goals}")
     if args.relabel_min_flow is not None and not (np.isfinite(args.relabel_min_flow) and args.relabel_min_flow >= 0):
@@ -387,7 +393,8 @@ def main(argv: list[str] | None = None) -> int:
     env_config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=legs,
                            executor=ExecutorConfig(proxy_dt=args.proxy_dt), task_overrides=tuple(overrides.items()),
                            executor_overrides=executor_overrides, start_phase=args.start_phase,
-                           start_checkpoint=str(args.start_checkpoint), relabel_info=args.relabel_goals > 0)
+                           start_checkpoint=str(args.start_checkpoint), relabel_info=args.relabel_goals > 0,
+                           step_cost=args.step_cost)
     motion_scale_m = env_config.executor_config().motion_scale_m
     checkpoint = args.out / "checkpoint"
     if args.resume and (checkpoint / "model.zip").exists():  # refused before any environment starts
@@ -398,7 +405,7 @@ def main(argv: list[str] | None = None) -> int:
             "start_phase": args.start_phase or None,
             "start_checkpoint": _sha256(Path(args.start_checkpoint)) if args.start_checkpoint else None,
             "executor": dataclasses.asdict(env_config.executor_config()),
-            "tip_shield": None if shield is None else shield.settings()})
+            "tip_shield": None if shield is None else shield.settings(), "step_cost": args.step_cost})
     prior, prior_checkpoint = None, None
     if args.prior is not None:  # refused before any environment starts
         if args.method not in ("ours", "ours-left-leg"):  # the baselines would stop being themselves
@@ -463,6 +470,7 @@ def main(argv: list[str] | None = None) -> int:
                 "path": str(prior_checkpoint), "sha256": _sha256(Path(prior_checkpoint))},
             "tip_shield": None if shield is None else shield.settings(),
             "relabel_goals": args.relabel_goals, "relabel_min_flow_m": args.relabel_min_flow,
+            "step_cost": args.step_cost,
             "init_from": None if args.init_from is None else {
                 "path": str(args.init_from), "sha256": _sha256(args.init_from)},
         }, indent=2))
