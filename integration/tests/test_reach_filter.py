@@ -20,6 +20,9 @@ class ScriptedReach:
         self.unreachable = set(unreachable)
         self.calls = []
 
+    def mean_flow(self):
+        return 0.12
+
     def reachable_actions(self, leg, point_indices, motions):
         assert motions.shape == (len(point_indices), 3)
         self.calls.append((leg, list(map(int, point_indices))))
@@ -128,3 +131,28 @@ def test_rollout_filter_replaces_only_unreachable_samples(policy, observation):
     stuck = RolloutReachFilter(nowhere, policy.legs, beta=0.05, motion_noise=0.0, seed=0)
     np.testing.assert_array_equal(stuck(vectors, choice), vectors)
     assert stuck.kept_unreachable == 2
+
+
+def test_rollout_filter_reports_each_replaced_action_with_the_reward_of_an_unreachable_step(policy, observation):
+    scores, motions = scored_maps(policy, observation)
+    choice = pcpolicy.maps.LocationChoice(point_index=np.array([3, 5]), leg_index=np.array([0, 1]),
+                                          motion=motions[[3, 5], [0, 1]], q_map=np.stack([scores, scores]),
+                                          motion_map=np.stack([motions, motions]))
+    vectors = np.stack([pcpolicy.spaces.encode_action(pcpolicy.Action(leg=policy.legs[leg], point_index=p,
+                                                                      motion=motions[p, leg]), policy.legs)
+                        for p, leg in ((3, 0), (5, 1))])
+    venv = ScriptedVecEnv([ScriptedReach([]), ScriptedReach([(p, "FR") for p in range(N)] + [(5, "FL")])])
+    rollout_filter = RolloutReachFilter(venv, policy.legs, beta=0.05, motion_noise=0.0, seed=0, refusal_cost=0.1)
+    rollout_filter(vectors, choice)
+    # env 1's sampled pair (point 5, FR) was refused: it is reported as it was sampled, with -flow - cost
+    [refused] = rollout_filter.last_refused
+    assert refused.env_index == 1 and refused.reward == pytest.approx(-0.12 - 0.1)
+    np.testing.assert_array_equal(refused.action, vectors[1])
+    rollout_filter(vectors[:1], choice)  # a call that replaces nothing reports nothing
+    assert rollout_filter.last_refused == []
+    # without a refusal cost nothing is reported; a bad cost is refused
+    plain = RolloutReachFilter(venv, policy.legs, beta=0.05, motion_noise=0.0, seed=0)
+    plain(vectors, choice)
+    assert plain.last_refused == []
+    with pytest.raises(ValueError, match="refusal_cost"):
+        RolloutReachFilter(venv, policy.legs, beta=0.05, motion_noise=0.0, seed=0, refusal_cost=float("nan"))

@@ -3,6 +3,7 @@
 import hashlib
 import json
 
+import numpy as np
 import pytest
 import torch
 
@@ -260,3 +261,22 @@ def test_step_cost_lowers_every_unfinished_steps_reward_is_recorded_and_checked_
             train.main(["--task", "box-push-fixed", "--steps", "2", "--out", str(tmp_path / "bad"),
                         f"--step-cost={bad}"])
         assert "--step-cost must be" in capsys.readouterr().err
+
+
+def test_store_refusals_stores_the_filters_refused_actions_and_needs_the_reach_filter(tmp_path, capsys):
+    out = tmp_path / "refusals"
+    _train(out, 6, "--reach-filter", "--store-refusals", "--buffer-size", "64")
+    assert json.loads((out / "train_config.json").read_text())["store_refusals"] is True
+    model = pcpolicy.HybridTD3.load_training_state(out / "checkpoint", None)
+    buffer = model.replay_buffer
+    stored = buffer.pos
+    assert not buffer.full
+    # a refused action is stored as a wasted step: back to the same observation; the 6 real steps are all there
+    points = buffer.observations["object_points"]
+    wasted = [bool(np.array_equal(buffer.next_observations["object_points"][r, 0], points[r, 0]))
+              for r in range(stored)]
+    assert stored - sum(wasted) == 6 and sum(wasted) > 0  # (seed 0 samples pairs the leg cannot reach)
+    assert all(buffer.rewards[r, 0] <= -0.05 for r in range(stored) if wasted[r])  # minus the flow and the penalty
+    with pytest.raises(SystemExit):
+        train.main(["--task", "box-push-fixed", "--steps", "2", "--out", str(tmp_path / "bad"), "--store-refusals"])
+    assert "--store-refusals stores the actions the rollout reach filter replaces" in capsys.readouterr().err

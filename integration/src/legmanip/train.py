@@ -125,10 +125,16 @@ class RolloutReachFilter:
     `draws` samples without replacement are tested in one call, the first reachable wins; failing that, the best
     reachable pair of the top `max_candidates`; failing that, the original action stays (and earns its penalty).
     The new pair's motion is the actor map's there plus the rollout's motion noise.
+
+    With `refusal_cost` (the env's unreachable penalty plus its step cost) each replaced action is reported in
+    `last_refused` (pcpolicy.RefusedAction) with the reward the env gives an unreachable step, minus the mean flow
+    now and that cost, for HybridTD3.store_refused_actions: otherwise the critic never sees a refused pair.
     """
 
     def __init__(self, venv, legs: tuple[str, ...], beta: float, motion_noise: float, seed: int, *,
-                 draws: int = 8, max_candidates: int = 32):
+                 draws: int = 8, max_candidates: int = 32, refusal_cost: float | None = None):
+        if refusal_cost is not None and not (np.isfinite(refusal_cost) and refusal_cost >= 0.0):
+            raise ValueError(f"refusal_cost must be a finite cost >= 0, got {refusal_cost}")
         self.venv = venv
         self.legs = legs
         self.beta = beta
@@ -136,7 +142,9 @@ class RolloutReachFilter:
         self.rng = np.random.default_rng(seed)
         self.draws = draws
         self.max_candidates = max_candidates
+        self.refusal_cost = refusal_cost
         self.replaced = self.kept_unreachable = 0
+        self.last_refused: list[pcpolicy.RefusedAction] = []
 
     def _reachable(self, env_index: int, leg: int, points: np.ndarray, motions: np.ndarray) -> np.ndarray:
         return np.asarray(self.venv.env_method("reachable_actions", self.legs[leg], points, motions,
@@ -144,6 +152,7 @@ class RolloutReachFilter:
 
     def __call__(self, vectors: np.ndarray, choice) -> np.ndarray:
         vectors = vectors.copy()
+        self.last_refused = []
         n_legs = choice.q_map.shape[2]
         for i, vector in enumerate(vectors):
             point, leg = int(vector[pc_spaces.POINT_INDEX_SLOT]), int(vector[pc_spaces.LEG_INDEX_SLOT])
@@ -169,6 +178,10 @@ class RolloutReachFilter:
             if found is None:
                 self.kept_unreachable += 1
                 continue
+            if self.refusal_cost is not None:
+                flow = float(self.venv.env_method("mean_flow", indices=[i])[0])
+                self.last_refused.append(pcpolicy.RefusedAction(env_index=i, action=vector.copy(),
+                                                                reward=-flow - self.refusal_cost))
             motion = motion_map[found[0], found[1]]
             if self.motion_noise > 0:
                 motion = np.clip(motion + self.rng.normal(0.0, self.motion_noise, size=3), -1.0, 1.0)
@@ -214,6 +227,8 @@ class TrainingCallback(BaseCallback):
             self.logger.record("rollout/prior_actions", self.model.prior_actions)
         if getattr(self.model, "goal_relabeller", None) is not None:
             self.logger.record("rollout/relabelled_transitions", self.model.relabelled_transitions)
+        if getattr(self.model, "store_refused_actions", False):
+            self.logger.record("rollout/refused_transitions", self.model.refused_transitions)
         if self.checkpoint_every and self.num_timesteps - self._last_checkpoint >= self.checkpoint_every:
             self._last_checkpoint = self.num_timesteps
             save_atomically(self.model, self.out / "checkpoint")
@@ -349,6 +364,11 @@ def main(argv: list[str] | None = None) -> int:
                         help="subtracted from the reward of every step that does not reach the goal "
                              "(EnvConfig.step_cost; 0, the default, is the paper's reward); recorded in "
                              "train_config.json and checked on --resume")
+    parser.add_argument("--store-refusals", action="store_true",
+                        help="with --reach-filter: each rollout action the filter replaces is also stored as the "
+                             "step it would have been, unreachable: back to the same observation, with the env's "
+                             "reward for it (pcpolicy HybridTD3.store_refused_actions), so that the critic learns "
+                             "which pairs the leg cannot reach. Recorded in train_config.json")
     parser.add_argument("--learner-threads", type=int, default=None,
                         help="torch threads for the gradient updates (default: every core; SB3 alternates "
                              "collecting and updating, so the env workers, one thread each, are idle then)")
@@ -373,6 +393,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("--prior-checkpoint names the policy of --prior flow; it needs --prior flow")
     if args.tip_shield and tip_shield_error(args.method):
         parser.error(tip_shield_error(args.method))
+    if args.store_refusals and not args.reach_filter:
+        parser.error("--store-refusals stores the actions the rollout reach filter replaces; it needs --reach-filter")
     if not (np.isfinite(args.step_cost) and args.step_cost >= 0.0):
         parser.error(f"--step-cost must be a finite number >= 0, got {args.step_cost}")
     if args.relabel_goals < 0:
@@ -470,7 +492,7 @@ def main(argv: list[str] | None = None) -> int:
                 "path": str(prior_checkpoint), "sha256": _sha256(Path(prior_checkpoint))},
             "tip_shield": None if shield is None else shield.settings(),
             "relabel_goals": args.relabel_goals, "relabel_min_flow_m": args.relabel_min_flow,
-            "step_cost": args.step_cost,
+            "step_cost": args.step_cost, "store_refusals": args.store_refusals,
             "init_from": None if args.init_from is None else {
                 "path": str(args.init_from), "sha256": _sha256(args.init_from)},
         }, indent=2))
@@ -480,8 +502,10 @@ def main(argv: list[str] | None = None) -> int:
         if args.method not in RANKED_METHODS:
             raise SystemExit(f"--reach-filter needs a method that ranks locations ({', '.join(RANKED_METHODS)}); "
                              f"{args.method} would stop being itself")
+        refusal_cost = env_config.unreachable_penalty + env_config.step_cost if args.store_refusals else None
         model.action_filter = RolloutReachFilter(env, legs, model.beta, model.config.exploration_noise,
-                                                 seed=args.seed + int(model.num_timesteps))
+                                                 seed=args.seed + int(model.num_timesteps), refusal_cost=refusal_cost)
+        model.store_refused_actions = args.store_refusals
     model.map_constraint = shield
     if args.relabel_goals > 0:
         model.goal_relabeller = FutureGoalRelabeller(args.relabel_goals, seed=args.seed + int(model.num_timesteps),

@@ -517,3 +517,76 @@ def test_a_bad_relabelled_transition_raises_naming_the_problem(bad, message):
     model.goal_relabeller = lambda episode: [("not", "a", "transition")]
     with pytest.raises(TypeError, match="RelabelledTransition"):
         model.learn(10)
+
+
+class _RefusingFilter:
+    """Refuses every exploring action at an even point, replacing it by the next point, and reports each refusal
+    with a marker reward."""
+
+    def __init__(self, reward=20.0):
+        self.reward, self.last_refused, self.calls = reward, [], 0
+
+    def __call__(self, vectors, choice):
+        from pcpolicy import RefusedAction
+
+        self.calls += 1
+        vectors, self.last_refused = vectors.copy(), []
+        for i, vector in enumerate(vectors):
+            if int(vector[0]) % 2 == 0:
+                self.last_refused.append(RefusedAction(env_index=i, action=vector.copy(), reward=self.reward))
+                vectors[i, 0] = vector[0] + 1
+        return vectors
+
+
+class _ReportingFilter:
+    """Changes no action and reports one given refusal at every call."""
+
+    def __init__(self, report):
+        self.report, self.last_refused = report, []
+
+    def __call__(self, vectors, choice):
+        self.last_refused = [self.report]
+        return vectors
+
+
+def test_refused_actions_are_stored_as_wasted_steps_beside_the_real_ones():
+    model, _ = _tiny_model(n_envs=2, learning_starts=4)
+    model.action_filter = refusing = _RefusingFilter()
+    model.store_refused_actions = True
+    model.learn(30)
+    buffer, stored = model.replay_buffer, model.replay_buffer.pos
+    refused = buffer.rewards[:stored] == 20.0
+    assert refusing.calls > 0 and refused.any()
+    assert (~refused).sum() == 30  # every real transition is there too
+    assert model.refused_transitions == refused.sum() and len(model._refused) < 2
+    for r, e in zip(*np.nonzero(refused), strict=True):
+        assert int(buffer.actions[r, e, 0]) % 2 == 0  # the refused pair, not its replacement
+        for name in buffer.observations:  # a wasted step: back to the observation it was refused at
+            np.testing.assert_array_equal(buffer.next_observations[name][r, e], buffer.observations[name][r, e])
+        for name in buffer.indices:
+            np.testing.assert_array_equal(buffer.next_indices[name][r, e], buffer.indices[name][r, e])
+        assert not buffer.dones[r, e] and not buffer.from_prior[r, e]
+    # executed actions are the replacements: no real transition acts at an even point after the warm-up
+    real_points = buffer.actions[:stored][~refused][:, 0].astype(int)
+    assert (real_points % 2 == 1).sum() >= refused.sum()
+
+
+def test_storing_refused_actions_needs_a_filter_that_reports_them_and_checks_them():
+    from pcpolicy import RefusedAction
+
+    model, _ = _tiny_model(n_envs=1, learning_starts=2)
+    model.action_filter = lambda vectors, choice: vectors
+    model.store_refused_actions = True
+    with pytest.raises(ValueError, match="last_refused"):
+        model.learn(6)
+    for bad, error, message in [
+        (RefusedAction(env_index=3, action=np.zeros(5), reward=0.0), ValueError, "env 3 of 1"),
+        (RefusedAction(env_index=0, action=np.zeros(4), reward=0.0), ValueError, r"finite \(5,\) action"),
+        (RefusedAction(env_index=0, action=np.zeros(5), reward=float("nan")), ValueError, "reward must be finite"),
+        (("not", "a", "refusal"), TypeError, "RefusedAction"),
+    ]:
+        model, _ = _tiny_model(n_envs=1, learning_starts=2)
+        model.action_filter = _ReportingFilter(bad)
+        model.store_refused_actions = True
+        with pytest.raises(error, match=message):
+            model.learn(6)

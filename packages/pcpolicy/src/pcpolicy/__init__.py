@@ -10,7 +10,7 @@ Public API:
     testing                                   -- PushBoxEnv, a small fast env speaking these spaces
 """
 
-__version__ = "0.1.10"
+__version__ = "0.1.11"
 
 from . import spaces  # noqa: E402
 from .config import (  # noqa: E402
@@ -38,6 +38,7 @@ from .td3 import (  # noqa: E402
     HybridReplayBuffer,
     HybridTD3,
     PointCloudTD3Policy,
+    RefusedAction,
     RelabelledTransition,
 )
 
@@ -55,6 +56,7 @@ __all__ = [
     "EpisodeTransition",
     "GoalRelabeller",
     "HybridTD3",
+    "RefusedAction",
     "RelabelledTransition",
     "HybridTD3Config",
     "HybridReplayBuffer",

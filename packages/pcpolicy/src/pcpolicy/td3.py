@@ -16,6 +16,10 @@ overridden extension points:
 * ``goal_relabeller`` (optional, not saved): when an episode ends, it returns the episode's transitions again
   under other goals (hindsight experience replay: new goal flows, rewards and ends, the same points and
   actions); they are stored beside the real ones, ``n_envs`` at a time.
+* ``store_refused_actions`` (optional, not saved): an action filter that replaces exploring actions the robot
+  cannot execute reports them (``last_refused``, a list of ``RefusedAction``); each is stored as the transition
+  it would have been: from its observation back to the same one (a wasted step), with the reward the filter
+  gives. Without them the critic never sees a refused pair and nothing stops its values there from drifting up.
 * ``train``: critic target = r + γ(1 - done) Σ softmax(min(Q1', Q2')/β) · min(Q1', Q2') over points and legs
   at the target actor's noisy per-point motions, clamped to ``q_clamp``; critic loss at the stored point, leg
   and motion; actor loss -Σ softmax(Q1/β) · Q1 over object points and legs (weights not differentiated);
@@ -108,6 +112,19 @@ class RelabelledTransition(NamedTuple):
     #: whether the new goal ends the episode here for good (reached, or a fall), or the time limit cuts it off
     terminated: bool
     truncated: bool
+
+
+class RefusedAction(NamedTuple):
+    """An exploring action the robot cannot execute, as an action filter reports it when it replaces the action.
+
+    Executed, it would change nothing but the step count: the env would give ``reward`` and the same observation.
+    """
+
+    #: which env of the vector the action was refused in
+    env_index: int
+    #: (5,) action vector [point, leg, motion x3]
+    action: np.ndarray
+    reward: float
 
 
 #: A goal relabeller: an ended episode's transitions in order -> transitions of that episode under other goals.
@@ -457,8 +474,15 @@ class HybridTD3(TD3):
         self.goal_relabeller: GoalRelabeller | None = None
         self.relabelled_transitions = 0
         self._episodes: dict[int, list[tuple[EpisodeTransition, IndexArrays, IndexArrays]]] = {}
-        self._relabelled: list[tuple[dict[str, np.ndarray], dict[str, np.ndarray], np.ndarray, RelabelledTransition,
-                                     IndexArrays, IndexArrays]] = []
+        # (observation, next observation, action, reward, terminated, truncated, indices, next indices) each
+        self._relabelled: list[tuple] = []
+        #: Whether the exploring actions the action filter refused (its ``last_refused`` after each call, a list
+        #: of RefusedAction) are stored as wasted steps: from their observation back to it, not done, with the
+        #: filter's reward; n_envs at a time, never marked as the prior's. Not saved; fewer than n_envs waiting
+        #: are not in a checkpoint. ``refused_transitions`` counts those stored in this process.
+        self.store_refused_actions = False
+        self.refused_transitions = 0
+        self._refused: list[tuple] = []
         self._last_from_prior: np.ndarray | None = None
         self._bc_losses: list[float] = []
         self._margin_losses: list[float] = []
@@ -595,6 +619,8 @@ class HybridTD3(TD3):
             vectors = encode_choice(choice)
             if self.action_filter is not None:
                 vectors = np.asarray(self.action_filter(vectors, choice), dtype=np.float32)
+                if self.store_refused_actions:
+                    self._store_refused(observations, self._last_obs_indices)  # type: ignore[arg-type]
         self._last_from_prior = np.zeros(n_envs, dtype=bool)
         if self.behaviour_prior is not None and self.prior_fraction > 0.0:
             vectors, self._last_from_prior = self._prior_actions(observations, vectors)  # type: ignore[arg-type]
@@ -619,6 +645,32 @@ class HybridTD3(TD3):
             vectors[i] = vector
             self.prior_actions += 1
         return vectors, chosen
+
+    def _store_refused(self, observations: dict[str, np.ndarray], indices: IndexArrays) -> None:
+        """Queues the action filter's refused actions as wasted steps and stores them n_envs at a time."""
+        refused = getattr(self.action_filter, "last_refused", None)
+        if refused is None:
+            raise ValueError("store_refused_actions needs an action filter that reports the actions it refused "
+                             "(a last_refused list of RefusedAction)")
+        for item in refused:
+            if not isinstance(item, RefusedAction):
+                raise TypeError(f"the action filter's last_refused must hold RefusedAction, got {type(item)}")
+            if not 0 <= item.env_index < self.n_envs:
+                raise ValueError(f"a refused action names env {item.env_index} of {self.n_envs}")
+            action = np.asarray(item.action, dtype=np.float32)
+            if action.shape != (5,) or not np.all(np.isfinite(action)):
+                raise ValueError(f"a refused action must be a finite (5,) action vector, got {action}")
+            if not np.isfinite(item.reward):
+                raise ValueError(f"a refused action's reward must be finite, got {item.reward}")
+            i = item.env_index
+            observation = {key: np.array(value[i], copy=True) for key, value in observations.items()}
+            step_indices = {key: value[i].copy() for key, value in indices.items()}
+            self._refused.append((observation, observation, action, float(item.reward), False, False,
+                                  step_indices, step_indices))
+        while len(self._refused) >= self.n_envs:
+            batch, self._refused = self._refused[: self.n_envs], self._refused[self.n_envs:]
+            self._add_extra_transitions(self.replay_buffer, batch)  # type: ignore[arg-type]
+            self.refused_transitions += len(batch)
 
     def _store_transition(
         self,
@@ -722,22 +774,27 @@ class HybridTD3(TD3):
             observation = dict(original.observation) | {"goal_flow": np.asarray(relabelled.goal_flow, np.float32)}
             next_observation = dict(original.next_observation) | {
                 "goal_flow": np.asarray(relabelled.next_goal_flow, np.float32)}
-            self._relabelled.append((observation, next_observation, original.action, relabelled, indices,
-                                     next_indices))
+            self._relabelled.append((observation, next_observation, original.action, relabelled.reward,
+                                     relabelled.terminated, relabelled.truncated, indices, next_indices))
 
     def _add_relabelled(self, replay_buffer: HybridReplayBuffer, batch: list) -> None:
         """Stores n_envs relabelled transitions as one vector step (never marked as the prior's)."""
+        self._add_extra_transitions(replay_buffer, batch)
+        self.relabelled_transitions += len(batch)
+
+    @staticmethod
+    def _add_extra_transitions(replay_buffer: HybridReplayBuffer, batch: list) -> None:
+        """Stores n_envs transitions that no env step produced as one vector step, never marked as the prior's.
+        Each item: (observation, next observation, action, reward, terminated, truncated, indices, next indices)."""
         def stack(position: int) -> dict[str, np.ndarray]:
             return {key: np.stack([item[position][key] for item in batch]) for key in batch[0][position]}
 
-        labels = [item[3] for item in batch]
         replay_buffer.add(
             stack(0), stack(1), np.stack([item[2] for item in batch]),
-            np.array([label.reward for label in labels], dtype=np.float32),
-            np.array([label.terminated or label.truncated for label in labels]),
-            [{"TimeLimit.truncated": label.truncated} for label in labels],
-            obs_indices=stack(4), next_obs_indices=stack(5), from_prior=np.zeros(len(batch), dtype=bool))
-        self.relabelled_transitions += len(batch)
+            np.array([item[3] for item in batch], dtype=np.float32),
+            np.array([item[4] or item[5] for item in batch]),
+            [{"TimeLimit.truncated": item[5]} for item in batch],
+            obs_indices=stack(6), next_obs_indices=stack(7), from_prior=np.zeros(len(batch), dtype=bool))
 
     def predict(  # type: ignore[override]
         self,
@@ -918,7 +975,8 @@ class HybridTD3(TD3):
         # The rollout hooks and the prior's settings belong to a run, not to the model: set them after loading.
         return [*super()._excluded_save_params(), "_last_obs_indices", "action_filter", "behaviour_prior",
                 "prior_bc_weight", "prior_margin_weight", "prior_margin", "_last_from_prior", "_bc_losses",
-                "_margin_losses", "map_constraint", "goal_relabeller", "_episodes", "_relabelled"]
+                "_margin_losses", "map_constraint", "goal_relabeller", "_episodes", "_relabelled",
+                "store_refused_actions", "refused_transitions", "_refused"]
 
     def to_policy(self) -> Any:
         """Inference :class:`pcpolicy.Policy` with a copy of the current actor and critic, acting under this
