@@ -108,7 +108,9 @@ class ScriptedVecEnv:
         return [getattr(self.envs[i], name)(*args) for i in indices]
 
 
-def test_rollout_filter_replaces_only_unreachable_samples(policy, observation):
+def _two_env_rollout(policy, observation):
+    """Returns (motions (N, L, 3), a two-env LocationChoice, its action vectors (2, 5)): env 0 samples point 3 on
+    the first leg, env 1 point 5 on the second, both at the actor's motion."""
     scores, motions = scored_maps(policy, observation)
     choice = pcpolicy.maps.LocationChoice(point_index=np.array([3, 5]), leg_index=np.array([0, 1]),
                                           motion=motions[[3, 5], [0, 1]], q_map=np.stack([scores, scores]),
@@ -116,6 +118,11 @@ def test_rollout_filter_replaces_only_unreachable_samples(policy, observation):
     vectors = np.stack([pcpolicy.spaces.encode_action(pcpolicy.Action(leg=policy.legs[leg], point_index=p,
                                                                       motion=motions[p, leg]), policy.legs)
                         for p, leg in ((3, 0), (5, 1))])
+    return motions, choice, vectors
+
+
+def test_rollout_filter_replaces_only_unreachable_samples(policy, observation):
+    motions, choice, vectors = _two_env_rollout(policy, observation)
     # env 0 can reach everything; env 1 nothing on FR and not point 5 on FL
     blocked = [(p, "FR") for p in range(N)] + [(5, "FL")]
     venv = ScriptedVecEnv([ScriptedReach([]), ScriptedReach(blocked)])
@@ -134,13 +141,7 @@ def test_rollout_filter_replaces_only_unreachable_samples(policy, observation):
 
 
 def test_rollout_filter_reports_each_replaced_action_with_the_reward_of_an_unreachable_step(policy, observation):
-    scores, motions = scored_maps(policy, observation)
-    choice = pcpolicy.maps.LocationChoice(point_index=np.array([3, 5]), leg_index=np.array([0, 1]),
-                                          motion=motions[[3, 5], [0, 1]], q_map=np.stack([scores, scores]),
-                                          motion_map=np.stack([motions, motions]))
-    vectors = np.stack([pcpolicy.spaces.encode_action(pcpolicy.Action(leg=policy.legs[leg], point_index=p,
-                                                                      motion=motions[p, leg]), policy.legs)
-                        for p, leg in ((3, 0), (5, 1))])
+    _, choice, vectors = _two_env_rollout(policy, observation)
     venv = ScriptedVecEnv([ScriptedReach([]), ScriptedReach([(p, "FR") for p in range(N)] + [(5, "FL")])])
     rollout_filter = RolloutReachFilter(venv, policy.legs, beta=0.05, motion_noise=0.0, seed=0, refusal_cost=0.1)
     rollout_filter(vectors, choice)
