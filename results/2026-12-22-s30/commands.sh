@@ -34,3 +34,8 @@ OMP_NUM_THREADS=1 $lm train --task box-flip-push --method ours --fidelity full -
   --reach-filter --learner-threads 1 --init-from integration/src/legmanip/checkpoints/box-flip-push__ours.pt \
   --prior low-push --prior-fraction 0.25 --prior-bc-weight 1.0 --prior-margin-weight 1.0 --tip-shield \
   --executor reach_crouch_m=0.05 --executor contact_standoff_m=0.023 --store-refusals
+# The location mass on unreachable pairs, on the bundled policy's seed-1 multi-push-fixed observations
+B=integration/src/legmanip/checkpoints
+OMP_NUM_THREADS=1 .venv/bin/python results/2026-12-22-s30/probe/unreachable_mass.py 40 1 bundled=$B/multi-push-random__ours.pt \
+  refuse2000=runs/mpr_refuse/policies/policy_0002000.pt cost2000=runs/mpr_cost/policies/policy_0002000.pt \
+  her2000=runs/mpr_her/policies/policy_0002000.pt > results/2026-12-22-s30/probe/unreachable_mass_mpf_seed1.jsonl
