@@ -51,6 +51,8 @@ def test_a_step_cost_is_paid_by_unfinished_steps_only():
     _, reward, terminated, _, info = env.step(pcpolicy.spaces.encode_action(action, ("FL",)))
     assert not info["is_success"] and not terminated
     assert reward == pytest.approx(-info["mean_flow_m"] - 0.1)
+    # a step at an unreachable contact would move nothing: minus the flow now, the penalty and the cost
+    assert env.unreachable_step_reward() == pytest.approx(-env.mean_flow() - 0.05 - 0.1)
     env.close()
     with pytest.raises(ValueError, match="step_cost"):
         EnvConfig(step_cost=-0.1)

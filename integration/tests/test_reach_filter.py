@@ -16,12 +16,13 @@ N = 64
 class ScriptedReach:
     """Stands in for the env: pairs in `unreachable` {(point, leg_name)} fail, all others pass."""
 
-    def __init__(self, unreachable):
+    def __init__(self, unreachable, unreachable_reward=-0.12 - 0.1):
         self.unreachable = set(unreachable)
+        self.unreachable_reward = unreachable_reward
         self.calls = []
 
-    def mean_flow(self):
-        return 0.12
+    def unreachable_step_reward(self):
+        return self.unreachable_reward
 
     def reachable_actions(self, leg, point_indices, motions):
         assert motions.shape == (len(point_indices), 3)
@@ -143,17 +144,21 @@ def test_rollout_filter_replaces_only_unreachable_samples(policy, observation):
 def test_rollout_filter_reports_each_replaced_action_with_the_reward_of_an_unreachable_step(policy, observation):
     _, choice, vectors = _two_env_rollout(policy, observation)
     venv = ScriptedVecEnv([ScriptedReach([]), ScriptedReach([(p, "FR") for p in range(N)] + [(5, "FL")])])
-    rollout_filter = RolloutReachFilter(venv, policy.legs, beta=0.05, motion_noise=0.0, seed=0, refusal_cost=0.1)
+    rollout_filter = RolloutReachFilter(venv, policy.legs, beta=0.05, motion_noise=0.0, seed=0, report_refusals=True)
     rollout_filter(vectors, choice)
-    # env 1's sampled pair (point 5, FR) was refused: it is reported as it was sampled, with -flow - cost
+    # env 1's sampled pair (point 5, FR) was refused: it is reported as it was sampled, with the env's reward for
+    # an unreachable step (-flow - penalty - step cost: the scripted env's 0.12 m and 0.1)
     [refused] = rollout_filter.last_refused
     assert refused.env_index == 1 and refused.reward == pytest.approx(-0.12 - 0.1)
     np.testing.assert_array_equal(refused.action, vectors[1])
     rollout_filter(vectors[:1], choice)  # a call that replaces nothing reports nothing
     assert rollout_filter.last_refused == []
-    # without a refusal cost nothing is reported; a bad cost is refused
+    # without report_refusals nothing is reported; a non-finite reward from the env is refused
     plain = RolloutReachFilter(venv, policy.legs, beta=0.05, motion_noise=0.0, seed=0)
     plain(vectors, choice)
     assert plain.last_refused == []
-    with pytest.raises(ValueError, match="refusal_cost"):
-        RolloutReachFilter(venv, policy.legs, beta=0.05, motion_noise=0.0, seed=0, refusal_cost=float("nan"))
+    broken = ScriptedVecEnv([ScriptedReach([]), ScriptedReach([(5, "FL")] + [(p, "FR") for p in range(N)],
+                                                              unreachable_reward=float("nan"))])
+    with pytest.raises(ValueError, match="non-finite reward"):
+        RolloutReachFilter(broken, policy.legs, beta=0.05, motion_noise=0.0, seed=0, report_refusals=True)(
+            vectors, choice)

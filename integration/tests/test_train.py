@@ -19,6 +19,14 @@ def _train(out, steps, *extra):
     assert train.main(args) == 0
 
 
+def _assert_refused(tmp_path, capsys, flag, values):
+    """Each value of `flag` is refused before training, with a message naming the flag."""
+    for bad in values:
+        with pytest.raises(SystemExit):
+            train.main(["--task", "box-push-fixed", "--steps", "2", "--out", str(tmp_path / "bad"), f"{flag}={bad}"])
+        assert f"{flag} must be" in capsys.readouterr().err
+
+
 def test_training_checkpoints_and_resumes_without_loss(tmp_path, capsys):
     out = tmp_path / "run"
     _train(out, 4)
@@ -134,11 +142,7 @@ def test_learning_rate_sets_a_fresh_runs_step_size_is_recorded_and_bad_rates_are
     assert pcpolicy.HybridTD3.load_training_state(out / "checkpoint", None).config.learning_rate == 3e-5
     _train(tmp_path / "default", 2)
     assert json.loads((tmp_path / "default" / "train_config.json").read_text())["learning_rate"] == 1e-4
-    for bad in ("0", "-1e-4", "nan", "2"):
-        with pytest.raises(SystemExit):
-            train.main(["--task", "box-push-fixed", "--steps", "2", "--out", str(tmp_path / "bad"),
-                        f"--learning-rate={bad}"])
-        assert "--learning-rate must be" in capsys.readouterr().err
+    _assert_refused(tmp_path, capsys, "--learning-rate", ("0", "-1e-4", "nan", "2"))
 
 
 def test_planning_prior_fills_its_share_of_the_rollout_and_is_recorded(tmp_path, capsys):
@@ -256,11 +260,7 @@ def test_step_cost_lowers_every_unfinished_steps_reward_is_recorded_and_checked_
     assert len(rewards) == 4 and all(r <= -0.1 or r > -0.03 for r in rewards), rewards
     with pytest.raises(SystemExit, match=r"step_cost: 0\.1 -> 0\.0"):
         _train(out, 6, "--resume")
-    for bad in ("-0.1", "nan", "inf"):
-        with pytest.raises(SystemExit):
-            train.main(["--task", "box-push-fixed", "--steps", "2", "--out", str(tmp_path / "bad"),
-                        f"--step-cost={bad}"])
-        assert "--step-cost must be" in capsys.readouterr().err
+    _assert_refused(tmp_path, capsys, "--step-cost", ("-0.1", "nan", "inf"))
 
 
 def test_store_refusals_stores_the_filters_refused_actions_and_needs_the_reach_filter(tmp_path, capsys):

@@ -96,6 +96,12 @@ class EnvConfig:
         return executor_config_for(self.executor, self.task_config(), self.executor_overrides)
 
 
+def step_reward(flow_m: float, penalty: float, success: bool, step_cost: float) -> float:
+    """Returns a step's reward: minus the mean flow after it (m) and its penalty, and minus `step_cost` unless it
+    reached the goal (EnvConfig.step_cost). The env, the relabeller and the rollout's refused actions share it."""
+    return -flow_m - penalty - (0.0 if success else step_cost)
+
+
 def executor_config_for(config: ExecutorConfig, task: TaskConfig,
                         overrides: tuple[tuple[str, object], ...] = ()) -> ExecutorConfig:
     """Returns `config` with the task's executor overrides applied, then `overrides` (the caller's, which win)."""
@@ -219,6 +225,11 @@ class LegManipEnv(gym.Env):
         scene = self.scene
         return mean_flow(scene.model_points, scene.sim.object_pose(scene.object_name), scene.goal_pose)
 
+    def unreachable_step_reward(self) -> float:
+        """Returns the reward a step at an unreachable contact would get now: it moves nothing, so minus the current
+        mean flow, the unreachable penalty and the step cost (the episode cannot be won, or it would have ended)."""
+        return step_reward(self.mean_flow(), self.config.unreachable_penalty, False, self.config.step_cost)
+
     # ----------------------------------------------------------------- gym API
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         """Draws an episode (seeded), builds its scene, readies the robot and returns the first observation."""
@@ -264,7 +275,7 @@ class LegManipEnv(gym.Env):
         penalty = (self.config.unreachable_penalty if result.unreachable else 0.0) + (
             self.config.fall_penalty if result.fell else 0.0)
         success = flow < self.task.success_mean_flow_m
-        reward = -flow - penalty - (0.0 if success else self.config.step_cost)
+        reward = step_reward(flow, penalty, success, self.config.step_cost)
         try:
             self._observation = self._observe()
             lost_sight = False

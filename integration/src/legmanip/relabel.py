@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 import pcpolicy
+from legmanip.env import step_reward
 from legmanip.flow import mean_flow, relative_goal_base
 from legmanip.perception import observation_flow
 
@@ -41,7 +42,7 @@ def relabel_step(transition: pcpolicy.EpisodeTransition, step: int, goal_pose: n
     reached = mean_flow(record["model_points"], record["object_pose"], goal_pose)
     success = reached < threshold
     terminated = bool(success or record["ends_episode"])
-    reward = -reached - record["penalty"] - (0.0 if success else record["step_cost"])
+    reward = step_reward(reached, record["penalty"], success, record["step_cost"])
     return pcpolicy.RelabelledTransition(step=step, goal_flow=flow, next_goal_flow=next_flow,
                                          reward=reward, terminated=terminated,
                                          truncated=bool(last and not terminated))

@@ -126,15 +126,13 @@ class RolloutReachFilter:
     reachable pair of the top `max_candidates`; failing that, the original action stays (and earns its penalty).
     The new pair's motion is the actor map's there plus the rollout's motion noise.
 
-    With `refusal_cost` (the env's unreachable penalty plus its step cost) each replaced action is reported in
-    `last_refused` (pcpolicy.RefusedAction) with the reward the env gives an unreachable step, minus the mean flow
-    now and that cost, for HybridTD3.store_refused_actions: otherwise the critic never sees a refused pair.
+    With `report_refusals` each replaced action is reported in `last_refused` (pcpolicy.RefusedAction) with the
+    reward the env would give it (LegManipEnv.unreachable_step_reward), for HybridTD3.store_refused_actions:
+    otherwise the critic never sees a refused pair.
     """
 
     def __init__(self, venv, legs: tuple[str, ...], beta: float, motion_noise: float, seed: int, *,
-                 draws: int = 8, max_candidates: int = 32, refusal_cost: float | None = None):
-        if refusal_cost is not None and not (np.isfinite(refusal_cost) and refusal_cost >= 0.0):
-            raise ValueError(f"refusal_cost must be a finite cost >= 0, got {refusal_cost}")
+                 draws: int = 8, max_candidates: int = 32, report_refusals: bool = False):
         self.venv = venv
         self.legs = legs
         self.beta = beta
@@ -142,7 +140,7 @@ class RolloutReachFilter:
         self.rng = np.random.default_rng(seed)
         self.draws = draws
         self.max_candidates = max_candidates
-        self.refusal_cost = refusal_cost
+        self.report_refusals = report_refusals
         self.replaced = self.kept_unreachable = 0
         self.last_refused: list[pcpolicy.RefusedAction] = []
 
@@ -178,10 +176,11 @@ class RolloutReachFilter:
             if found is None:
                 self.kept_unreachable += 1
                 continue
-            if self.refusal_cost is not None:
-                flow = float(self.venv.env_method("mean_flow", indices=[i])[0])
-                self.last_refused.append(pcpolicy.RefusedAction(env_index=i, action=vector.copy(),
-                                                                reward=-flow - self.refusal_cost))
+            if self.report_refusals:
+                reward = float(self.venv.env_method("unreachable_step_reward", indices=[i])[0])
+                if not np.isfinite(reward):
+                    raise ValueError(f"env {i} gave a non-finite reward {reward} for an unreachable step")
+                self.last_refused.append(pcpolicy.RefusedAction(env_index=i, action=vector.copy(), reward=reward))
             motion = motion_map[found[0], found[1]]
             if self.motion_noise > 0:
                 motion = np.clip(motion + self.rng.normal(0.0, self.motion_noise, size=3), -1.0, 1.0)
@@ -502,9 +501,9 @@ def main(argv: list[str] | None = None) -> int:
         if args.method not in RANKED_METHODS:
             raise SystemExit(f"--reach-filter needs a method that ranks locations ({', '.join(RANKED_METHODS)}); "
                              f"{args.method} would stop being itself")
-        refusal_cost = env_config.unreachable_penalty + env_config.step_cost if args.store_refusals else None
         model.action_filter = RolloutReachFilter(env, legs, model.beta, model.config.exploration_noise,
-                                                 seed=args.seed + int(model.num_timesteps), refusal_cost=refusal_cost)
+                                                 seed=args.seed + int(model.num_timesteps),
+                                                 report_refusals=args.store_refusals)
         model.store_refused_actions = args.store_refusals
     model.map_constraint = shield
     if args.relabel_goals > 0:
