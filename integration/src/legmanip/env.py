@@ -15,7 +15,7 @@ import numpy as np
 
 import legsim
 import pcpolicy
-from legmanip.executor import ExecutorConfig, PrimitiveResult, make_executor
+from legmanip.executor import ExecutorConfig, PrimitiveResult, make_executor, to_controller_state
 from legmanip.flow import mean_flow, residual_tilt_deg
 from legmanip.perception import (
     PerceptionConfig,
@@ -218,6 +218,11 @@ class LegManipEnv(gym.Env):
         contacts = self._observation.object_points[indices].astype(np.float64)
         pushes = np.asarray(motions, dtype=np.float64) * executor.config.motion_scale_m
         return executor.reachable(self.scene, leg, contacts, pushes)
+
+    def robot_state(self):
+        """Returns the robot's state now as legctl reads it (legctl.RobotState: world frame, m, rad)."""
+        self._require_episode()
+        return to_controller_state(self.scene.sim.state())
 
     def mean_flow(self) -> float:
         """Returns the object's current mean flow to its goal (m), from the simulator's ground truth."""

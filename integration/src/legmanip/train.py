@@ -27,9 +27,10 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 import pcpolicy
 from legmanip.env import START_PHASES, EnvConfig, LegManipEnv, parse_executor_overrides
 from legmanip.evaluate import bundled_checkpoint, make_policy, run_episodes, summarise, with_reach_filter
-from legmanip.executor import ExecutorConfig
+from legmanip.executor import ExecutorConfig, make_executor
 from legmanip.methods import RANKED_METHODS, TRAINABLE_METHODS, method_legs, tip_shield_error
 from legmanip.reach_filter import ReachabilityFilter, first_reachable
+from legmanip.reach_map import DEFAULT_RESOLUTION_M, ReachGrid, ReachMapConstraint
 from legmanip.relabel import FutureGoalRelabeller
 from legmanip.tasks import parse_task_overrides
 from legmanip.tip_shield import TipShieldConstraint
@@ -222,6 +223,9 @@ class TrainingCallback(BaseCallback):
         if isinstance(reach_filter, RolloutReachFilter):
             self.logger.record("rollout/reach_replaced", reach_filter.replaced)
             self.logger.record("rollout/reach_kept_unreachable", reach_filter.kept_unreachable)
+        mask = getattr(self.model, "map_constraint", None)
+        if isinstance(mask, ReachMapConstraint) and mask.calls:
+            self.logger.record("train/reach_mask_fallback_share", mask.fallbacks / mask.calls)
         if getattr(self.model, "behaviour_prior", None) is not None:
             self.logger.record("rollout/prior_actions", self.model.prior_actions)
         if getattr(self.model, "goal_relabeller", None) is not None:
@@ -248,6 +252,8 @@ class TrainingCallback(BaseCallback):
         outcomes = run_episodes(env, policy, self.eval_episodes, seed=10_000 + self.seed)
         env.close()
         constraint = self.model.map_constraint
+        if isinstance(constraint, ReachMapConstraint):
+            constraint = constraint.inner
         result = summarise(outcomes, steps=int(self.num_timesteps), reach_filter=isinstance(policy, ReachabilityFilter),
                            tip_shield=constraint.settings() if isinstance(constraint, TipShieldConstraint) else None)
         self.logger.record("eval/success_rate", result["success_rate"])
@@ -368,6 +374,14 @@ def main(argv: list[str] | None = None) -> int:
                              "step it would have been, unreachable: back to the same observation, with the env's "
                              "reward for it (pcpolicy HybridTD3.store_refused_actions), so that the critic learns "
                              "which pairs the leg cannot reach. Recorded in train_config.json")
+    parser.add_argument("--reach-mask", type=float, nargs="?", const=DEFAULT_RESOLUTION_M, default=None,
+                        metavar="CELL_M",
+                        help="weigh only pairs the leg can reach in the rollout's softmax, the TD target and the "
+                             "actor loss (legmanip.reach_map.ReachMapConstraint as HybridTD3.map_constraint, inside "
+                             "the tip shield's when both are on): the legs' reach tabulated at the stand of a reset "
+                             f"episode in cells of CELL_M (default {DEFAULT_RESOLUTION_M} m), built at the first "
+                             "start (about 45 s a crouch level at 1 cm) and kept in RUN/reach_grid.npz. Recorded in "
+                             "train_config.json and checked on --resume")
     parser.add_argument("--learner-threads", type=int, default=None,
                         help="torch threads for the gradient updates (default: every core; SB3 alternates "
                              "collecting and updating, so the env workers, one thread each, are idle then)")
@@ -392,6 +406,11 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("--prior-checkpoint names the policy of --prior flow; it needs --prior flow")
     if args.tip_shield and tip_shield_error(args.method):
         parser.error(tip_shield_error(args.method))
+    if args.reach_mask is not None and not (np.isfinite(args.reach_mask) and args.reach_mask > 0.0):
+        parser.error(f"--reach-mask must be a positive cell size (m), got {args.reach_mask}")
+    if args.reach_mask is not None and args.method not in RANKED_METHODS:
+        parser.error(f"--reach-mask needs a method that ranks locations ({', '.join(RANKED_METHODS)}); "
+                     f"{args.method} would stop being itself")
     if args.store_refusals and not args.reach_filter:
         parser.error("--store-refusals stores the actions the rollout reach filter replaces; it needs --reach-filter")
     if not (np.isfinite(args.step_cost) and args.step_cost >= 0.0):
@@ -426,7 +445,8 @@ def main(argv: list[str] | None = None) -> int:
             "start_phase": args.start_phase or None,
             "start_checkpoint": _sha256(Path(args.start_checkpoint)) if args.start_checkpoint else None,
             "executor": dataclasses.asdict(env_config.executor_config()),
-            "tip_shield": None if shield is None else shield.settings(), "step_cost": args.step_cost})
+            "tip_shield": None if shield is None else shield.settings(), "step_cost": args.step_cost,
+            "reach_mask_m": args.reach_mask})
     prior, prior_checkpoint = None, None
     if args.prior is not None:  # refused before any environment starts
         if args.method not in ("ours", "ours-left-leg"):  # the baselines would stop being themselves
@@ -491,7 +511,7 @@ def main(argv: list[str] | None = None) -> int:
                 "path": str(prior_checkpoint), "sha256": _sha256(Path(prior_checkpoint))},
             "tip_shield": None if shield is None else shield.settings(),
             "relabel_goals": args.relabel_goals, "relabel_min_flow_m": args.relabel_min_flow,
-            "step_cost": args.step_cost, "store_refusals": args.store_refusals,
+            "step_cost": args.step_cost, "store_refusals": args.store_refusals, "reach_mask_m": args.reach_mask,
             "init_from": None if args.init_from is None else {
                 "path": str(args.init_from), "sha256": _sha256(args.init_from)},
         }, indent=2))
@@ -506,6 +526,13 @@ def main(argv: list[str] | None = None) -> int:
                                                  report_refusals=args.store_refusals)
         model.store_refused_actions = args.store_refusals
     model.map_constraint = shield
+    if args.reach_mask is not None:
+        grid = _reach_grid(args.out / "reach_grid.npz", env_config, legs, args.seed, args.reach_mask)
+        executor = env_config.executor_config()
+        model.map_constraint = ReachMapConstraint(
+            grid, standoff_m=executor.contact_standoff_m, motion_scale_m=executor.motion_scale_m,
+            precontact_offset_m=make_executor(args.fidelity, executor).controller_config.precontact_offset,
+            inner=shield)
     if args.relabel_goals > 0:
         model.goal_relabeller = FutureGoalRelabeller(args.relabel_goals, seed=args.seed + int(model.num_timesteps),
                                                      min_goal_flow_m=args.relabel_min_flow)
@@ -526,6 +553,27 @@ def main(argv: list[str] | None = None) -> int:
     print(json.dumps({"policy": str(policy_path), "env_steps": int(model.num_timesteps),
                       "wall_s": round(time.perf_counter() - started, 1)}))
     return 0
+
+
+def _reach_grid(path: Path, env_config: EnvConfig, legs: tuple[str, ...], seed: int, cell_m: float) -> ReachGrid:
+    """Returns the run's ReachGrid: read from `path` when an earlier start built it, else built in cells of `cell_m`
+    (m) at the stand of the env's episode `seed` after reset and written there (so that a resumed run masks as
+    before)."""
+    if path.exists():
+        grid = ReachGrid.load(path)
+        if grid.legs != tuple(legs) or grid.resolution_m != cell_m:
+            raise SystemExit(f"{path} tabulates legs {grid.legs} in {grid.resolution_m} m cells; this run asks for "
+                             f"{tuple(legs)} in {cell_m} m cells")
+        return grid
+    env = LegManipEnv(env_config)
+    env.reset(seed=seed)
+    executor = env.executor
+    started = time.perf_counter()
+    grid = ReachGrid.build(executor.model, executor.controller_config, env.robot_state(), legs, resolution_m=cell_m)
+    env.close()
+    print(f"reach grid {grid.reached.shape} built in {time.perf_counter() - started:.0f} s", file=sys.stderr)
+    grid.save(path)
+    return grid
 
 
 def _logger(out: Path):

@@ -15,6 +15,7 @@ from legctl import (
     default_config,
     manipulation_pose,
     reachable_contacts,
+    reachable_points_by_crouch,
 )
 from legctl.state import matrix_to_quat, rpy_to_matrix, yaw_matrix
 
@@ -188,6 +189,34 @@ def test_a_crouch_reaches_a_far_low_contact_that_the_level_stance_cannot(model, 
     # what is out of reach even crouched says so, and how far short it is from the deepest crouch
     with pytest.raises(UnreachableError, match=r"trunk lowered 5.0 cm\): .* cm short"):
         manipulation_pose(model, crouching, state, "FL", np.array([0.7, 0.13, -0.25]), FORWARD_PUSH)
+
+
+def test_reach_per_crouch_level_rebuilds_reachable_contacts(model, fast_controller):
+    # a contact with its motion is reachable iff some crouch level reaches both its pre-contact point and itself
+    plant = KinematicPlant(model)
+    _run(plant, fast_controller, 0.05)
+    state = plant.state()
+    crouching = dataclasses.replace(fast_controller.config, reach_crouch=0.05)
+    rng = np.random.default_rng(3)
+    contacts = np.column_stack([rng.uniform(0.15, 0.55, 120), rng.uniform(-0.2, 0.25, 120),
+                                rng.uniform(-0.32, -0.05, 120)])
+    motions = rng.normal(size=(120, 3)) * 0.04
+    expected = reachable_contacts(model, crouching, state, "FL", contacts, motions)
+    assert 10 < expected.sum() < 110  # both answers are well represented
+    pre = contacts - crouching.precontact_offset * motions / np.linalg.norm(motions, axis=1, keepdims=True)
+    at_pre = reachable_points_by_crouch(model, crouching, state, "FL", pre)
+    at_contact = reachable_points_by_crouch(model, crouching, state, "FL", contacts)
+    assert at_pre.shape == at_contact.shape == (3, 120)
+    assert np.array_equal((at_pre & at_contact).any(axis=0), expected)
+    # the far low contact: out of the level stance's reach, in a crouch's
+    rows = reachable_points_by_crouch(model, crouching, state, "FL", FAR_LOW_CONTACT[None])[:, 0]
+    assert not rows[0] and rows[1:].any()
+    with pytest.raises(ValueError, match=r"\(K, 3\)"):
+        reachable_points_by_crouch(model, crouching, state, "FL", np.zeros(3))
+    with pytest.raises(ValueError, match="finite"):
+        reachable_points_by_crouch(model, crouching, state, "FL", np.full((1, 3), np.inf))
+    with pytest.raises(ValueError, match="manipulation leg"):
+        reachable_points_by_crouch(model, crouching, state, "RR", np.zeros((1, 3)))
 
 
 def test_the_fsm_crouches_to_push_a_far_low_contact_and_stands_back_up(model):

@@ -1,6 +1,6 @@
 """Loco-manipulation controller: kinematics, convex MPC, impedance control, gait, FSM, state estimation."""
 
-__version__ = "0.1.7"
+__version__ = "0.1.8"
 
 from . import state  # noqa: E402,F401
 from .controller import (  # noqa: E402
@@ -15,6 +15,7 @@ from .controller import (  # noqa: E402
     default_config,
     manipulation_pose,
     reachable_contacts,
+    reachable_points_by_crouch,
 )
 from .estimation import GroundTruthEstimator, KalmanConfig, KalmanEstimator  # noqa: E402
 from .gait import GaitConfig, GaitSchedule, bezier_swing, raibert_foothold  # noqa: E402
@@ -73,6 +74,7 @@ __all__ = [
     "approach_push_segments",
     "clearing_path",
     "reachable_contacts",
+    "reachable_points_by_crouch",
     "manipulation_pose",
     "crouch_levels",
     "default_foot_frames",

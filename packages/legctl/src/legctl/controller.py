@@ -300,6 +300,40 @@ def reachable_contacts(model: RobotModel, config: ControllerConfig, state: Robot
     return reachable
 
 
+def reachable_points_by_crouch(model: RobotModel, config: ControllerConfig, state: RobotState, leg: str,
+                               points_base: np.ndarray) -> np.ndarray:
+    """Returns (C, K) bool: whether `leg` reaches each of `points_base` (K, 3) (m, base frame of the four-leg stand
+    `state`) from the COM-shifted trunk pose of each crouch level of `crouch_levels(config)` (C of them; a row is
+    all False where that level's COM shift is infeasible, every row when the level one is, as in
+    `reachable_contacts`).
+
+    The leg's workspace after the COM shift, per crouch: a contact with its motion passes `reachable_contacts` iff,
+    at some level, both its pre-contact point and the contact are reached. Tabulating this on a grid gives a reach
+    test that needs no robot state at query time.
+    """
+    points = np.asarray(points_base, dtype=np.float64)
+    if points.ndim != 2 or points.shape[1] != 3:
+        raise ValueError(f"points_base must be (K, 3), got {points.shape}")
+    if not np.all(np.isfinite(points)):
+        raise ValueError("points_base must be finite")
+    if leg not in MANIPULATION_LEGS:
+        raise ValueError(f"manipulation leg must be one of {MANIPULATION_LEGS}, got {leg!r}")
+    levels = crouch_levels(config)
+    reached = np.zeros((len(levels), len(points)), dtype=bool)
+    points_w = state.base_pos + points @ state.rotation.T
+    for row, drop in enumerate(levels):
+        try:
+            pose = _crouched_com_shift(model, config, state, leg, drop)
+        except UnreachableError:
+            if drop == 0.0:
+                return reached
+            continue
+        rot_s = yaw_matrix(quat_to_rpy(pose.base_quat)[2])
+        for k, p in enumerate(points_w):
+            reached[row, k] = _first_missed(model, leg, pose, rot_s, [p]) is None
+    return reached
+
+
 class LocoManipController:
     """The FSM controller. Commands: stand(), manipulate(), lift_leg(), walk_to(); call step() every tick."""
 
