@@ -9,6 +9,7 @@ import pytest
 import torch
 
 import legctl
+import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
 from legmanip.executor import foot_centre_targets
 from legmanip.reach_map import ReachGrid, ReachMapConstraint
@@ -150,3 +151,72 @@ def test_training_with_the_mask_builds_the_grid_once_records_it_and_resume_needs
         with pytest.raises(SystemExit):
             train.main([*args[:3], method, *args[4:], "--out", str(tmp_path / "bad"), "--reach-mask", bad])
         assert "--reach-mask" in capsys.readouterr().err
+
+
+class _StandEnv:
+    """An env stand-in for the acting stack: the fixture's executor, every pair reachable by the true test."""
+
+    def __init__(self, executor):
+        self.executor = executor
+
+    def reachable_actions(self, leg, point_indices, motions):
+        return np.ones(len(point_indices), dtype=bool)
+
+
+def _far_and_near_observation(n):
+    """A cloud spread from 20 to 60 cm ahead (z from the ground at -0.28 m): the far part is out of reach."""
+    rng = np.random.default_rng(4)
+    points = rng.uniform([0.2, -0.05, -0.28], [0.6, 0.05, -0.20], size=(n, 3))
+    background = rng.uniform([0.2, -0.3, -0.29], [0.6, 0.3, -0.28], size=(n, 3))
+    return pcpolicy.Observation(object_points=points.astype(np.float32),
+                                background_points=background.astype(np.float32),
+                                goal_flow=np.tile(np.float32([0.15, 0.0, 0.0]), (n, 1)))
+
+
+def test_acting_under_the_mask_ranks_only_the_pairs_it_allows_with_or_without_the_shield(grid, stand):
+    from legmanip.evaluate import acting_stack
+    from legmanip.reach_filter import ReachabilityFilter, scored_maps
+    from legmanip.reach_map import ReachMasked
+
+    executor, _ = stand
+    n = 64
+    policy = pcpolicy.Policy.create(pcpolicy.HybridTD3Config(legs=("FL", "FR"), n_object=n, n_background=n), seed=0)
+    observation = _far_and_near_observation(n)
+    env = _StandEnv(executor)
+    stack = acting_stack(policy, "ours", env, tip_shield=False, reach_filter=True, reach_grid=grid)
+    assert isinstance(stack.policy, ReachabilityFilter) and isinstance(stack.policy.policy, ReachMasked)
+    scores, motions = scored_maps(stack.policy.policy, observation)
+    tensors = {"object_points": torch.tensor(observation.object_points[None], dtype=torch.float64)}
+    allowed = stack.reach_mask(tensors, torch.as_tensor(motions[None]))[1][0].numpy()
+    assert 0 < allowed.sum() < allowed.size  # the far points are ruled out, the near ones not
+    np.testing.assert_array_equal(np.isfinite(scores), allowed)
+    np.testing.assert_array_equal(scores[allowed], policy.maps(observation)[0][allowed])  # the critic's own values
+    action = stack.policy.act(observation)
+    assert allowed[action.point_index, policy.legs.index(action.leg)]
+    np.testing.assert_array_equal(stack.scorer.critic_map(observation), scores)
+    # under the shield too: the shield's copy scores under the mask around the shield's constraint
+    shielded = acting_stack(policy, "ours", env, tip_shield=True, reach_filter=True, reach_grid=grid)
+    assert shielded.shield.policy.map_constraint is shielded.reach_mask
+    assert shielded.reach_mask.inner is shielded.shield.constraint
+    shielded.policy.act(observation)
+    assert shielded.shield.stats()["acts"] == 1 and shielded.reach_mask.calls >= 1
+    with pytest.raises(ValueError, match="critic-map policy"):
+        acting_stack(pcpolicy.PlanningPolicy(legs=("FL", "FR")), "planning", env, tip_shield=False,
+                     reach_filter=True, reach_grid=grid)
+
+
+def test_eval_acts_under_a_saved_grid_and_records_it(grid, tmp_path):
+    import json
+
+    from legmanip import evaluate, report
+
+    grid.save(tmp_path / "grid.npz")
+    out = tmp_path / "eval.json"
+    assert evaluate.main(["--task", "box-push-fixed", "--method", "ours", "--fidelity", "proxy", "--episodes", "1",
+                          "--json", "--out", str(out), "--reach-mask", str(tmp_path / "grid.npz")]) == 0
+    result = json.loads(out.read_text())
+    mask = result["reach_mask"]
+    assert mask["grid_file"] == str(tmp_path / "grid.npz") and len(mask["grid_sha256"]) == 64
+    assert mask["observations"] >= result["mean_steps"] and mask["grid"]["resolution_m"] == CELL
+    assert mask["standoff_m"] == result["executor"]["contact_standoff_m"]
+    assert "(reach mask)" in report.method_label(result)

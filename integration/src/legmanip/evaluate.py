@@ -25,6 +25,7 @@ import ptreg
 from legmanip.env import START_PHASES, EnvConfig, LegManipEnv, check_executor_settings, parse_executor_overrides
 from legmanip.methods import METHODS, RANKED_METHODS, SHIELDED_METHODS, method_legs, tip_shield_error
 from legmanip.reach_filter import ReachabilityFilter
+from legmanip.reach_map import ReachGrid, ReachMapConstraint, ReachMasked, reach_constraint
 from legmanip.report import wilson_interval
 from legmanip.tasks import episodes, parse_task_overrides
 from legmanip.tip_shield import TipShield
@@ -107,20 +108,35 @@ def with_reach_filter(policy, method: str, env: LegManipEnv, enabled: bool):
 @dataclass(frozen=True)
 class ActingStack:
     """What acts in an env, outermost first: the policy that acts (behind the reachability filter where it is on),
-    the tip shield it acts under (None without), and the map that policy ranks by (a critic-map policy's
-    `critic_map`, shielded where the shield is on; None for a method without one)."""
+    the tip shield it acts under (None without), the map that policy ranks by (a critic-map policy's
+    `critic_map`, shielded or masked where the shield or the reach mask is on; None for a method without one), and
+    the reach mask it acts under (None without)."""
 
     policy: object
     shield: TipShield | None
     scorer: object | None
+    reach_mask: ReachMapConstraint | None = None
 
 
-def acting_stack(policy, method: str, env: LegManipEnv, *, tip_shield: bool, reach_filter: bool) -> ActingStack:
+def acting_stack(policy, method: str, env: LegManipEnv, *, tip_shield: bool, reach_filter: bool,
+                 reach_grid: ReachGrid | None = None) -> ActingStack:
     """Returns `policy` (from make_policy) as eval and the demo act with it: under the tip shield where
-    `tip_shield`, then behind the reachability filter where `reach_filter` and the method ranks locations."""
+    `tip_shield`, under the reach mask of `reach_grid` where one is given (for a policy trained with `legmanip train
+    --reach-mask`; around the shield's constraint), then behind the reachability filter where `reach_filter` and the
+    method ranks locations."""
     shield = TipShield(policy) if tip_shield else None
-    scorer = shield.policy if shield else policy if hasattr(policy, "critic_map") else None
-    return ActingStack(with_reach_filter(shield or policy, method, env, enabled=reach_filter), shield, scorer)
+    acting = shield or policy
+    mask = None
+    if reach_grid is not None:
+        if method not in RANKED_METHODS or not isinstance(policy, pcpolicy.Policy):
+            raise ValueError(f"a reach mask needs a critic-map policy ({', '.join(RANKED_METHODS)}), not {method}")
+        mask = reach_constraint(reach_grid, env.executor, inner=shield.constraint if shield else None)
+        if shield:
+            shield.policy.map_constraint = mask  # the shield's own copy scores under both, its counters kept
+        else:
+            acting = ReachMasked(policy, mask)
+    scorer = acting.policy if (shield or mask) else policy if hasattr(policy, "critic_map") else None
+    return ActingStack(with_reach_filter(acting, method, env, enabled=reach_filter), shield, scorer, mask)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -263,6 +279,10 @@ def main(argv: list[str] | None = None) -> int:
                              "(legmanip.tip_shield.TipShield; the setting of a policy trained with `legmanip train "
                              "--tip-shield`; a bundled policy whose record says it acts with the shield gets it "
                              "without the flag); recorded in the JSON, and the report keeps such rows apart")
+    parser.add_argument("--reach-mask", type=Path, default=None, metavar="GRID_NPZ",
+                        help="ours/ours-left-leg: rank only pairs this reach grid reaches (legmanip.reach_map."
+                             "ReachMasked; the setting of a policy trained with `legmanip train --reach-mask`, whose "
+                             "run keeps its grid in RUN/reach_grid.npz); recorded in the JSON")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
     parser.add_argument("--progress", action="store_true")
@@ -297,8 +317,10 @@ def main(argv: list[str] | None = None) -> int:
     env = LegManipEnv(config)
     policy = make_policy(args.method, args.task, args.checkpoint or bundled, args.seed,
                          env.executor_config.motion_scale_m)
-    stack = acting_stack(policy, args.method, env, tip_shield=tip_shield, reach_filter=not args.no_reach_filter)
-    policy, shield = stack.policy, stack.shield
+    grid = ReachGrid.load(args.reach_mask) if args.reach_mask else None
+    stack = acting_stack(policy, args.method, env, tip_shield=tip_shield, reach_filter=not args.no_reach_filter,
+                         reach_grid=grid)
+    policy, shield, mask = stack.policy, stack.shield, stack.reach_mask
     outcomes = run_episodes(env, policy, args.episodes, args.seed, progress=args.progress)
     env.close()
     filtered = isinstance(policy, ReachabilityFilter)
@@ -308,17 +330,23 @@ def main(argv: list[str] | None = None) -> int:
                        pose_source=args.pose_source, checkpoint=str(args.checkpoint) if args.checkpoint else None,
                        bundled_checkpoint=bundled.name if bundled else None,
                        # which file acted: a bundled name can ship another policy in a later release
-                       checkpoint_sha256=(hashlib.sha256(Path(args.checkpoint or bundled).read_bytes()).hexdigest()
-                                          if (args.checkpoint or bundled) else None),
+                       checkpoint_sha256=_sha256(args.checkpoint or bundled) if (args.checkpoint or bundled) else None,
                        lateral_offset_m=list(args.lateral_offset) if args.lateral_offset else None,
                        task_overrides=dict(task_overrides) or None, start_phase=args.start_phase or None,
                        start_checkpoint=args.start_checkpoint or None,
                        reach_filter=filtered, reach_filter_stats=policy.stats() if filtered else None,
                        executor_overrides=dict(executor_overrides) or None,
                        executor=dataclasses.asdict(env.executor_config), versions=component_versions(),
-                       tip_shield=None if shield is None else shield.constraint.settings() | shield.stats())
+                       tip_shield=None if shield is None else shield.constraint.settings() | shield.stats(),
+                       reach_mask=None if mask is None else {
+                           "grid_file": str(args.reach_mask), "grid_sha256": _sha256(args.reach_mask), **mask.settings(),
+                           "observations": mask.calls, "fallbacks": mask.fallbacks})
     emit_json(result, compact=args.json, out=args.out)
     return 0
+
+
+def _sha256(path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
 def emit_json(result: dict, *, compact: bool, out: Path | None) -> None:

@@ -12,17 +12,22 @@ each crouch level (`legctl.reachable_points_by_crouch`). `ReachMapConstraint` is
 (pcpolicy.maps.MapConstraint) that allows a pair when, at some crouch level, the grid reaches both the foot
 centre's target (the contact moved back by the standoff) and its pre-contact point, as the controller's test
 asks. Given to `HybridTD3.map_constraint` (`legmanip train --reach-mask`) the rollout, the TD target and the actor
-loss weigh reachable pairs only; the rollout and evaluation still check the true test.
+loss weigh reachable pairs only; the rollout and evaluation still check the true test. A policy trained so has
+never learned the values of the pairs the mask rules out, so it acts under the same mask (`ReachMasked`, `legmanip
+eval --reach-mask RUN/reach_grid.npz`).
 """
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 
 import numpy as np
 import torch
 
 import legctl
+import pcpolicy
+from pcpolicy.policy import as_observation
 from pcpolicy.spaces import OBJECT_POINTS
 
 #: The grid's default extent (base frame, m): from the ground (about 28 cm below the base) to above the tallest
@@ -169,3 +174,38 @@ class ReachMapConstraint:
         self.calls += int(allowed.shape[0])
         self.fallbacks += int(empty.sum())
         return motion, allowed
+
+
+def reach_constraint(grid: ReachGrid, executor, inner=None) -> ReachMapConstraint:
+    """Returns the ReachMapConstraint of `grid` with the standoff, pre-contact offset and motion scale `executor`
+    (a legmanip executor) acts with, around the map constraint `inner` (or none)."""
+    return ReachMapConstraint(grid, standoff_m=executor.config.contact_standoff_m,
+                              precontact_offset_m=executor.controller_config.precontact_offset,
+                              motion_scale_m=executor.config.motion_scale_m, inner=inner)
+
+
+class ReachMasked(pcpolicy.PointCloudPolicy):
+    """A critic-map policy acting under a ReachMapConstraint: it ranks only pairs the grid reaches.
+
+    policy: a pcpolicy.Policy whose location is the critic's; constraint: the ReachMapConstraint (its inner
+    constraint, if any, applies too). The networks are shared; only a copy of the policy acts under the mask.
+    """
+
+    def __init__(self, policy, constraint: ReachMapConstraint):
+        if not isinstance(policy, pcpolicy.Policy) or policy.config.location_policy == "random":
+            raise TypeError(f"ReachMasked needs a critic-map pcpolicy.Policy, got {type(policy).__name__}")
+        self.constraint = constraint
+        self.policy = copy.copy(policy)
+        self.policy.map_constraint = constraint
+        self.legs = policy.legs
+
+    def scored_maps(self, observation: pcpolicy.Observation) -> tuple[np.ndarray, np.ndarray]:
+        """Returns scores (N_o, L), -inf where the mask rules a pair out, and motions (N_o, L, 3)."""
+        scores, motions = self.policy.maps(as_observation(observation))
+        return scores.astype(np.float64), motions
+
+    def act(self, observation) -> pcpolicy.Action:
+        """The critic's best (point, leg) among the pairs the mask allows, and its motion."""
+        scores, motions = self.scored_maps(observation)
+        point, leg = np.unravel_index(int(np.argmax(scores)), scores.shape)
+        return pcpolicy.Action(leg=self.legs[int(leg)], point_index=int(point), motion=motions[point, leg])

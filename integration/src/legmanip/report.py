@@ -49,7 +49,7 @@ def load_results(paths: list[Path]) -> list[dict]:
 def method_label(result: dict) -> str:
     """Returns the method name, marked where the policy acted without the reachability filter it defaults to
     (results written before the filter existed carry no `reach_filter` key and are marked too), and tagged with
-    the checkpoint where it was not the bundled policy, with the tip shield where it acted under one, with the pose
+    the checkpoint where it was not the bundled policy, with the tip shield or reach mask where it acted under one, with the pose
     source where the goal flow came from the camera (`legmanip eval --pose-source`) and with the executor settings
     the run overrode. A bundled policy's tag notes an earlier file of its name (earlier_file_note):
     a name can hold another policy in a later release."""
@@ -58,6 +58,8 @@ def method_label(result: dict) -> str:
         label += " (no reach filter)"
     if result.get("tip_shield"):  # acted under legmanip.tip_shield.TipShield (`legmanip eval --tip-shield`)
         label += " (tip shield)"
+    if result.get("reach_mask"):  # ranked under legmanip.reach_map.ReachMasked (`legmanip eval --reach-mask`)
+        label += " (reach mask)"
     if result.get("pose_source", "ground_truth") != "ground_truth":  # goal flow from the camera, not the simulator
         label += f" (pose: {result['pose_source']})"
     if result.get("executor_overrides"):

@@ -30,7 +30,7 @@ from legmanip.evaluate import bundled_checkpoint, make_policy, run_episodes, sum
 from legmanip.executor import ExecutorConfig, make_executor
 from legmanip.methods import RANKED_METHODS, TRAINABLE_METHODS, method_legs, tip_shield_error
 from legmanip.reach_filter import ReachabilityFilter, first_reachable
-from legmanip.reach_map import DEFAULT_RESOLUTION_M, ReachGrid, ReachMapConstraint
+from legmanip.reach_map import DEFAULT_RESOLUTION_M, ReachGrid, ReachMapConstraint, reach_constraint
 from legmanip.relabel import FutureGoalRelabeller
 from legmanip.tasks import parse_task_overrides
 from legmanip.tip_shield import TipShieldConstraint
@@ -528,11 +528,8 @@ def main(argv: list[str] | None = None) -> int:
     model.map_constraint = shield
     if args.reach_mask is not None:
         grid = _reach_grid(args.out / "reach_grid.npz", env_config, legs, args.seed, args.reach_mask)
-        executor = env_config.executor_config()
-        model.map_constraint = ReachMapConstraint(
-            grid, standoff_m=executor.contact_standoff_m, motion_scale_m=executor.motion_scale_m,
-            precontact_offset_m=make_executor(args.fidelity, executor).controller_config.precontact_offset,
-            inner=shield)
+        executor = make_executor(args.fidelity, env_config.executor_config())
+        model.map_constraint = reach_constraint(grid, executor, inner=shield)
     if args.relabel_goals > 0:
         model.goal_relabeller = FutureGoalRelabeller(args.relabel_goals, seed=args.seed + int(model.num_timesteps),
                                                      min_goal_flow_m=args.relabel_min_flow)
