@@ -339,8 +339,8 @@ def main(argv: list[str] | None = None) -> int:
                        executor=dataclasses.asdict(env.executor_config), versions=component_versions(),
                        tip_shield=None if shield is None else shield.constraint.settings() | shield.stats(),
                        reach_mask=None if mask is None else {
-                           "grid_file": str(args.reach_mask), "grid_sha256": _sha256(args.reach_mask), **mask.settings(),
-                           "observations": mask.calls, "fallbacks": mask.fallbacks})
+                           "grid_file": str(args.reach_mask), "grid_sha256": _sha256(args.reach_mask),
+                           **mask.settings(), "observations": mask.calls, "fallbacks": mask.fallbacks})
     emit_json(result, compact=args.json, out=args.out)
     return 0
 
