@@ -50,9 +50,9 @@ def method_label(result: dict) -> str:
     """Returns the method name, marked where the policy acted without the reachability filter it defaults to
     (results written before the filter existed carry no `reach_filter` key and are marked too), and tagged with
     the checkpoint where it was not the bundled policy, with the tip shield or the reach mask where it acted under
-    one, with the pose source where the goal flow came from the camera (`legmanip eval --pose-source`) and with the executor settings
-    the run overrode. A bundled policy's tag notes an earlier file of its name (earlier_file_note):
-    a name can hold another policy in a later release."""
+    one, with the pose source where the goal flow came from the camera (`legmanip eval --pose-source`) and with
+    the executor settings the run overrode. A bundled policy's tag notes an earlier file of its name
+    (earlier_file_note): a name can hold another policy in a later release."""
     label = result["method"]
     if result["method"] in RANKED_METHODS and not result.get("reach_filter", False):
         label += " (no reach filter)"
