@@ -18,3 +18,25 @@ OMP_NUM_THREADS=1 $lm train --task box-flip-push --method ours --fidelity full -
   --reach-filter --learner-threads 1 --init-from integration/src/legmanip/checkpoints/box-flip-push__ours.pt \
   --prior low-push --prior-fraction 0.25 --prior-bc-weight 1.0 --prior-margin-weight 1.0 --tip-shield \
   --executor reach_crouch_m=0.05 --executor contact_standoff_m=0.023 --reach-mask
+OMP_NUM_THREADS=1 .venv/bin/python results/2026-12-24-s31/reachmap/nominal_agreement.py box-flip-push 8 1 0.01 \
+  > results/2026-12-24-s31/reachmap/agreement_flip_s1_8ep_1cm.jsonl
+# Screens (full fidelity, MuJoCo, 40 episodes). The `m` names act under the run's mask (legmanip eval --reach-mask);
+# mask1200 acts as the bundled policy acts, without it.
+OUT=$S SEED=1 tools/screen_full.sh multi-push-fixed mask1200 runs/mpr_mask/policies/policy_0001200.pt
+for n in 1200 2000; do
+  OUT=$S SEED=1 ACTING="--executor contact_standoff_m=0.023 --reach-mask runs/mpr_mask/reach_grid.npz" \
+    tools/screen_full.sh multi-push-fixed mask${n}m runs/mpr_mask/policies/policy_000${n}.pt
+  OUT=$S SEED=1 ACTING="--executor reach_crouch_m=0.05 --executor contact_standoff_m=0.023 --tip-shield --reach-mask runs/flip_mask/reach_grid.npz" \
+    tools/screen_full.sh box-flip-push mask${n}m runs/flip_mask/policies/policy_000${n}.pt
+done
+OUT=$S SEED=2 ACTING="--executor reach_crouch_m=0.05 --executor contact_standoff_m=0.023 --tip-shield --reach-mask runs/flip_mask/reach_grid.npz" \
+  tools/screen_full.sh box-flip-push mask1200m runs/flip_mask/policies/policy_0001200.pt
+# The bundled policies acting under a mask (test time only)
+OUT=$S SEED=1 ACTING="--executor contact_standoff_m=0.023 --reach-mask runs/mpr_mask/reach_grid.npz" \
+  tools/screen_full.sh multi-push-fixed bundledm
+OUT=$S SEED=1 ACTING="--executor reach_crouch_m=0.05 --executor contact_standoff_m=0.023 --tip-shield --reach-mask runs/flip_mask/reach_grid.npz" \
+  tools/screen_full.sh box-flip-push bundledm
+# Step by step: the bundled multi policy's 40 seed-1 multi-push-random episodes
+OMP_NUM_THREADS=1 .venv/bin/python results/2026-12-24-s31/trace/step_trace.py multi-push-random 40 1 \
+  > results/2026-12-24-s31/trace/mpr_bundled_seed1.jsonl
+# Summaries: .venv/bin/python tools/summarise_screens.py results/2026-12-24-s31/screens

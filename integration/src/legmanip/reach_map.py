@@ -4,8 +4,9 @@ The critic-map policy weighs every (object point, leg) pair by softmax(Q/β) in 
 but the controller acts only on pairs its leg can reach (evaluation walks the ranking to the first reachable one).
 About a fifth of the bundled multi policy's softmax mass lies on pairs it cannot reach (session 30's probe), and
 fine-tunes raise it. The true test (`legctl.reachable_contacts`) needs the robot's state, which a replay buffer
-does not hold; but the robot stands the same way at every decision (joint angles within 0.04 rad), so reach is
-nearly a function of the contact and push in the base frame.
+does not hold; but the robot stands nearly the same way at every decision (joint angles within 0.04 rad of the
+first stand on multi-push-fixed, 0.10 rad on box-flip-push; session 31), so reach is nearly a function of the
+contact and push in the base frame.
 
 `ReachGrid` tabulates, at one nominal stand, which base-frame points each leg reaches from its COM-shifted pose at
 each crouch level (`legctl.reachable_points_by_crouch`). `ReachMapConstraint` is a pcpolicy map constraint
@@ -32,8 +33,9 @@ from pcpolicy.spaces import OBJECT_POINTS
 
 #: The grid's default extent (base frame, m): from the ground (about 28 cm below the base) to above the tallest
 #: object's pre-contact points, and beyond a front foot's reach ahead and aside; points outside count as
-#: unreachable. At 1 cm a grid of one crouch level takes about 45 s to build (2 legs; session 31), and agrees with
-#: the true test on 98.6 % of the pairs of 18 multi-push-fixed observations (results/2026-12-24-s31/reachmap).
+#: unreachable. At 1 cm a grid of one crouch level takes about 45-50 s to build (2 legs; session 31). It agrees with
+#: the true test on 98.6 % of the pairs of 18 multi-push-fixed observations and 99.3 % of 30 box-flip-push ones
+#: (three crouch levels; results/2026-12-24-s31/reachmap).
 DEFAULT_LOW_M = (0.0, -0.35, -0.34)
 DEFAULT_HIGH_M = (0.65, 0.35, 0.04)
 DEFAULT_RESOLUTION_M = 0.01

@@ -1,9 +1,11 @@
-"""Is the leg's reach a function of the observation alone? The true reach test (the env's robot state now) against
-the same test run from one nominal stand (the first episode's, after reset); the bundled policy acts with its record's settings, over every (point, leg) pair.
+"""Is the leg's reach a function of the observation alone? Over every (point, leg) pair of each observation: the true
+reach test (the env's robot state now) against the same test from one nominal stand (the first episode's, after
+reset), and against legmanip.reach_map's grid built at that stand in cells of RES m (ReachMapConstraint; where the
+grid allows no pair the constraint falls back to all, which counts here as disagreement).
 
-Episodes are played by the bundled policy behind the reachability filter, as eval acts (full fidelity, MuJoCo, the
-standoff). For each observation: the pairs' agreement, the time the true test took, and how far the stand has moved
-(joint angles, base height) from the nominal one.
+Episodes are played by the task's bundled policy behind the reachability filter, acting with its record's settings
+(full fidelity, MuJoCo). Also per observation: the time the true test took, and how far the stand has moved (joint
+angles, base height) from the nominal one.
   python results/2026-12-24-s31/reachmap/nominal_agreement.py TASK EPISODES SEED RES
 """
 
@@ -12,16 +14,16 @@ import sys
 import time
 
 import numpy as np
-
-import pcpolicy
-from legmanip.evaluate import bundled_acting_settings, bundled_checkpoint
-from legmanip.env import EnvConfig, LegManipEnv
-from legmanip.executor import foot_centre_targets, to_controller_state
-from legmanip.reach_map import ReachGrid, ReachMapConstraint
-from legmanip.reach_filter import ReachabilityFilter, scored_maps
-from legmanip.tip_shield import TipShield
-import legctl
 import torch
+
+import legctl
+import pcpolicy
+from legmanip.env import EnvConfig, LegManipEnv
+from legmanip.evaluate import bundled_acting_settings, bundled_checkpoint
+from legmanip.executor import foot_centre_targets, to_controller_state
+from legmanip.reach_filter import ReachabilityFilter, scored_maps
+from legmanip.reach_map import ReachGrid, ReachMapConstraint
+from legmanip.tip_shield import TipShield
 
 task, episodes, seed, resolution = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4])
 overrides = (("object_split", "test"),) if task.startswith("multi") else ()
