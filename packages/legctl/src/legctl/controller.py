@@ -222,6 +222,20 @@ def _crouched_com_shift(model: RobotModel, config: ControllerConfig, state: Robo
                                 base_height=float(state.base_pos[2]) - drop if drop > 0.0 else None)
 
 
+def _crouch_poses(model: RobotModel, config: ControllerConfig, state: RobotState, leg: str):
+    """Yields (level index, COM-shifted pose, its yaw rotation (3, 3)) for each level of `crouch_levels(config)`
+    whose COM shift for lifting `leg` from `state` is feasible, in order; nothing when the level one is not. Each
+    pose is computed only when asked for."""
+    for row, drop in enumerate(crouch_levels(config)):
+        try:
+            pose = _crouched_com_shift(model, config, state, leg, drop)
+        except UnreachableError:
+            if drop == 0.0:
+                return
+            continue
+        yield row, pose, yaw_matrix(quat_to_rpy(pose.base_quat)[2])
+
+
 def _first_missed(model: RobotModel, leg: str, pose: COMShiftPose, rot_s: np.ndarray, points_w: list[np.ndarray]):
     """Returns (point, IK result) for the first of `points_w` (world, m) that `leg` cannot reach from `pose`, whose
     yaw rotation is `rot_s` (3, 3), or None when it reaches them all."""
@@ -282,21 +296,15 @@ def reachable_contacts(model: RobotModel, config: ControllerConfig, state: Robot
     if leg not in MANIPULATION_LEGS:
         raise ValueError(f"manipulation leg must be one of {MANIPULATION_LEGS}, got {leg!r}")
     reachable = np.zeros(len(contacts), dtype=bool)
+    if len(contacts) == 0:
+        return reachable
     # manipulation_pose's test, batched: one COM shift per crouch level serves every contact still out.
-    for drop in crouch_levels(config):
-        pending = np.flatnonzero(~reachable)
-        if len(pending) == 0:
-            break
-        try:
-            pose = _crouched_com_shift(model, config, state, leg, drop)
-        except UnreachableError:
-            if drop == 0.0:
-                return reachable
-            continue
-        rot_s = yaw_matrix(quat_to_rpy(pose.base_quat)[2])
-        for k in pending:
+    for _, pose, rot_s in _crouch_poses(model, config, state, leg):
+        for k in np.flatnonzero(~reachable):
             approach = _approach_points_world(state, contacts[k], motions[k], config.precontact_offset)
             reachable[k] = _first_missed(model, leg, pose, rot_s, approach) is None
+        if reachable.all():
+            break
     return reachable
 
 
@@ -318,17 +326,9 @@ def reachable_points_by_crouch(model: RobotModel, config: ControllerConfig, stat
         raise ValueError("points_base must be finite")
     if leg not in MANIPULATION_LEGS:
         raise ValueError(f"manipulation leg must be one of {MANIPULATION_LEGS}, got {leg!r}")
-    levels = crouch_levels(config)
-    reached = np.zeros((len(levels), len(points)), dtype=bool)
+    reached = np.zeros((len(crouch_levels(config)), len(points)), dtype=bool)
     points_w = state.base_pos + points @ state.rotation.T
-    for row, drop in enumerate(levels):
-        try:
-            pose = _crouched_com_shift(model, config, state, leg, drop)
-        except UnreachableError:
-            if drop == 0.0:
-                return reached
-            continue
-        rot_s = yaw_matrix(quat_to_rpy(pose.base_quat)[2])
+    for row, pose, rot_s in _crouch_poses(model, config, state, leg):
         for k, p in enumerate(points_w):
             reached[row, k] = _first_missed(model, leg, pose, rot_s, [p]) is None
     return reached
