@@ -29,8 +29,8 @@ for n in 1200 2000; do
   OUT=$S SEED=1 ACTING="--executor reach_crouch_m=0.05 --executor contact_standoff_m=0.023 --tip-shield --reach-mask runs/flip_mask/reach_grid.npz" \
     tools/screen_full.sh box-flip-push mask${n}m runs/flip_mask/policies/policy_000${n}.pt
 done
-OUT=$S SEED=2 ACTING="--executor reach_crouch_m=0.05 --executor contact_standoff_m=0.023 --tip-shield --reach-mask runs/flip_mask/reach_grid.npz" \
-  tools/screen_full.sh box-flip-push mask1200m runs/flip_mask/policies/policy_0001200.pt
+for s in 2 0; do OUT=$S SEED=$s ACTING="--executor reach_crouch_m=0.05 --executor contact_standoff_m=0.023 --tip-shield --reach-mask runs/flip_mask/reach_grid.npz" \
+  tools/screen_full.sh box-flip-push mask1200m runs/flip_mask/policies/policy_0001200.pt; done
 # The bundled policies acting under a mask (test time only)
 OUT=$S SEED=1 ACTING="--executor contact_standoff_m=0.023 --reach-mask runs/mpr_mask/reach_grid.npz" \
   tools/screen_full.sh multi-push-fixed bundledm
