@@ -12,7 +12,7 @@ import legctl
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
 from legmanip.executor import foot_centre_targets
-from legmanip.reach_map import ReachGrid, ReachMapConstraint
+from legmanip.reach_map import ReachGrid, ReachMapConstraint, reach_constraint
 from legmanip.tip_shield import TipShieldConstraint
 
 CELL = 0.02
@@ -121,6 +121,13 @@ def test_a_saved_grid_reads_back_equal_and_bad_grids_are_named(grid, stand, tmp_
         ReachGrid.build(executor.model, executor.controller_config, state, ("FL",), low_m=HIGH, high_m=LOW)
     with pytest.raises(ValueError, match=r"points must be \(\.\.\., 2, 3\)"):
         grid.reaches(torch.zeros(4, 3))
+    with pytest.raises(ValueError, match="finite"):
+        grid.reaches(torch.full((4, 2, 3), float("nan")))
+    np.savez(tmp_path / "other.npz", legs=np.array(grid.legs))
+    with pytest.raises(ValueError, match="other.npz is not a reach grid"):
+        ReachGrid.load(tmp_path / "other.npz")
+    with pytest.raises(ValueError, match=r"tabulates legs \('FL', 'FR'\), the policy's are \('FL',\)"):
+        reach_constraint(grid, executor, legs=("FL",))
     with pytest.raises(ValueError, match="standoff_m"):
         ReachMapConstraint(grid, standoff_m=-0.01, precontact_offset_m=0.04, motion_scale_m=0.12)
     with pytest.raises(ValueError, match="motion_scale_m"):
@@ -147,7 +154,7 @@ def test_training_with_the_mask_builds_the_grid_once_records_it_and_resume_needs
     captured = capsys.readouterr()
     assert "reach grid" not in captured.err  # read back, not rebuilt
     assert json.loads(captured.out.strip().splitlines()[-1])["env_steps"] == 6
-    for method, bad in (("random-location", "0.05"), ("ours", "0"), ("ours", "nan")):
+    for method, bad in (("random-location", "0.05"), ("flow", "0.05"), ("ours", "0"), ("ours", "nan")):
         with pytest.raises(SystemExit):
             train.main([*args[:3], method, *args[4:], "--out", str(tmp_path / "bad"), "--reach-mask", bad])
         assert "--reach-mask" in capsys.readouterr().err
@@ -200,12 +207,12 @@ def test_acting_under_the_mask_ranks_only_the_pairs_it_allows_with_or_without_th
     assert shielded.reach_mask.inner is shielded.shield.constraint
     shielded.policy.act(observation)
     assert shielded.shield.stats()["acts"] == 1 and shielded.reach_mask.calls >= 1
-    with pytest.raises(ValueError, match="critic-map policy"):
+    with pytest.raises(ValueError, match="a reach mask constrains a learned critic map and motion"):
         acting_stack(pcpolicy.PlanningPolicy(legs=("FL", "FR")), "planning", env, tip_shield=False,
                      reach_filter=True, reach_grid=grid)
 
 
-def test_eval_acts_under_a_saved_grid_and_records_it(grid, tmp_path):
+def test_eval_acts_under_a_saved_grid_and_records_it(grid, tmp_path, capsys):
     import json
 
     from legmanip import evaluate, report
@@ -220,3 +227,9 @@ def test_eval_acts_under_a_saved_grid_and_records_it(grid, tmp_path):
     assert mask["observations"] >= result["mean_steps"] and mask["grid"]["resolution_m"] == CELL
     assert mask["standoff_m"] == result["executor"]["contact_standoff_m"]
     assert "(reach mask)" in report.method_label(result)
+    # a method without a learned critic map and motion, or a missing grid file, is refused before any episode
+    for method, grid_file, message in (("flow", tmp_path / "grid.npz", "--reach-mask constrains a learned critic map"),
+                                       ("ours", tmp_path / "none.npz", "no grid file")):
+        with pytest.raises(SystemExit):
+            evaluate.main(["--task", "box-push-fixed", "--method", method, "--reach-mask", str(grid_file)])
+        assert message in capsys.readouterr().err

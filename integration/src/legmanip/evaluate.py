@@ -23,7 +23,14 @@ import legsim
 import pcpolicy
 import ptreg
 from legmanip.env import START_PHASES, EnvConfig, LegManipEnv, check_executor_settings, parse_executor_overrides
-from legmanip.methods import METHODS, RANKED_METHODS, SHIELDED_METHODS, method_legs, tip_shield_error
+from legmanip.methods import (
+    METHODS,
+    RANKED_METHODS,
+    SHIELDED_METHODS,
+    constraint_error,
+    method_legs,
+    tip_shield_error,
+)
 from legmanip.reach_filter import ReachabilityFilter
 from legmanip.reach_map import ReachGrid, ReachMapConstraint, ReachMasked, reach_constraint
 from legmanip.report import wilson_interval
@@ -128,9 +135,11 @@ def acting_stack(policy, method: str, env: LegManipEnv, *, tip_shield: bool, rea
     acting = shield or policy
     mask = None
     if reach_grid is not None:
-        if method not in RANKED_METHODS or not isinstance(policy, pcpolicy.Policy):
-            raise ValueError(f"a reach mask needs a critic-map policy ({', '.join(RANKED_METHODS)}), not {method}")
-        mask = reach_constraint(reach_grid, env.executor, inner=shield.constraint if shield else None)
+        if constraint_error("a reach mask", method) or not isinstance(policy, pcpolicy.Policy):
+            raise ValueError(constraint_error("a reach mask", method) or f"a reach mask constrains a critic-map "
+                             f"pcpolicy.Policy, not {type(policy).__name__}")
+        mask = reach_constraint(reach_grid, env.executor, inner=shield.constraint if shield else None,
+                                legs=policy.legs)
         if shield:
             shield.policy.map_constraint = mask  # the shield's own copy scores under both, its counters kept
         else:
@@ -289,6 +298,10 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.tip_shield and tip_shield_error(args.method):
         parser.error(tip_shield_error(args.method))
+    if args.reach_mask is not None and constraint_error("--reach-mask", args.method):
+        parser.error(constraint_error("--reach-mask", args.method))
+    if args.reach_mask is not None and not args.reach_mask.is_file():
+        parser.error(f"--reach-mask: no grid file {args.reach_mask}")
 
     try:
         task_overrides = parse_task_overrides(args.task_set)

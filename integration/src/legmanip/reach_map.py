@@ -89,8 +89,11 @@ class ReachGrid:
 
     @classmethod
     def load(cls, path) -> ReachGrid:
-        """Reads a grid that `save` wrote."""
+        """Reads a grid that `save` wrote; a file that is not one raises ValueError naming it."""
         with np.load(path) as data:
+            missing = {"legs", "origin_m", "resolution_m", "reached"} - set(data.files)
+            if missing:
+                raise ValueError(f"{path} is not a reach grid: it lacks {sorted(missing)}")
             return cls(legs=tuple(str(leg) for leg in data["legs"]), origin_m=data["origin_m"].astype(np.float64),
                        resolution_m=float(data["resolution_m"]), reached=data["reached"].astype(bool))
 
@@ -109,6 +112,8 @@ class ReachGrid:
         """
         if points.shape[-2:] != (len(self.legs), 3):
             raise ValueError(f"points must be (..., {len(self.legs)}, 3), got {tuple(points.shape)}")
+        if not bool(torch.isfinite(points).all()):
+            raise ValueError("points must be finite")
         table = torch.as_tensor(self.reached)
         shape = torch.tensor(self.reached.shape[2:])
         cells = torch.round((points.detach().double() - torch.as_tensor(self.origin_m)) / self.resolution_m).long()
@@ -144,7 +149,6 @@ class ReachMapConstraint:
         self.inner = inner
         self.calls = 0  # observations constrained
         self.fallbacks = 0  # observations where the grid allowed no pair
-        self.ruled_out = 0  # pairs the grid ruled out, over all calls
 
     def settings(self) -> dict:
         """Returns the constraint's settings and its grid's, as train_config.json records them."""
@@ -166,7 +170,6 @@ class ReachMapConstraint:
         target = points[:, :, None, :] - self.standoff_m * direction
         precontact = target - self.precontact_offset_m * direction
         allowed = (self.grid.reaches(target) & self.grid.reaches(precontact)).any(dim=-1)  # (B, N_o, L)
-        self.ruled_out += int((~allowed).sum())
         if inner_allowed is not None:
             allowed = allowed & inner_allowed
         empty = ~allowed.reshape(allowed.shape[0], -1).any(dim=1)
@@ -178,9 +181,12 @@ class ReachMapConstraint:
         return motion, allowed
 
 
-def reach_constraint(grid: ReachGrid, executor, inner=None) -> ReachMapConstraint:
+def reach_constraint(grid: ReachGrid, executor, inner=None, legs: tuple[str, ...] | None = None) -> ReachMapConstraint:
     """Returns the ReachMapConstraint of `grid` with the standoff, pre-contact offset and motion scale `executor`
-    (a legmanip executor) acts with, around the map constraint `inner` (or none)."""
+    (a legmanip executor) acts with, around the map constraint `inner` (or none); a grid of other legs than `legs`
+    (the policy's, when given) raises ValueError."""
+    if legs is not None and tuple(legs) != grid.legs:
+        raise ValueError(f"the reach grid tabulates legs {grid.legs}, the policy's are {tuple(legs)}")
     return ReachMapConstraint(grid, standoff_m=executor.config.contact_standoff_m,
                               precontact_offset_m=executor.controller_config.precontact_offset,
                               motion_scale_m=executor.config.motion_scale_m, inner=inner)

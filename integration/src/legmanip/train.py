@@ -28,7 +28,7 @@ import pcpolicy
 from legmanip.env import START_PHASES, EnvConfig, LegManipEnv, parse_executor_overrides
 from legmanip.evaluate import bundled_checkpoint, make_policy, run_episodes, summarise, with_reach_filter
 from legmanip.executor import ExecutorConfig, make_executor
-from legmanip.methods import RANKED_METHODS, TRAINABLE_METHODS, method_legs, tip_shield_error
+from legmanip.methods import RANKED_METHODS, TRAINABLE_METHODS, constraint_error, method_legs, tip_shield_error
 from legmanip.reach_filter import ReachabilityFilter, first_reachable
 from legmanip.reach_map import DEFAULT_RESOLUTION_M, ReachGrid, ReachMapConstraint, reach_constraint
 from legmanip.relabel import FutureGoalRelabeller
@@ -408,9 +408,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(tip_shield_error(args.method))
     if args.reach_mask is not None and not (np.isfinite(args.reach_mask) and args.reach_mask > 0.0):
         parser.error(f"--reach-mask must be a positive cell size (m), got {args.reach_mask}")
-    if args.reach_mask is not None and args.method not in RANKED_METHODS:
-        parser.error(f"--reach-mask needs a method that ranks locations ({', '.join(RANKED_METHODS)}); "
-                     f"{args.method} would stop being itself")
+    if args.reach_mask is not None and constraint_error("--reach-mask", args.method):
+        parser.error(constraint_error("--reach-mask", args.method))
     if args.store_refusals and not args.reach_filter:
         parser.error("--store-refusals stores the actions the rollout reach filter replaces; it needs --reach-filter")
     if not (np.isfinite(args.step_cost) and args.step_cost >= 0.0):
@@ -529,7 +528,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.reach_mask is not None:
         grid = _reach_grid(args.out / "reach_grid.npz", env_config, legs, args.seed, args.reach_mask)
         executor = make_executor(args.fidelity, env_config.executor_config())
-        model.map_constraint = reach_constraint(grid, executor, inner=shield)
+        model.map_constraint = reach_constraint(grid, executor, inner=shield, legs=legs)
     if args.relabel_goals > 0:
         model.goal_relabeller = FutureGoalRelabeller(args.relabel_goals, seed=args.seed + int(model.num_timesteps),
                                                      min_goal_flow_m=args.relabel_min_flow)
