@@ -37,3 +37,14 @@ def test_files_of_other_episodes_or_without_rows_are_refused(tmp_path):
     (tmp_path / "c.json").write_text(json.dumps({"success_rate": 0.5}))
     with pytest.raises(ValueError, match="no per_episode"):
         summarise_screens.headline(tmp_path / "c.json")
+
+
+def test_mcnemar_p_is_the_exact_binomial_tail_of_the_split(capsys, tmp_path):
+    assert summarise_screens.mcnemar_p(0, 0) == 1.0
+    assert summarise_screens.mcnemar_p(3, 3) == 1.0
+    assert summarise_screens.mcnemar_p(0, 6) == pytest.approx(2 / 64)  # all six one way: 2 * (1/2)^6
+    assert summarise_screens.mcnemar_p(10, 8) == summarise_screens.mcnemar_p(8, 10) == pytest.approx(0.8145, abs=1e-4)
+    a = _write(tmp_path / "a.json", [True, True, False, False])
+    b = _write(tmp_path / "b.json", [True, False, True, False])
+    assert summarise_screens.main(["--pair", str(a), str(b)]) == 0
+    assert "exact McNemar p = 1.000" in capsys.readouterr().out

@@ -2,7 +2,8 @@
 
   python tools/summarise_screens.py [DIR ...]            a line per file: wins, mean final flow, unreachable, falls
   python tools/summarise_screens.py --by-object FILE ...  successes by object, each episode's final flow (cm)
-  python tools/summarise_screens.py --pair A.json B.json  the episodes one file wins and the other loses
+  python tools/summarise_screens.py --pair A.json B.json  the episodes one file wins and the other loses, and the
+                                                          exact McNemar p-value of that split
 
 Several sessions' results/ folders carried their own copy of the first and last of these; this is the one to use.
 """
@@ -11,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 from collections import defaultdict
 from pathlib import Path
 
@@ -50,6 +52,16 @@ def paired(a: Path, b: Path) -> tuple[list[int], list[int]]:
     return only_a, only_b
 
 
+def mcnemar_p(only_a: int, only_b: int) -> float:
+    """Returns the two-sided exact McNemar p-value of a paired split: the chance, were both equally good, that the
+    episodes won by one only split at least this unevenly (binomial, n = only_a + only_b, p = 1/2); 1.0 for none."""
+    n, k = only_a + only_b, min(only_a, only_b)
+    if n == 0:
+        return 1.0
+    tail = sum(math.comb(n, i) for i in range(k + 1)) / 2 ** n
+    return min(1.0, 2.0 * tail)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Prints the summaries asked for."""
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -62,7 +74,8 @@ def main(argv: list[str] | None = None) -> int:
         if len(args.paths) != 2:
             parser.error("--pair takes two files")
         only_a, only_b = paired(*args.paths)
-        print(f"won by the first only: {only_a}\nwon by the second only: {only_b}")
+        print(f"won by the first only: {only_a}\nwon by the second only: {only_b}\n"
+              f"exact McNemar p = {mcnemar_p(len(only_a), len(only_b)):.3f}")
         return 0
     files = [f for p in args.paths for f in (sorted(p.glob("*.json")) if p.is_dir() else [p])]
     for path in files:
