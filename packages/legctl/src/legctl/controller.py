@@ -222,18 +222,21 @@ def _crouched_com_shift(model: RobotModel, config: ControllerConfig, state: Robo
                                 base_height=float(state.base_pos[2]) - drop if drop > 0.0 else None)
 
 
-def _crouch_poses(model: RobotModel, config: ControllerConfig, state: RobotState, leg: str):
-    """Yields (level index, COM-shifted pose, its yaw rotation (3, 3)) for each level of `crouch_levels(config)`
-    whose COM shift for lifting `leg` from `state` is feasible, in order; nothing when the level one is not. Each
-    pose is computed only when asked for."""
+def _crouch_poses(model: RobotModel, config: ControllerConfig, state: RobotState, leg: str, *,
+                  strict: bool = False):
+    """Yields (level index, drop (m), COM-shifted pose, its yaw rotation (3, 3)) for each level of
+    `crouch_levels(config)` whose COM shift for lifting `leg` from `state` is feasible, in order. When the level
+    one is infeasible: nothing, or its UnreachableError where `strict`. Each pose is computed only when asked for."""
     for row, drop in enumerate(crouch_levels(config)):
         try:
             pose = _crouched_com_shift(model, config, state, leg, drop)
         except UnreachableError:
             if drop == 0.0:
+                if strict:
+                    raise
                 return
             continue
-        yield row, pose, yaw_matrix(quat_to_rpy(pose.base_quat)[2])
+        yield row, drop, pose, yaw_matrix(quat_to_rpy(pose.base_quat)[2])
 
 
 def _first_missed(model: RobotModel, leg: str, pose: COMShiftPose, rot_s: np.ndarray, points_w: list[np.ndarray]):
@@ -258,14 +261,8 @@ def manipulation_pose(model: RobotModel, config: ControllerConfig, state: RobotS
     """
     approach = _approach_points_world(state, contact_b, motion_b, config.precontact_offset)
     shortfall = ""
-    for drop in crouch_levels(config):
-        try:
-            pose = _crouched_com_shift(model, config, state, leg, drop)
-        except UnreachableError:
-            if drop == 0.0:
-                raise
-            continue
-        missed = _first_missed(model, leg, pose, yaw_matrix(quat_to_rpy(pose.base_quat)[2]), approach)
+    for _, drop, pose, rot_s in _crouch_poses(model, config, state, leg, strict=True):
+        missed = _first_missed(model, leg, pose, rot_s, approach)
         if missed is None:
             return pose, drop
         point, res = missed
@@ -299,7 +296,7 @@ def reachable_contacts(model: RobotModel, config: ControllerConfig, state: Robot
     if len(contacts) == 0:
         return reachable
     # manipulation_pose's test, batched: one COM shift per crouch level serves every contact still out.
-    for _, pose, rot_s in _crouch_poses(model, config, state, leg):
+    for _, _, pose, rot_s in _crouch_poses(model, config, state, leg):
         for k in np.flatnonzero(~reachable):
             approach = _approach_points_world(state, contacts[k], motions[k], config.precontact_offset)
             reachable[k] = _first_missed(model, leg, pose, rot_s, approach) is None
@@ -328,7 +325,7 @@ def reachable_points_by_crouch(model: RobotModel, config: ControllerConfig, stat
         raise ValueError(f"manipulation leg must be one of {MANIPULATION_LEGS}, got {leg!r}")
     reached = np.zeros((len(crouch_levels(config)), len(points)), dtype=bool)
     points_w = state.base_pos + points @ state.rotation.T
-    for row, pose, rot_s in _crouch_poses(model, config, state, leg):
+    for row, _, pose, rot_s in _crouch_poses(model, config, state, leg):
         for k, p in enumerate(points_w):
             reached[row, k] = _first_missed(model, leg, pose, rot_s, [p]) is None
     return reached
