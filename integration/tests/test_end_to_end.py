@@ -64,3 +64,29 @@ def test_full_fidelity_start_phase_flips_with_the_tasks_clearance_and_pushes_wit
     assert env.scene.executor_state["controller"].config.approach_clearance == 0.0
     assert not info["fell"] and info["steps"] == 2 and env.sim.state().base_pos[2] > 0.15
     env.close()
+
+
+def test_a_stiffer_manipulating_foot_pushes_a_box_that_the_papers_gain_cannot_slide():
+    """Full fidelity, the flip task's ground friction (1.0), a 5 cm level push high on the box's back face: the
+    paper's 450 N/m foot moves the box about 1 cm (session 32's probe: about 1 cm for any push of 3-8 cm);
+    at 900 N/m it moves it about as commanded."""
+    moved = {}
+    for kp in (450.0, 900.0):
+        env = LegManipEnv(EnvConfig(task="box-push-fixed", fidelity="full",
+                                    task_overrides=(("object_friction", 1.0),),
+                                    executor_overrides=(("contact_standoff_m", 0.023),
+                                                        ("manipulation_kp_n_per_m", kp))))
+        assert env.executor.controller_config.gains.kp == (kp, kp, kp)
+        obs, _ = env.reset(seed=0)
+        points = pcpolicy.Observation.from_dict(obs).object_points
+        back = np.flatnonzero(points[:, 0] < points[:, 0].min() + 0.005)
+        middle = np.abs(points[back, 1] - np.median(points[:, 1])) + np.abs(points[back, 2] - np.median(points[:, 2]))
+        action = pcpolicy.Action(leg="FL", point_index=int(back[np.argmin(middle)]),
+                                 motion=np.array([0.05 / env.executor_config.motion_scale_m, 0.0, 0.0]))
+        start = env.scene.object_pose()[:3, 3].copy()
+        _, _, _, _, info = env.step(pcpolicy.spaces.encode_action(action, ("FL",)))
+        assert not info["unreachable"] and not info["fell"]
+        moved[kp] = float(env.scene.object_pose()[0, 3] - start[0])
+        env.close()
+    assert moved[450.0] < 0.02, moved
+    assert 0.04 < moved[900.0] < 0.06, moved

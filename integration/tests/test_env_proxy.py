@@ -256,6 +256,9 @@ def test_foot_centre_targets_step_back_along_the_push_and_bad_standoffs_are_refu
     for bad in (-0.01, 0.2, float("nan")):
         with pytest.raises(ValueError, match="contact_standoff_m"):
             ExecutorConfig(contact_standoff_m=bad)
+    for bad in (0.0, -450.0, 1e5, float("inf")):
+        with pytest.raises(ValueError, match="manipulation_kp_n_per_m"):
+            ExecutorConfig(manipulation_kp_n_per_m=bad)
 
 
 def test_reset_to_episode_starts_the_episode_eval_runs_at_that_index():

@@ -48,10 +48,25 @@ class ExecutorConfig:
     # level pushes of a standing box commanded as 1 cm moved it 3-5 cm). 0 sends it to the point, as the bundled
     # policies were trained.
     contact_standoff_m: float = 0.0
+    # The manipulating foot's Cartesian stiffness (N/m, the same on x, y, z; legctl's ControllerConfig.gains.kp).
+    # The paper's 450, with which every bundled policy was trained. A push against sliding friction F ends about
+    # F / Kp short of its commanded end (session 23: 0.5-1 cm at the flip task's ground friction 1.0).
+    manipulation_kp_n_per_m: float = 450.0
 
     def __post_init__(self):
         if not (np.isfinite(self.contact_standoff_m) and 0.0 <= self.contact_standoff_m <= 0.05):
             raise ValueError(f"contact_standoff_m must be in [0, 0.05] m, got {self.contact_standoff_m}")
+        if not (np.isfinite(self.manipulation_kp_n_per_m) and 0.0 < self.manipulation_kp_n_per_m <= 5000.0):
+            raise ValueError(f"manipulation_kp_n_per_m must be in (0, 5000] N/m, got {self.manipulation_kp_n_per_m}")
+
+
+def controller_config_for(config: ExecutorConfig, **settings) -> legctl.ControllerConfig:
+    """Returns legctl's default controller settings with this executor's approach, crouch and push stiffness, and
+    `settings` (ControllerConfig fields)."""
+    base = legctl.default_config()
+    kp = float(config.manipulation_kp_n_per_m)
+    return dataclasses.replace(base, approach_clearance=config.approach_clearance_m, reach_crouch=config.reach_crouch_m,
+                               gains=dataclasses.replace(base.gains, kp=(kp, kp, kp)), **settings)
 
 
 def foot_centre_targets(contacts_base: np.ndarray, pushes_base: np.ndarray, standoff_m: float) -> np.ndarray:
@@ -154,9 +169,7 @@ class ProxyExecutor(_ReachabilityMixin):
     def __init__(self, config: ExecutorConfig):
         self.config = config
         self.model = robot_model()
-        self.controller_config = dataclasses.replace(legctl.default_config(), dt=config.proxy_dt,
-                                                     approach_clearance=config.approach_clearance_m,
-                                                     reach_crouch=config.reach_crouch_m)
+        self.controller_config = controller_config_for(config, dt=config.proxy_dt)
         self.sim_dt = config.proxy_dt
 
     def nominal_base_height(self) -> float:
@@ -273,9 +286,7 @@ class FullExecutor(_ReachabilityMixin):
     def __init__(self, config: ExecutorConfig):
         self.config = config
         self.model = robot_model()
-        self.controller_config = dataclasses.replace(legctl.default_config(),
-                                                     approach_clearance=config.approach_clearance_m,
-                                                     reach_crouch=config.reach_crouch_m)
+        self.controller_config = controller_config_for(config)
         self.sim_dt = self.controller_config.dt
 
     def nominal_base_height(self) -> float:

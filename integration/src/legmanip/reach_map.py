@@ -214,6 +214,4 @@ class ReachMasked(pcpolicy.PointCloudPolicy):
 
     def act(self, observation) -> pcpolicy.Action:
         """The critic's best (point, leg) among the pairs the mask allows, and its motion."""
-        scores, motions = self.scored_maps(observation)
-        point, leg = np.unravel_index(int(np.argmax(scores)), scores.shape)
-        return pcpolicy.Action(leg=self.legs[int(leg)], point_index=int(point), motion=motions[point, leg])
+        return pcpolicy.greedy_action(*self.scored_maps(observation), self.legs)

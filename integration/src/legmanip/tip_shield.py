@@ -101,9 +101,7 @@ class TipShield(pcpolicy.PointCloudPolicy):
 
     def act(self, observation) -> pcpolicy.Action:
         """The critic's best (point, leg) of the (shielded) maps and its motion."""
-        scores, motions = self.scored_maps(observation)
-        point, leg = np.unravel_index(int(np.argmax(scores)), scores.shape)
-        return pcpolicy.Action(leg=self.legs[int(leg)], point_index=int(point), motion=motions[point, leg])
+        return pcpolicy.greedy_action(*self.scored_maps(observation), self.legs)
 
     def stats(self) -> dict:
         """Returns the counters: decisions (scored_maps calls), and those taken with the goal face up."""

@@ -297,3 +297,17 @@ def test_batched_goal_tilt_is_goal_tilt_cloud_by_cloud_in_float32():
 def test_goal_tilt_names_bad_input(points, flow, match):
     with pytest.raises(ValueError, match=match):
         pcpolicy.goal_tilt_deg(points, flow)
+
+
+def test_greedy_action_takes_the_best_allowed_pair_and_names_bad_maps():
+    scores = np.array([[0.1, -np.inf], [0.7, 0.7], [-np.inf, 0.2]])
+    motions = np.arange(18, dtype=np.float32).reshape(3, 2, 3) / 18.0
+    action = pcpolicy.greedy_action(scores, motions, ("FL", "FR"))
+    assert (action.point_index, action.leg) == (1, "FL")  # a tie goes to the first pair
+    np.testing.assert_array_equal(action.motion, motions[1, 0])
+    with pytest.raises(ValueError, match="no \\(point, leg\\) pair has a finite score"):
+        pcpolicy.greedy_action(np.full((3, 2), -np.inf), motions, ("FL", "FR"))
+    with pytest.raises(ValueError, match="NaN"):
+        pcpolicy.greedy_action(np.where(scores == 0.2, np.nan, scores), motions, ("FL", "FR"))
+    with pytest.raises(ValueError, match="needs scores"):
+        pcpolicy.greedy_action(scores, motions, ("FL",))

@@ -10,7 +10,7 @@ Public API:
     testing                                   -- PushBoxEnv, a small fast env speaking these spaces
 """
 
-__version__ = "0.1.11"
+__version__ = "0.1.12"
 
 from . import spaces  # noqa: E402
 from .config import (  # noqa: E402
@@ -29,6 +29,7 @@ from .policy import (  # noqa: E402
     RandomLocationPolicy,
     goal_tilt_deg,
     goal_tilt_deg_batch,
+    greedy_action,
     shipped_checkpoint,
 )
 from .spaces import Action, Observation, action_space, decode_action, encode_action, observation_space  # noqa: E402
@@ -46,6 +47,7 @@ __all__ = [
     "__version__",
     "goal_tilt_deg",
     "goal_tilt_deg_batch",
+    "greedy_action",
     "spaces",
     "Observation",
     "Action",

@@ -43,6 +43,25 @@ def as_observation(observation: Observation | dict[str, Any]) -> Observation:
     raise TypeError(f"expected an Observation or an observation dict, got {type(observation).__name__}")
 
 
+def greedy_action(scores: np.ndarray, motions: np.ndarray, legs: tuple[str, ...]) -> Action:
+    """Returns the Action at the (point, leg) of highest score, with its motion.
+
+    scores: (N_o, L) critic values, -inf where a constraint rules a pair out; motions: (N_o, L, 3) in [-1, 1];
+    legs: the L leg names. Ties go to the first pair in (point, leg) order. Raises ValueError on mismatched shapes,
+    a NaN score, or no finite score (nothing to act on).
+    """
+    scores, motions = np.asarray(scores), np.asarray(motions)
+    if scores.ndim != 2 or scores.shape[1] != len(legs) or motions.shape != (*scores.shape, 3):
+        raise ValueError(f"greedy_action needs scores (N_o, {len(legs)}) and motions (N_o, {len(legs)}, 3), got "
+                         f"{scores.shape} and {motions.shape}")
+    if np.isnan(scores).any():
+        raise ValueError("greedy_action: the scores hold NaN")
+    if not np.isfinite(scores).any():
+        raise ValueError("greedy_action: no (point, leg) pair has a finite score")
+    point, leg = np.unravel_index(int(np.argmax(scores)), scores.shape)
+    return Action(leg=legs[int(leg)], point_index=int(point), motion=motions[point, leg])
+
+
 def _batch(observation: Observation) -> dict[str, np.ndarray]:
     return {key: value[None] for key, value in observation.to_dict().items()}
 
@@ -267,9 +286,7 @@ class FlowPolicy(PointCloudPolicy):
         """Argmax of the critic map at flow motions."""
         obs = as_observation(observation)
         motions = self.flow_motions(obs)
-        q_map = self.policy.critic_map_at(obs, motions)
-        point, leg = np.unravel_index(int(np.argmax(q_map)), q_map.shape)
-        return Action(leg=self.legs[int(leg)], point_index=int(point), motion=motions[point, leg])
+        return greedy_action(self.policy.critic_map_at(obs, motions), motions, self.legs)
 
 
 def goal_tilt_deg_batch(object_points: torch.Tensor, goal_flow: torch.Tensor) -> torch.Tensor:
