@@ -59,5 +59,14 @@ for seed in 1 2; do
   SEED=$seed OUT=$S/push-line PROBE=$S/push-line/push_line_flip.py MAX_OFFSET_M=0.015 ACTING="$FL" tools/screen_full.sh box-flip-push line15
 done
 
+# The bundled flip policy on seeds 3 and 4, and its pose trace on seed 1
+for seed in 3 4; do SEED=$seed OUT=$S/kp ACTING="$FL" tools/screen_full.sh box-flip-push bundled; done
+OMP_NUM_THREADS=1 python $S/trace/step_trace_pose.py box-flip-push 40 1 > $S/trace/flip_bundled_seed1_pose.jsonl
+
+# A cap on push length near the goal (seed 1)
+for t in multi-push-fixed multi-push-random; do
+  OUT=$S/push-cap PROBE=$S/push-cap/push_cap.py CAP_RATIO=1.5 ACTING="--executor contact_standoff_m=0.023" tools/screen_full.sh $t cap15
+done
+
 # Benchmarks against the session's base (a worktree of e3653ef at /tmp/wt32)
 $S/bench_pair.sh > $S/bench_pair.log
