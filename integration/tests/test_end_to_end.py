@@ -48,20 +48,22 @@ def test_registered_env_ids_make_environments():
 
 def test_full_fidelity_start_phase_flips_with_the_tasks_clearance_and_pushes_with_the_callers():
     """At full fidelity one controller serves the whole episode: the planner's flip in the start phase runs with
-    box-flip-push's 3.5 cm approach clearance, the caller's next push with its own straight approach, and the box
-    comes up goal face up with the robot standing."""
+    box-flip-push's 3.5 cm approach clearance and the paper's 450 N/m foot, the caller's next push with its own
+    straight approach and 600 N/m, and the box comes up goal face up with the robot standing."""
     from legmanip.tasks import episodes
 
     env = LegManipEnv(EnvConfig(task="box-flip-push", fidelity="full", legs=("FL", "FR"), start_phase="planning-flip",
-                                executor_overrides=(("approach_clearance_m", 0.0),)))
+                                executor_overrides=(("approach_clearance_m", 0.0), ("manipulation_kp_n_per_m", 600.0))))
     obs, info = env.reset(seed=0, options={"episode": episodes(env.task, 1, 0)[0]})
     controller = env.scene.executor_state["controller"]
     assert info["start_phase_ok"] and info["steps"] == 1 and info["start_falls"] == 0
     assert controller.config.approach_clearance == pytest.approx(0.035)
+    assert controller.config.gains.kp == (450.0, 450.0, 450.0)
     action = pcpolicy.PlanningPolicy(legs=env.config.legs, motion_scale=env.executor_config.motion_scale_m).act(
         pcpolicy.Observation.from_dict(obs))
     _, _, _, _, info = env.step(pcpolicy.spaces.encode_action(action, env.config.legs))
     assert env.scene.executor_state["controller"].config.approach_clearance == 0.0
+    assert env.scene.executor_state["controller"].config.gains.kp == (600.0, 600.0, 600.0)
     assert not info["fell"] and info["steps"] == 2 and env.sim.state().base_pos[2] > 0.15
     env.close()
 

@@ -68,5 +68,11 @@ for t in multi-push-fixed multi-push-random; do
   OUT=$S/push-cap PROBE=$S/push-cap/push_cap.py CAP_RATIO=1.5 ACTING="--executor contact_standoff_m=0.023" tools/screen_full.sh $t cap15
 done
 
+# The box policy as the push stage after the flip policy's flip (seed 1 both rows; the 900 N/m row rerun after
+# legctl 0.1.9, the first run kept in flip-stage/before-fix/), then seeds 2 and 3 at 450 N/m
+$S/flip-stage/box_push_stage.sh
+for seed in 2 3; do SEED=$seed BOX_ONLY=1 $S/flip-stage/box_push_stage.sh; done
+
 # Benchmarks against the session's base (a worktree of e3653ef at /tmp/wt32)
 $S/bench_pair.sh > $S/bench_pair.log
+$S/legctl_pair.sh > $S/legctl_pair.log

@@ -314,9 +314,9 @@ class FullExecutor(_ReachabilityMixin):
         sim, config = scene.sim, self.config
         controller = scene.executor_state["controller"]
         # The scene's controller was made by the executor that prepared it; this primitive runs with this
-        # executor's approach and crouch (an env's start phase flips with the task's settings, its caller pushes
-        # with others).
-        own = {name: getattr(self.controller_config, name) for name in ("approach_clearance", "reach_crouch")}
+        # executor's approach, crouch and foot stiffness (an env's start phase flips with the task's settings, its
+        # caller pushes with others).
+        own = {name: getattr(self.controller_config, name) for name in ("approach_clearance", "reach_crouch", "gains")}
         if any(getattr(controller.config, name) != value for name, value in own.items()):
             controller.config = dataclasses.replace(controller.config, **own)
         t0 = sim.time

@@ -7,6 +7,7 @@ import pytest
 
 from legctl import (
     ControllerConfig,
+    ImpedanceGains,
     LocoManipController,
     MPCError,
     RobotState,
@@ -596,3 +597,22 @@ def test_leg_impedance_executor_reports_its_phase_in_path_order(model):
         if executor.done:
             break
     assert seen == ["lift", "approach", "touch", "push", "hold", "retract", "return", ""]
+
+
+def test_a_replaced_config_sets_the_stiffness_of_the_next_push(model):
+    """The FSM reads the manipulating foot's gains from `config` every tick: a controller whose config is replaced
+    with 900 N/m before a push commands the same torques as one built with 900 N/m, and others than at 450."""
+    def torques(build_kp, push_kp):
+        config = dataclasses.replace(default_config(), **FAST, gains=ImpedanceGains(kp=(build_kp,) * 3))
+        ctl = LocoManipController(model, config)
+        plant = KinematicPlant(model)
+        plant.track_feet = False  # the foot stays behind its target: the impedance force shows in the torques
+        _run(plant, ctl, 0.1)
+        ctl.config = dataclasses.replace(ctl.config, gains=ImpedanceGains(kp=(push_kp,) * 3))
+        hip = model.hip_positions[0]
+        assert ctl.manipulate("FL", np.array([hip[0] + 0.1, 0.13, -0.2]), np.array([0.06, 0.0, 0.0]))
+        return np.array([plant.step(ctl) for _ in range(600)])
+
+    replaced, built, paper = torques(450.0, 900.0), torques(900.0, 900.0), torques(450.0, 450.0)
+    np.testing.assert_array_equal(replaced, built)
+    assert np.abs(replaced - paper).max() > 1.0  # N m: the stiffness is felt during the manipulation

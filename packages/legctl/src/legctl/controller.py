@@ -348,9 +348,6 @@ class LocoManipController:
         self.solve_times_ms: list[float] = []
         self._stance_kd = np.broadcast_to(np.asarray(cfg.stance_kd, dtype=np.float64), (3,)).copy()
         self._max_push_force = float(cfg.max_push_force)
-        self._manip_gains = (np.asarray(cfg.gains.kp, dtype=np.float64), np.asarray(cfg.gains.kd, dtype=np.float64))
-        self._swing_gains = (np.asarray(cfg.swing_gains.kp, dtype=np.float64),
-                             np.asarray(cfg.swing_gains.kd, dtype=np.float64))
         self._cos_fall_tilt = float(np.cos(cfg.fall_tilt))
         self.reset()
         self._warm_up_kernels()
@@ -549,7 +546,10 @@ class LocoManipController:
         for leg in range(4):
             if not self._stance[leg]:
                 foot_des[leg], foot_vel_des[leg] = self._foot_reference(leg, est, feet_w)
-        kp, kd = self._manip_gains if manipulating else self._swing_gains
+        # Read from the config every tick: a caller may replace `config` between commands (e.g. another stiffness
+        # for one push), as it may the approach and the crouch.
+        gains = cfg.gains if manipulating else cfg.swing_gains
+        kp, kd = gains.kp_array, gains.kd_array
         # Stance legs: MPC force feed-forward plus Cartesian damping of the foot relative to the trunk at the
         # control rate (the forces themselves only change every solve_every steps). Free legs: impedance. A
         # blocked push grows the force with the overshoot (HACMan); it is capped at what three stance legs can
@@ -574,7 +574,8 @@ class LocoManipController:
         zeros = np.zeros((4, 3))
         whole_body_torques(kin.jacobians, kin.foot_pos, kin.foot_vel, kin.gravity_torques, np.eye(3),
                            np.ones(4, dtype=bool), zeros, np.zeros(3), self._stance_kd, zeros, zeros, np.zeros(3),
-                           np.zeros(3), np.zeros(3), *self._swing_gains, math.inf, self._stand_q, np.zeros(12),
+                           np.zeros(3), np.zeros(3), self.config.swing_gains.kp_array,
+                           self.config.swing_gains.kd_array, math.inf, self._stand_q, np.zeros(12),
                            self.model.joint_lower, self.model.joint_upper, self.model.torque_limits)
 
     # --- internals: events and checks -----------------------------------------------------------------
