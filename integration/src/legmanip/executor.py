@@ -49,8 +49,9 @@ class ExecutorConfig:
     # policies were trained.
     contact_standoff_m: float = 0.0
     # The manipulating foot's Cartesian stiffness (N/m, the same on x, y, z; legctl's ControllerConfig.gains.kp).
-    # The paper's 450, with which every bundled policy was trained. A push against sliding friction F ends about
-    # F / Kp short of its commanded end (session 23: 0.5-1 cm at the flip task's ground friction 1.0).
+    # The paper's 450, with which every bundled policy was trained. At full fidelity and the flip task's ground
+    # friction (1.0), a level push high on a box's back face moves it about 1 cm whatever its length at 450 N/m,
+    # and about as commanded at 900 (session 32); the bundled policies act no better stiffer.
     manipulation_kp_n_per_m: float = 450.0
 
     def __post_init__(self):
