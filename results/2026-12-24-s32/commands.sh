@@ -76,3 +76,4 @@ for seed in 2 3; do SEED=$seed BOX_ONLY=1 $S/flip-stage/box_push_stage.sh; done
 # Benchmarks against the session's base (a worktree of e3653ef at /tmp/wt32)
 $S/bench_pair.sh > $S/bench_pair.log
 $S/legctl_pair.sh > $S/legctl_pair.log
+$S/legctl_pair.sh > $S/legctl_pair_after_mend.log  # after the review mend

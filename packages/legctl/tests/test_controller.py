@@ -616,3 +616,5 @@ def test_a_replaced_config_sets_the_stiffness_of_the_next_push(model):
     replaced, built, paper = torques(450.0, 900.0), torques(900.0, 900.0), torques(450.0, 450.0)
     np.testing.assert_array_equal(replaced, built)
     assert np.abs(replaced - paper).max() > 1.0  # N m: the stiffness is felt during the manipulation
+    with pytest.raises(ValueError, match="fixed at construction"):
+        LocoManipController(model).config = dataclasses.replace(default_config(), dt=0.002)

@@ -346,11 +346,31 @@ class LocoManipController:
         self._events: deque[ControllerEvent] = deque()
         self._event_log: list[ControllerEvent] = []
         self.solve_times_ms: list[float] = []
-        self._stance_kd = np.broadcast_to(np.asarray(cfg.stance_kd, dtype=np.float64), (3,)).copy()
-        self._max_push_force = float(cfg.max_push_force)
-        self._cos_fall_tilt = float(np.cos(cfg.fall_tilt))
         self.reset()
         self._warm_up_kernels()
+
+    @property
+    def config(self) -> ControllerConfig:
+        """Returns the controller settings."""
+        return self._config
+
+    @config.setter
+    def config(self, config: ControllerConfig) -> None:
+        """Replaces the settings between commands (e.g. another approach, crouch or stiffness for one push). The
+        period, the MPC and the estimator stay those the controller was built with: changing them raises."""
+        if not isinstance(config, ControllerConfig):
+            raise TypeError(f"config must be a legctl.ControllerConfig, got {type(config).__name__}")
+        old = getattr(self, "_config", None)
+        if old is not None and (config.dt, config.mpc, config.estimator) != (old.dt, old.mpc, old.estimator):
+            raise ValueError("a controller's dt, mpc and estimator settings are fixed at construction; build a new "
+                             "LocoManipController to change them")
+        self._config = config
+        # Per-tick values, derived once per config rather than at every tick
+        self._stance_kd = np.broadcast_to(np.asarray(config.stance_kd, dtype=np.float64), (3,)).copy()
+        self._max_push_force = float(config.max_push_force)
+        self._cos_fall_tilt = float(np.cos(config.fall_tilt))
+        self._manip_gains = (config.gains.kp_array, config.gains.kd_array)
+        self._swing_gains = (config.swing_gains.kp_array, config.swing_gains.kd_array)
 
     # --- public API -----------------------------------------------------------------------------------
     def reset(self) -> None:
@@ -546,10 +566,7 @@ class LocoManipController:
         for leg in range(4):
             if not self._stance[leg]:
                 foot_des[leg], foot_vel_des[leg] = self._foot_reference(leg, est, feet_w)
-        # Read from the config every tick: a caller may replace `config` between commands (e.g. another stiffness
-        # for one push), as it may the approach and the crouch.
-        gains = cfg.gains if manipulating else cfg.swing_gains
-        kp, kd = gains.kp_array, gains.kd_array
+        kp, kd = self._manip_gains if manipulating else self._swing_gains
         # Stance legs: MPC force feed-forward plus Cartesian damping of the foot relative to the trunk at the
         # control rate (the forces themselves only change every solve_every steps). Free legs: impedance. A
         # blocked push grows the force with the overshoot (HACMan); it is capped at what three stance legs can
@@ -574,8 +591,7 @@ class LocoManipController:
         zeros = np.zeros((4, 3))
         whole_body_torques(kin.jacobians, kin.foot_pos, kin.foot_vel, kin.gravity_torques, np.eye(3),
                            np.ones(4, dtype=bool), zeros, np.zeros(3), self._stance_kd, zeros, zeros, np.zeros(3),
-                           np.zeros(3), np.zeros(3), self.config.swing_gains.kp_array,
-                           self.config.swing_gains.kd_array, math.inf, self._stand_q, np.zeros(12),
+                           np.zeros(3), np.zeros(3), *self._swing_gains, math.inf, self._stand_q, np.zeros(12),
                            self.model.joint_lower, self.model.joint_upper, self.model.torque_limits)
 
     # --- internals: events and checks -----------------------------------------------------------------
