@@ -23,6 +23,12 @@ import legsim
 import pcpolicy
 import ptreg
 from legmanip.env import START_PHASES, EnvConfig, LegManipEnv, check_executor_settings, parse_executor_overrides
+from legmanip.map_constraints import (
+    ConstrainedPolicy,
+    add_constraint_arguments,
+    constraint_record,
+    plugged_in_constraint,
+)
 from legmanip.methods import (
     METHODS,
     RANKED_METHODS,
@@ -126,25 +132,31 @@ class ActingStack:
 
 
 def acting_stack(policy, method: str, env: LegManipEnv, *, tip_shield: bool, reach_filter: bool,
-                 reach_grid: ReachGrid | None = None) -> ActingStack:
-    """Returns `policy` (from make_policy) as eval and the demo act with it: under the tip shield where
-    `tip_shield`, under the reach mask of `reach_grid` where one is given (for a policy trained with `legmanip train
-    --reach-mask`; around the shield's constraint), then behind the reachability filter where `reach_filter` and the
+                 reach_grid: ReachGrid | None = None, map_constraint=None) -> ActingStack:
+    """Returns `policy` (from make_policy) as eval and the demo act with it: under `map_constraint` (a plugged-in
+    pcpolicy map constraint, legmanip.map_constraints) where one is given, under the tip shield where `tip_shield`,
+    under the reach mask of `reach_grid` where one is given (for a policy trained with `legmanip train
+    --reach-mask`), each applied in that order, then behind the reachability filter where `reach_filter` and the
     method ranks locations."""
+    for name, given in (("a reach mask", reach_grid is not None), ("a map constraint", map_constraint is not None)):
+        if given and (constraint_error(name, method) or not isinstance(policy, pcpolicy.Policy)):
+            raise ValueError(constraint_error(name, method) or f"{name} constrains a critic-map pcpolicy.Policy, "
+                             f"not {type(policy).__name__}")
     shield = TipShield(policy) if tip_shield else None
-    acting = shield or policy
-    mask = None
-    if reach_grid is not None:
-        if constraint_error("a reach mask", method) or not isinstance(policy, pcpolicy.Policy):
-            raise ValueError(constraint_error("a reach mask", method) or f"a reach mask constrains a critic-map "
-                             f"pcpolicy.Policy, not {type(policy).__name__}")
-        mask = reach_constraint(reach_grid, env.executor, inner=shield.constraint if shield else None,
-                                legs=policy.legs)
-        if shield:
-            shield.policy.map_constraint = mask  # the shield's own copy scores under both, its counters kept
-        else:
-            acting = ReachMasked(policy, mask)
-    scorer = acting.policy if (shield or mask) else policy if hasattr(policy, "critic_map") else None
+    # the constraints the policy ranks under, innermost first; the shield's copy keeps its own counters
+    inner = pcpolicy.chain_map_constraints(map_constraint, shield.constraint if shield else None)
+    mask = None if reach_grid is None else reach_constraint(reach_grid, env.executor, inner=inner, legs=policy.legs)
+    constraint = mask or inner
+    if shield:
+        shield.policy.map_constraint = constraint
+        acting = shield
+    elif mask is not None:
+        acting = ReachMasked(policy, mask)
+    elif constraint is not None:
+        acting = ConstrainedPolicy(policy, constraint)
+    else:
+        acting = policy
+    scorer = acting.policy if acting is not policy else policy if hasattr(policy, "critic_map") else None
     return ActingStack(with_reach_filter(acting, method, env, enabled=reach_filter), shield, scorer, mask)
 
 
@@ -292,10 +304,12 @@ def main(argv: list[str] | None = None) -> int:
                         help="ours/ours-left-leg: rank only pairs this reach grid reaches (legmanip.reach_map."
                              "ReachMasked; the setting of a policy trained with `legmanip train --reach-mask`, whose "
                              "run keeps its grid in RUN/reach_grid.npz); recorded in the JSON")
+    add_constraint_arguments(parser, "rank only the pairs this map constraint allows, with its motions")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
     parser.add_argument("--progress", action="store_true")
     args = parser.parse_args(argv)
+    user_constraint, constraint_settings = plugged_in_constraint(parser, args)
     if args.tip_shield and tip_shield_error(args.method):
         parser.error(tip_shield_error(args.method))
     if args.reach_mask is not None and constraint_error("--reach-mask", args.method):
@@ -332,7 +346,7 @@ def main(argv: list[str] | None = None) -> int:
                          env.executor_config.motion_scale_m)
     grid = ReachGrid.load(args.reach_mask) if args.reach_mask else None
     stack = acting_stack(policy, args.method, env, tip_shield=tip_shield, reach_filter=not args.no_reach_filter,
-                         reach_grid=grid)
+                         reach_grid=grid, map_constraint=user_constraint)
     policy, shield, mask = stack.policy, stack.shield, stack.reach_mask
     outcomes = run_episodes(env, policy, args.episodes, args.seed, progress=args.progress)
     env.close()
@@ -353,7 +367,9 @@ def main(argv: list[str] | None = None) -> int:
                        tip_shield=None if shield is None else shield.constraint.settings() | shield.stats(),
                        reach_mask=None if mask is None else {
                            "grid_file": str(args.reach_mask), "grid_sha256": _sha256(args.reach_mask),
-                           **mask.settings(), "observations": mask.calls, "fallbacks": mask.fallbacks})
+                           **mask.settings(), "observations": mask.calls, "fallbacks": mask.fallbacks},
+                       map_constraint=None if user_constraint is None else constraint_record(
+                           args.map_constraint, constraint_settings, user_constraint))
     emit_json(result, compact=args.json, out=args.out)
     return 0
 

@@ -20,15 +20,13 @@ eval --reach-mask RUN/reach_grid.npz`).
 
 from __future__ import annotations
 
-import copy
 from dataclasses import dataclass
 
 import numpy as np
 import torch
 
 import legctl
-import pcpolicy
-from pcpolicy.policy import as_observation
+from legmanip.map_constraints import ConstrainedPolicy
 from pcpolicy.spaces import OBJECT_POINTS
 
 #: The grid's default extent (base frame, m): from the ground (about 28 cm below the base) to above the tallest
@@ -192,7 +190,7 @@ def reach_constraint(grid: ReachGrid, executor, inner=None, legs: tuple[str, ...
                               motion_scale_m=executor.config.motion_scale_m, inner=inner)
 
 
-class ReachMasked(pcpolicy.PointCloudPolicy):
+class ReachMasked(ConstrainedPolicy):
     """A critic-map policy acting under a ReachMapConstraint: it ranks only pairs the grid reaches.
 
     policy: a pcpolicy.Policy whose location is the critic's; constraint: the ReachMapConstraint (its inner
@@ -200,18 +198,6 @@ class ReachMasked(pcpolicy.PointCloudPolicy):
     """
 
     def __init__(self, policy, constraint: ReachMapConstraint):
-        if not isinstance(policy, pcpolicy.Policy) or policy.config.location_policy == "random":
-            raise TypeError(f"ReachMasked needs a critic-map pcpolicy.Policy, got {type(policy).__name__}")
-        self.constraint = constraint
-        self.policy = copy.copy(policy)
-        self.policy.map_constraint = constraint
-        self.legs = policy.legs
-
-    def scored_maps(self, observation: pcpolicy.Observation) -> tuple[np.ndarray, np.ndarray]:
-        """Returns scores (N_o, L), -inf where the mask rules a pair out, and motions (N_o, L, 3)."""
-        scores, motions = self.policy.maps(as_observation(observation))
-        return scores.astype(np.float64), motions
-
-    def act(self, observation) -> pcpolicy.Action:
-        """The critic's best (point, leg) among the pairs the mask allows, and its motion."""
-        return pcpolicy.greedy_action(*self.scored_maps(observation), self.legs)
+        if not isinstance(constraint, ReachMapConstraint):
+            raise TypeError(f"ReachMasked acts under a ReachMapConstraint, got {type(constraint).__name__}")
+        super().__init__(policy, constraint)

@@ -28,6 +28,7 @@ import pcpolicy
 from legmanip.env import START_PHASES, EnvConfig, LegManipEnv, parse_executor_overrides
 from legmanip.evaluate import bundled_checkpoint, make_policy, run_episodes, summarise, with_reach_filter
 from legmanip.executor import ExecutorConfig, make_executor
+from legmanip.map_constraints import add_constraint_arguments, constraint_record, plugged_in_constraint
 from legmanip.methods import RANKED_METHODS, TRAINABLE_METHODS, constraint_error, method_legs, tip_shield_error
 from legmanip.reach_filter import ReachabilityFilter, first_reachable
 from legmanip.reach_map import DEFAULT_RESOLUTION_M, ReachGrid, ReachMapConstraint, reach_constraint
@@ -200,8 +201,9 @@ class TrainingCallback(BaseCallback):
     """
 
     def __init__(self, out: Path, checkpoint_every: int, eval_every: int, eval_env_config: EnvConfig,
-                 eval_episodes: int, seed: int, method: str = "ours"):
+                 eval_episodes: int, seed: int, method: str = "ours", tip_shield: dict | None = None):
         super().__init__()
+        self.tip_shield = tip_shield  # the shield's settings, recorded with each evaluation (None without)
         self.out = out
         self.method = method
         self.checkpoint_every = checkpoint_every
@@ -251,11 +253,8 @@ class TrainingCallback(BaseCallback):
         policy = with_reach_filter(self.model.to_policy(), self.method, env, enabled=True)
         outcomes = run_episodes(env, policy, self.eval_episodes, seed=10_000 + self.seed)
         env.close()
-        constraint = self.model.map_constraint
-        if isinstance(constraint, ReachMapConstraint):
-            constraint = constraint.inner
         result = summarise(outcomes, steps=int(self.num_timesteps), reach_filter=isinstance(policy, ReachabilityFilter),
-                           tip_shield=constraint.settings() if isinstance(constraint, TipShieldConstraint) else None)
+                           tip_shield=self.tip_shield)
         self.logger.record("eval/success_rate", result["success_rate"])
         self.logger.record("eval/mean_final_flow_m", result["mean_final_flow_m"])
         with open(self.out / "evals.jsonl", "a") as log:
@@ -385,7 +384,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--learner-threads", type=int, default=None,
                         help="torch threads for the gradient updates (default: every core; SB3 alternates "
                              "collecting and updating, so the env workers, one thread each, are idle then)")
+    add_constraint_arguments(parser, "train under this map constraint (HybridTD3.map_constraint: the rollout, the TD "
+                                     "target and the actor loss rank only the pairs it allows, with its motions); "
+                                     "evaluate the policy with the same --map-constraint")
     args = parser.parse_args(argv)
+    user_constraint, constraint_settings = plugged_in_constraint(parser, args)
+    # what train_config.json records of it, and what --resume must match
+    constraint_entry = None if user_constraint is None else constraint_record(
+        args.map_constraint, constraint_settings, user_constraint, with_stats=False)
     try:
         executor_overrides = parse_executor_overrides(args.executor)
         task_overrides = parse_task_overrides(args.task_set)
@@ -445,7 +451,7 @@ def main(argv: list[str] | None = None) -> int:
             "start_checkpoint": _sha256(Path(args.start_checkpoint)) if args.start_checkpoint else None,
             "executor": dataclasses.asdict(env_config.executor_config()),
             "tip_shield": None if shield is None else shield.settings(), "step_cost": args.step_cost,
-            "reach_mask_m": args.reach_mask})
+            "reach_mask_m": args.reach_mask, "map_constraint": constraint_entry})
     prior, prior_checkpoint = None, None
     if args.prior is not None:  # refused before any environment starts
         if args.method not in ("ours", "ours-left-leg"):  # the baselines would stop being themselves
@@ -511,6 +517,7 @@ def main(argv: list[str] | None = None) -> int:
             "tip_shield": None if shield is None else shield.settings(),
             "relabel_goals": args.relabel_goals, "relabel_min_flow_m": args.relabel_min_flow,
             "step_cost": args.step_cost, "store_refusals": args.store_refusals, "reach_mask_m": args.reach_mask,
+            "map_constraint": constraint_entry,
             "init_from": None if args.init_from is None else {
                 "path": str(args.init_from), "sha256": _sha256(args.init_from)},
         }, indent=2))
@@ -524,11 +531,12 @@ def main(argv: list[str] | None = None) -> int:
                                                  seed=args.seed + int(model.num_timesteps),
                                                  report_refusals=args.store_refusals)
         model.store_refused_actions = args.store_refusals
-    model.map_constraint = shield
+    # the map constraints, innermost first: the plugged-in one, the tip shield, the reach mask
+    model.map_constraint = pcpolicy.chain_map_constraints(user_constraint, shield)
     if args.reach_mask is not None:
         grid = _reach_grid(args.out / "reach_grid.npz", env_config, legs, args.seed, args.reach_mask)
         executor = make_executor(args.fidelity, env_config.executor_config())
-        model.map_constraint = reach_constraint(grid, executor, inner=shield, legs=legs)
+        model.map_constraint = reach_constraint(grid, executor, inner=model.map_constraint, legs=legs)
     if args.relabel_goals > 0:
         model.goal_relabeller = FutureGoalRelabeller(args.relabel_goals, seed=args.seed + int(model.num_timesteps),
                                                      min_goal_flow_m=args.relabel_min_flow)
@@ -539,7 +547,7 @@ def main(argv: list[str] | None = None) -> int:
         model.prior_margin_weight, model.prior_margin = args.prior_margin_weight, args.prior_margin
     remaining = args.steps - int(model.num_timesteps)
     callback = TrainingCallback(args.out, args.checkpoint_every, args.eval_every, env_config, args.eval_episodes,
-                                args.seed, args.method)
+                                args.seed, args.method, tip_shield=None if shield is None else shield.settings())
     started = time.perf_counter()
     if remaining > 0:
         model.learn(remaining, callback=callback, reset_num_timesteps=False, progress_bar=not args.no_progress)

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 import torch
 
-from pcpolicy import HybridTD3, Policy, default_config
+from pcpolicy import ChainedMapConstraint, HybridTD3, Policy, chain_map_constraints, default_config
 from pcpolicy.maps import apply_map_constraint
 from pcpolicy.spaces import OBJECT_POINTS
 from pcpolicy.td3 import critic_target_values
@@ -104,3 +104,59 @@ def test_a_malformed_constraint_raises_naming_the_problem(bad, message):
     observations = {OBJECT_POINTS: torch.zeros(2, 8, 3)}
     with pytest.raises(ValueError, match=message):
         apply_map_constraint(bad, observations, motion)
+
+
+class FirstPointsOnly:
+    """Allows only the first `n` object points (every leg); motions unchanged."""
+
+    def __init__(self, n):
+        self.n = n
+
+    def __call__(self, observations, motion):
+        allowed = torch.zeros(motion.shape[:-1], dtype=torch.bool)
+        allowed[:, : self.n] = True
+        return motion, allowed
+
+
+class LastPointOnly:
+    """Allows only the last object point (every leg); motions unchanged."""
+
+    def __call__(self, observations, motion):
+        allowed = torch.zeros(motion.shape[:-1], dtype=torch.bool)
+        allowed[:, -1] = True
+        return motion, allowed
+
+
+def _raw_batch(batch=2, n_object=8, n_legs=2):
+    observations = {OBJECT_POINTS: torch.rand(batch, n_object, 3)}
+    return observations, torch.rand(batch, n_object, n_legs, 3) * 2.0 - 1.0
+
+
+def test_chained_constraints_pass_motions_on_and_narrow_the_allowed_pairs():
+    observations, motion = _raw_batch()
+    chained = chain_map_constraints(FirstHalfLevel(), FirstPointsOnly(2))
+    constrained, allowed = apply_map_constraint(chained, observations, motion)
+    np.testing.assert_array_equal(constrained[..., 2].numpy(), 0.0)  # the first one's level motions reach the end
+    assert allowed[:, :2].all() and not allowed[:, 2:].any()
+    assert chained.narrowing_skipped == [0, 0]
+
+
+def test_a_chained_constraint_that_would_leave_nothing_is_skipped_for_that_observation():
+    observations, motion = _raw_batch()
+    chained = chain_map_constraints(FirstPointsOnly(2), LastPointOnly())
+    _, allowed = apply_map_constraint(chained, observations, motion)
+    assert allowed[:, :2].all() and not allowed[:, 2:].any()  # the first one's pairs kept
+    assert chained.narrowing_skipped == [0, 2]
+
+
+def test_chain_of_one_or_none_and_bad_members():
+    only = FirstPointsOnly(2)
+    assert chain_map_constraints(None, only, None) is only
+    assert chain_map_constraints(None) is None
+    with pytest.raises(TypeError, match="callable"):
+        ChainedMapConstraint(only, "not a constraint")
+    with pytest.raises(ValueError, match="at least one"):
+        ChainedMapConstraint()
+    observations, motion = _raw_batch()
+    with pytest.raises(ValueError, match="bool mask"):  # a malformed member is named as apply_map_constraint names it
+        ChainedMapConstraint(only, lambda obs, m: (m, torch.ones(3)))(observations, motion)

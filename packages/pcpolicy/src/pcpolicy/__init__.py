@@ -7,10 +7,11 @@ Public API:
     Policy                                    -- learned policy: act(obs) -> Action, critic_map(obs), from_checkpoint
     RandomLocationPolicy, FlowPolicy, PlanningPolicy -- the paper's baselines
     HybridTD3Config, default_config, paper_network_config, cpu_network_config
+    MapConstraint, chain_map_constraints      -- the map-constraint hook's type, and several constraints as one
     testing                                   -- PushBoxEnv, a small fast env speaking these spaces
 """
 
-__version__ = "0.1.12"
+__version__ = "0.1.13"
 
 from . import spaces  # noqa: E402
 from .config import (  # noqa: E402
@@ -21,6 +22,7 @@ from .config import (  # noqa: E402
     network_config,
     paper_network_config,
 )
+from .maps import ChainedMapConstraint, MapConstraint, chain_map_constraints  # noqa: E402
 from .policy import (  # noqa: E402
     FlowPolicy,
     PlanningPolicy,
@@ -48,6 +50,9 @@ __all__ = [
     "goal_tilt_deg",
     "goal_tilt_deg_batch",
     "greedy_action",
+    "ChainedMapConstraint",
+    "MapConstraint",
+    "chain_map_constraints",
     "spaces",
     "Observation",
     "Action",

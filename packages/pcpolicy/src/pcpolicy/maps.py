@@ -261,6 +261,45 @@ def apply_map_constraint(
     return constrained, allowed
 
 
+class ChainedMapConstraint:
+    """Map constraint that applies several in turn: each gets the motions the one before returned, and narrows the
+    allowed pairs; where one would leave an observation no pair, that observation keeps the pairs allowed before
+    it (each constraint's own output is still checked as apply_map_constraint checks it).
+
+    constraints: the map constraints (pcpolicy.maps.MapConstraint), applied first to last. ``narrowing_skipped``
+    counts, per constraint, the observations whose narrowing was skipped that way.
+    """
+
+    def __init__(self, *constraints: MapConstraint):
+        if not constraints:
+            raise ValueError("a chained map constraint needs at least one constraint")
+        for constraint in constraints:
+            if not callable(constraint):
+                raise TypeError(f"a map constraint must be callable, got {type(constraint).__name__}")
+        self.constraints = tuple(constraints)
+        self.narrowing_skipped = [0] * len(constraints)
+
+    def __call__(self, observations: dict[str, torch.Tensor], motion: torch.Tensor):
+        """Returns the last constraint's motions (B, N_o, L, 3) and the narrowed allowed pairs (B, N_o, L) bool."""
+        allowed = None
+        for index, constraint in enumerate(self.constraints):
+            motion, own = apply_map_constraint(constraint, observations, motion)
+            narrowed = own if allowed is None else allowed & own
+            empty = ~narrowed.reshape(narrowed.shape[0], -1).any(dim=1)  # (B,)
+            self.narrowing_skipped[index] += int(empty.sum())
+            allowed = torch.where(empty[:, None, None], allowed, narrowed) if allowed is not None else narrowed
+        return motion, allowed
+
+
+def chain_map_constraints(*constraints: MapConstraint | None) -> MapConstraint | None:
+    """Returns one map constraint applying ``constraints`` (None entries left out) first to last, as
+    ChainedMapConstraint does; the constraint itself where only one is given, None where none is."""
+    given = [constraint for constraint in constraints if constraint is not None]
+    if not given:
+        return None
+    return given[0] if len(given) == 1 else ChainedMapConstraint(*given)
+
+
 def mask_scores(q_map: torch.Tensor, allowed: torch.Tensor | None) -> torch.Tensor:
     """Q (B, N_o, L) with the pairs a constraint rules out at -inf (never chosen, weight 0 in softmax)."""
     return q_map if allowed is None else q_map.masked_fill(~allowed, float("-inf"))
