@@ -7,6 +7,8 @@
 # OUT/NAME_TASK_seedSEED_fullEPISODES.json (OUT defaults to runs/screens).
 # PROBE=FILE.py runs `python FILE.py eval ...` instead of `legmanip eval ...`: a probe script that changes how the
 # policy acts (e.g. results/2026-12-21-s26/finish/finish_hybrid.py) and then calls legmanip's CLI with its arguments.
+# A probe that only constrains the critic map needs no script: pass ACTING="... --map-constraint MODULE:FACTORY
+# --map-constraint-set NAME=VALUE" (legmanip.map_constraints).
 set -euo pipefail
 task=${1:?usage: tools/screen_full.sh TASK NAME [PT]}
 name=${2:?usage: tools/screen_full.sh TASK NAME [PT]}

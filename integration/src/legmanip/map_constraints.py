@@ -87,7 +87,8 @@ def add_constraint_arguments(parser: argparse.ArgumentParser, what: str) -> None
     `--map-constraint-set NAME=VALUE` to a command's parser (train and eval share them)."""
     parser.add_argument("--map-constraint", default=None, metavar="MODULE:FACTORY",
                         help=f"ours/ours-left-leg: {what} (FACTORY(**settings) returns a pcpolicy map constraint; "
-                             "applied before the tip shield and the reach mask; legmanip.map_constraints), e.g. "
+                             "applied before the tip shield and the reach mask where either is on, a bundled "
+                             "policy's acts_with shield included; legmanip.map_constraints), e.g. "
                              "legmanip.push_line:PushLineConstraint; recorded with the run")
     parser.add_argument("--map-constraint-set", action="append", default=None, metavar="NAME=VALUE",
                         help="a keyword setting of --map-constraint's factory (repeatable; VALUE a Python literal)")
