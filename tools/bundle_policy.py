@@ -146,6 +146,7 @@ def main() -> int:
         "learning_starts": config["learning_starts"], "lateral_offset_m": config.get("lateral_offset_m"),
         "prior": config.get("prior"), "prior_fraction": config.get("prior_fraction"),
         "tip_shield_in_training": config.get("tip_shield"),
+        "map_constraint_in_training": config.get("map_constraint"),  # `train --map-constraint` (legmanip 0.1.33)
         "executor_overrides_in_training": config.get("executor_overrides"),
         "step_cost_in_training": config.get("step_cost"),
         "acts_with": ({"executor": acts_with_executor, "tip_shield": args.acts_with_tip_shield}

@@ -172,6 +172,7 @@ def test_training_under_a_plugged_in_constraint_uses_it_everywhere_records_it_an
     out = tmp_path / "run"
     args = ["--task", "box-push-fixed", "--method", "ours", "--steps", "4", "--learning-starts", "2", "--n-envs",
             "1", "--seed", "0", "--out", str(out), "--checkpoint-every", "2", "--buffer-size", "8", "--no-progress",
+            "--eval-every", "4", "--eval-episodes", "1",
             "--map-constraint", "plugged_constraints:first_half", "--map-constraint-set", "share=0.5"]
     assert train.main(args) == 0
     constraint = plugin.made[-1]
@@ -180,6 +181,8 @@ def test_training_under_a_plugged_in_constraint_uses_it_everywhere_records_it_an
     config = json.loads((out / "train_config.json").read_text())
     assert config["map_constraint"] == {"spec": "plugged_constraints:first_half", "settings": {"share": 0.5},
                                         "constraint_settings": {"share": 0.5}}
+    evaluation = json.loads((out / "evals.jsonl").read_text().splitlines()[0])  # the periodic eval records it too
+    assert evaluation["map_constraint"] == config["map_constraint"]
     model = pcpolicy.HybridTD3.load_training_state(out / "checkpoint", None)
     stored = model.replay_buffer.actions[2: model.replay_buffer.pos, 0, 0]  # after the random warm-up steps
     assert np.all(stored < model.config.n_object // 2)

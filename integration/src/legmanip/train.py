@@ -201,9 +201,11 @@ class TrainingCallback(BaseCallback):
     """
 
     def __init__(self, out: Path, checkpoint_every: int, eval_every: int, eval_env_config: EnvConfig,
-                 eval_episodes: int, seed: int, method: str = "ours", tip_shield: dict | None = None):
+                 eval_episodes: int, seed: int, method: str = "ours", tip_shield: dict | None = None,
+                 map_constraint: dict | None = None):
         super().__init__()
-        self.tip_shield = tip_shield  # the shield's settings, recorded with each evaluation (None without)
+        # recorded with each evaluation (None without): the shield's settings, the plugged-in constraint's record
+        self.tip_shield, self.map_constraint = tip_shield, map_constraint
         self.out = out
         self.method = method
         self.checkpoint_every = checkpoint_every
@@ -254,7 +256,7 @@ class TrainingCallback(BaseCallback):
         outcomes = run_episodes(env, policy, self.eval_episodes, seed=10_000 + self.seed)
         env.close()
         result = summarise(outcomes, steps=int(self.num_timesteps), reach_filter=isinstance(policy, ReachabilityFilter),
-                           tip_shield=self.tip_shield)
+                           tip_shield=self.tip_shield, map_constraint=self.map_constraint)
         self.logger.record("eval/success_rate", result["success_rate"])
         self.logger.record("eval/mean_final_flow_m", result["mean_final_flow_m"])
         with open(self.out / "evals.jsonl", "a") as log:
@@ -547,7 +549,8 @@ def main(argv: list[str] | None = None) -> int:
         model.prior_margin_weight, model.prior_margin = args.prior_margin_weight, args.prior_margin
     remaining = args.steps - int(model.num_timesteps)
     callback = TrainingCallback(args.out, args.checkpoint_every, args.eval_every, env_config, args.eval_episodes,
-                                args.seed, args.method, tip_shield=None if shield is None else shield.settings())
+                                args.seed, args.method, tip_shield=None if shield is None else shield.settings(),
+                                map_constraint=constraint_entry)
     started = time.perf_counter()
     if remaining > 0:
         model.learn(remaining, callback=callback, reset_num_timesteps=False, progress_bar=not args.no_progress)
