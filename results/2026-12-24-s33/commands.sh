@@ -25,3 +25,5 @@ SEED=2 OUT=results/2026-12-24-s33/line15 ACTING="$LA" tools/screen_full.sh multi
 # A second control seed
 OMP_NUM_THREADS=1 .venv/bin/legmanip train --task multi-push-random --method ours --fidelity full --steps 2400 --learning-starts 100 --n-envs 2 --seed 15 --out runs/mpr_control2 --checkpoint-every 200 --eval-every 0 --no-progress --reach-filter --learner-threads 1 --init-from integration/src/legmanip/checkpoints/multi-push-random__ours.pt --executor contact_standoff_m=0.023 --prior planning --prior-fraction 0.25 --prior-bc-weight 0.5 --prior-margin-weight 0.5 --task-set mesh_height_scale=0.4,1.0 --learning-rate 3e-5
 SEED=0 OUT=results/2026-12-24-s33/line15 ACTING="$LA" tools/screen_full.sh multi-push-random line15_2400 runs/mpr_line15/policies/policy_0002400.pt
+# Screens (seed 1) of the two controls, acting as the bundled multi policy does
+for run in control control2; do for t in multi-push-fixed multi-push-random; do OUT=results/2026-12-24-s33/control ACTING="--executor contact_standoff_m=0.023" tools/screen_full.sh $t ${run}_2400 runs/mpr_$run/policies/policy_0002400.pt; done; done
