@@ -27,3 +27,5 @@ OMP_NUM_THREADS=1 .venv/bin/legmanip train --task multi-push-random --method our
 SEED=0 OUT=results/2026-12-24-s33/line15 ACTING="$LA" tools/screen_full.sh multi-push-random line15_2400 runs/mpr_line15/policies/policy_0002400.pt
 # Screens (seed 1) of the two controls, acting as the bundled multi policy does
 for run in control control2; do for t in multi-push-fixed multi-push-random; do OUT=results/2026-12-24-s33/control ACTING="--executor contact_standoff_m=0.023" tools/screen_full.sh $t ${run}_2400 runs/mpr_$run/policies/policy_0002400.pt; done; done
+# The controls on multi-push-random seeds 0 and 2, beside the push-line fine-tune's
+for run in control control2; do for s in 0 2; do SEED=$s OUT=results/2026-12-24-s33/control ACTING="--executor contact_standoff_m=0.023" tools/screen_full.sh multi-push-random ${run}_2400 runs/mpr_$run/policies/policy_0002400.pt; done; done
