@@ -15,13 +15,11 @@ critic's best among what the constraint allows.
 
 from __future__ import annotations
 
-import copy
-
 import numpy as np
 import torch
 
 import pcpolicy
-from pcpolicy.policy import as_observation
+from legmanip.map_constraints import ConstrainedPolicy
 from pcpolicy.spaces import GOAL_FLOW, OBJECT_POINTS
 
 #: Defaults of `legmanip train|eval --tip-shield`: goal tilt (deg) under which the goal face counts as up, and the
@@ -69,7 +67,7 @@ class TipShieldConstraint:
         return shielded, allowed
 
 
-class TipShield(pcpolicy.PointCloudPolicy):
+class TipShield(ConstrainedPolicy):
     """A critic-map policy acting under `TipShieldConstraint`: once the goal face is up, only low, level pushes.
 
     policy: a pcpolicy.Policy whose location is the critic's (not the random-location baseline); tilt_deg,
@@ -78,12 +76,7 @@ class TipShield(pcpolicy.PointCloudPolicy):
 
     def __init__(self, policy, *, tilt_deg: float = DEFAULT_TILT_DEG,
                  max_contact_height_m: float = DEFAULT_MAX_CONTACT_HEIGHT_M):
-        if not isinstance(policy, pcpolicy.Policy) or policy.config.location_policy == "random":
-            raise TypeError(f"TipShield needs a critic-map pcpolicy.Policy, got {type(policy).__name__}")
-        self.constraint = TipShieldConstraint(tilt_deg=tilt_deg, max_contact_height_m=max_contact_height_m)
-        self.policy = copy.copy(policy)  # shares the networks; only the copy acts under the constraint
-        self.policy.map_constraint = self.constraint
-        self.legs = policy.legs
+        super().__init__(policy, TipShieldConstraint(tilt_deg=tilt_deg, max_contact_height_m=max_contact_height_m))
         self.tilt_deg = self.constraint.tilt_deg
         self.max_contact_height_m = self.constraint.max_contact_height_m
         self.shielded = 0  # decisions taken with the goal face up (low, level pushes only)
@@ -93,15 +86,11 @@ class TipShield(pcpolicy.PointCloudPolicy):
     def scored_maps(self, observation: pcpolicy.Observation) -> tuple[np.ndarray, np.ndarray]:
         """Returns scores (N_o, L) and motions (N_o, L, 3): the policy's maps, or, with the goal face up, level
         motions scored by the critic with points above the contact height at -inf."""
-        scores, motions = self.policy.maps(as_observation(observation))
+        maps = super().scored_maps(observation)
         self.last_shielded = bool(self.constraint.last_face_up[0])
         self.acts += 1  # one decision per call (act, or a ReachabilityFilter acting over these maps)
         self.shielded += int(self.last_shielded)
-        return scores.astype(np.float64), motions
-
-    def act(self, observation) -> pcpolicy.Action:
-        """The critic's best (point, leg) of the (shielded) maps and its motion."""
-        return pcpolicy.greedy_action(*self.scored_maps(observation), self.legs)
+        return maps
 
     def stats(self) -> dict:
         """Returns the counters: decisions (scored_maps calls), and those taken with the goal face up."""
