@@ -275,3 +275,35 @@ def test_reset_to_episode_starts_the_episode_eval_runs_at_that_index():
     with pytest.raises(ValueError, match="episode index must be >= 0"):
         reset_to_episode(env, 5, -1)
     env.close()
+
+
+def test_a_snapshot_steps_as_its_env_would_and_leaves_the_env_as_it_was():
+    env = LegManipEnv(EnvConfig(task="box-push-fixed", fidelity="full"))
+    obs, _ = env.reset(seed=0)
+    back = _back_centre_index(obs["object_points"])
+    first = pcpolicy.spaces.encode_action(pcpolicy.Action(leg="FL", point_index=back, motion=np.array([0.5, 0, 0])),
+                                          ("FL",))
+    obs, *_ = env.step(first)  # mid-episode: the controller, MPC and the box all carry state now
+    twin = env.snapshot()
+    push = pcpolicy.spaces.encode_action(
+        pcpolicy.Action(leg="FL", point_index=_back_centre_index(obs["object_points"]), motion=np.array([0.4, 0, 0])),
+        ("FL",))
+    ours, theirs = env.step(push), twin.step(push)
+    for key in ours[0]:
+        np.testing.assert_array_equal(ours[0][key], theirs[0][key])
+    assert ours[1:4] == theirs[1:4] and ours[4]["mean_flow_m"] == theirs[4]["mean_flow_m"]
+    np.testing.assert_array_equal(env.scene.object_pose(), twin.scene.object_pose())
+    # Stepping the copy on (another push forward) leaves the env where it was.
+    pose, steps = env.scene.object_pose(), env._steps
+    twin.step(pcpolicy.spaces.encode_action(pcpolicy.Action(
+        leg="FL", point_index=_back_centre_index(theirs[0]["object_points"]), motion=np.array([0.6, 0, 0])), ("FL",)))
+    assert not np.allclose(twin.scene.object_pose(), pose, atol=1e-3)
+    np.testing.assert_array_equal(env.scene.object_pose(), pose)
+    assert env._steps == steps and twin._steps == steps + 1
+    twin.close()
+    env.close()
+    pybullet = LegManipEnv(EnvConfig(task="box-push-fixed", sim="pybullet", fidelity="proxy"))
+    pybullet.reset(seed=0)
+    with pytest.raises(TypeError, match="PybulletSimulator cannot be copied"):
+        pybullet.snapshot()
+    pybullet.close()

@@ -14,6 +14,7 @@ SUBCOMMANDS = {
     "controller-check": ("legmanip.controller_check", "closed-loop controller scenarios in MuJoCo/PyBullet"),
     "train": ("legmanip.train", "train a manipulation policy on a task"),
     "eval": ("legmanip.evaluate", "evaluate a policy or baseline on a task"),
+    "lookahead": ("legmanip.lookahead", "privileged ceiling: a policy's candidates tried in simulator copies"),
     "report": ("legmanip.report", "turn eval JSON files into a table and a bar plot"),
     "bench": ("legmanip.bench", "env steps per second and training updates per second"),
     "long-push": ("legmanip.long_horizon", "push an object to a distant goal, walking between pushes"),

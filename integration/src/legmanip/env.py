@@ -7,6 +7,7 @@ success is a mean flow under 3 cm (paper).
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 from dataclasses import dataclass, field
 
@@ -297,6 +298,13 @@ class LegManipEnv(gym.Env):
         """Returns an RGB picture (H, W, 3) uint8 of the scene from the overview camera."""
         self._require_episode()
         return self.scene.sim.render(640, 480)
+
+    def snapshot(self) -> LegManipEnv:
+        """Returns an independent copy of this env as it is now, mid-episode too: simulator, controller, executor,
+        episode and counters, so that stepping the copy with an action gives what stepping this env would, and
+        leaves this env as it was (a look-ahead, or counterfactual outcomes of one state). MuJoCo only: a PyBullet
+        simulator cannot be copied and raises TypeError. The copy owns its simulator; close it when done."""
+        return copy.deepcopy(self)
 
     def close(self):
         """Releases the simulator."""

@@ -1,5 +1,6 @@
 """FSM transitions, events and MPC failure handling on scripted (kinematic) state streams."""
 
+import copy
 import dataclasses
 
 import numpy as np
@@ -113,6 +114,26 @@ def test_manipulation_runs_the_paper_fsm(model, fast_controller):
     assert ("done", "manipulate") in kinds
     event = ctl.poll_event()
     assert event.kind == "done" and ctl.poll_event() is None
+
+
+def test_a_copy_mid_manipulation_commands_what_its_original_does_and_keeps_its_own_state(model, fast_controller):
+    ctl, plant = fast_controller, KinematicPlant(model)
+    _run(plant, ctl, 0.1)
+    hip = model.hip_positions[0]
+    assert ctl.manipulate("FL", np.array([hip[0] + 0.1, 0.13, -0.2]), np.array([0.06, 0.0, 0.0]))
+    _run(plant, ctl, 0.6)  # past the COM shift: the MPC has solved and holds its solvers
+    assert ctl.fsm_state == "manipulation" and ctl.mpc._solvers
+    twin, twin_plant = copy.deepcopy(ctl), copy.deepcopy(plant)
+    assert twin.model is ctl.model  # the robot model is shared, as documented
+    assert not any(solver in ctl.mpc._solvers.values() for solver in twin.mpc._solvers.values())
+    for _ in range(400):
+        np.testing.assert_array_equal(plant.step(ctl), twin_plant.step(twin))
+        assert (ctl.fsm_state, ctl.phase) == (twin.fsm_state, twin.phase)
+    # Running the copy on alone leaves the original where it was.
+    state, phase, events = ctl.fsm_state, ctl.phase, len(ctl.events)
+    _run(twin_plant, twin, 3.0, until=lambda c: c.fsm_state == "qp_stand")
+    assert (ctl.fsm_state, ctl.phase, len(ctl.events)) == (state, phase, events)
+    assert twin.fsm_state == "qp_stand" and len(twin.events) > events
 
 
 def test_precontact_point_is_offset_along_the_motion(model, fast_controller):

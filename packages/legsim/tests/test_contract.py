@@ -1,5 +1,6 @@
 """One contract battery, run on both simulator backends."""
 
+import copy
 import dataclasses
 
 import numpy as np
@@ -104,6 +105,37 @@ def test_reset_restores_initial_state_and_replays_exactly(sim):
     np.testing.assert_array_equal(sim.object_pose("box"), box0)
     b = run(sim, 100, push_at=10)
     np.testing.assert_array_equal(a[-1].q, b[-1].q)
+
+
+def test_a_copy_mid_run_replays_its_original_and_is_independent(sim):
+    run(sim, 60, push_at=10)
+    if sim.backend == "pybullet":
+        with pytest.raises(TypeError, match="PybulletSimulator cannot be copied"):
+            copy.deepcopy(sim)
+        return
+    twin = copy.deepcopy(sim)
+    try:
+        a = run(sim, 80, push_at=5)
+        b = run(twin, 80, push_at=5)
+        for sa, sb in zip(a, b, strict=True):
+            for field in dataclasses.fields(sa):
+                np.testing.assert_array_equal(getattr(sa, field.name), getattr(sb, field.name))
+        np.testing.assert_array_equal(sim.object_pose("box"), twin.object_pose("box"))
+        # Stepping or moving things in the copy leaves the original as it was.
+        before, box_before = sim.state(), sim.object_pose("box")
+        run(twin, 40, push_at=0)
+        moved = twin.object_pose("box")
+        moved[0, 3] += 0.05
+        twin.set_object_pose("box", moved)
+        for field in dataclasses.fields(before):
+            np.testing.assert_array_equal(getattr(sim.state(), field.name), getattr(before, field.name))
+        np.testing.assert_array_equal(sim.object_pose("box"), box_before)
+        # The copy renders with its own renderers, where its box now is.
+        np.testing.assert_array_equal(twin.capture("head").points_of("box").shape[1:], (3,))
+        assert not np.allclose(twin.capture("head").points_of("box").mean(axis=0),
+                               sim.capture("head").points_of("box").mean(axis=0), atol=0.02)
+    finally:
+        twin.close()
 
 
 def test_returned_arrays_are_not_shared(sim):

@@ -132,6 +132,11 @@ class RobotModel:
             self.kinematics(self._zero12)  # load (or compile) the kernels now, not inside someone's control loop
             self.inverse_kinematics(self.leg_names[0], self.foot_positions_base(_STAND_Q)[0])
 
+    def __deepcopy__(self, memo: dict) -> RobotModel:
+        """Returns self: a loaded model never changes and its pinocchio data is scratch space filled anew by every
+        call, so a copied controller shares its robot model (as it shares the robot)."""
+        return self
+
     @classmethod
     def from_urdf(cls, urdf_path: str, leg_names=LEG_NAMES, joint_names=None, foot_frames=None,
                   base_link: str = "trunk") -> RobotModel:

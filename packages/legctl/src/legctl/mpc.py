@@ -8,6 +8,7 @@ variables at all (they are removed, not pinned), which keeps the dense QP small.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import time
 
@@ -146,6 +147,21 @@ class ConvexMPC:
         steps = np.arange(self.config.horizon)
         self._lag = np.clip(steps[:, None] - steps[None, :], 0, None)  # (k, j) -> k - j
         self._causal = (steps[:, None] >= steps[None, :]).astype(np.float64)[:, :, None, None]
+
+    def __deepcopy__(self, memo: dict) -> ConvexMPC:
+        """Returns an independent copy: its own caches and no solvers yet (each QP size gets a fresh piqp solver
+        on first use; piqp does not warm-start, so the copy solves exactly as the original would). Shares the
+        process-wide BLAS thread limiter."""
+        twin = type(self).__new__(type(self))
+        memo[id(self)] = twin
+        for key, value in vars(self).items():
+            if key == "_solvers":
+                twin._solvers = {}
+            elif key == "_blas":
+                twin._blas = value
+            else:
+                setattr(twin, key, copy.deepcopy(value, memo))
+        return twin
 
     # --- model ----------------------------------------------------------------------------------------
     def discrete_dynamics(self, yaw: float, foot_rel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

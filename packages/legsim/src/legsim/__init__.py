@@ -5,7 +5,7 @@ simulator of either backend for a :class:`SceneConfig`; ``capture`` gives depth,
 labelled point cloud in the robot's base frame.
 """
 
-__version__ = "0.1.2"
+__version__ = "0.1.3"
 
 import os as _os
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import os
 
 import numpy as np
@@ -283,6 +284,21 @@ class MujocoSimulator(SimulatorBase):
             self._geom_label[m.geom(f"{obj.name}_geom").id] = 2 + i
         self._renderers: dict[tuple[str, int, int], _OffscreenRenderer] = {}
         self.reset(seed)
+
+    def __deepcopy__(self, memo: dict) -> MujocoSimulator:
+        """Returns an independent copy of this simulator as it is now (mid-episode too): its own model and data, so
+        stepping one leaves the other as it was; it makes its own GL renderers on its first capture. Shares only
+        the mujoco module."""
+        twin = type(self).__new__(type(self))
+        memo[id(self)] = twin
+        for key, value in vars(self).items():
+            if key == "_mj":
+                twin._mj = value
+            elif key == "_renderers":  # GL resources bound to this model; never shared
+                twin._renderers = {}
+            else:
+                setattr(twin, key, copy.deepcopy(value, memo))
+        return twin
 
     def _is_robot_body(self, body: int) -> bool:
         while body > 0:

@@ -64,6 +64,10 @@ class PybulletSimulator(SimulatorBase):
         self._client = pb.connect(pb.DIRECT)
         self.reset(seed)  # builds the world
 
+    def __deepcopy__(self, memo: dict):
+        raise TypeError("a PybulletSimulator cannot be copied: its state lives in a PyBullet physics server; "
+                        "copy a MujocoSimulator instead")
+
     def _build_world(self) -> None:
         """Create ground, robot and objects in a fresh Bullet world (same order, same ids)."""
         pb, c, scene, robot = self._pb, self._client, self.scene, self.robot

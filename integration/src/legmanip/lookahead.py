@@ -1,0 +1,166 @@
+"""A privileged ceiling: a policy's candidates tried in exact copies of the simulator, the best one kept.
+
+At every step the policy proposes candidates: its own pick (the reachability filter's: the best-ranked reachable
+(point, leg) pair), the next best-ranked reachable pairs whose contacts lie at least `min_gap_m` from those already
+kept, and its pick with half the motion. Each runs on `LegManipEnv.snapshot()` (simulator, controller, executor),
+and the episode goes on from the copy that leaves the object nearest its goal (one that wins, first). It reads the
+true simulator, so it is not a method a robot could run: it measures how far choosing among what the policy already
+proposes, perfectly for one step, would take it. MuJoCo only (a PyBullet simulator cannot be copied).
+
+    legmanip lookahead --task multi-push-random --episodes 40 --seed 1 --json
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+import pcpolicy
+from legmanip.env import EnvConfig, LegManipEnv
+from legmanip.evaluate import (
+    EpisodeOutcome,
+    acting_stack,
+    bundled_acting_settings,
+    bundled_checkpoint_of_run,
+    component_versions,
+    emit_json,
+    make_policy,
+    object_label,
+    reset_to_episode,
+    summarise,
+)
+from legmanip.reach_filter import scored_maps
+from legmanip.tasks import episodes as episodes_of
+
+
+def lookahead_candidates(env: LegManipEnv, ranker, *, n_pairs: int = 6, min_gap_m: float = 0.015,
+                         ranked: int = 256, filter_ranks: int = 64) -> list[pcpolicy.Action]:
+    """Returns the candidates of `ranker` (anything `scored_maps` reads) at `env`'s last observation: the filter's
+    pick (the first reachable pair of the top `filter_ranks`), then reachable pairs of the top `ranked` whose
+    contacts (base frame) lie at least `min_gap_m` (m) from every kept one, up to `n_pairs` pairs, then the pick
+    with half its motion. Where none of the top `filter_ranks` is reachable: the top pair alone (the filter's
+    fallback, which the controller refuses)."""
+    if n_pairs < 1 or not min_gap_m >= 0 or ranked < filter_ranks or filter_ranks < 1:
+        raise ValueError(f"need n_pairs >= 1, min_gap_m >= 0 and ranked >= filter_ranks >= 1, got {n_pairs}, "
+                         f"{min_gap_m}, {ranked}, {filter_ranks}")
+    obs = env.observation
+    scores, motions = scored_maps(ranker, obs)
+    legs = ranker.legs
+    order = np.argsort(-scores, axis=None, kind="stable")[:ranked]
+    order = order[np.isfinite(scores.ravel()[order])]
+    if not len(order):
+        raise ValueError("the policy's score map rules out every (point, leg) pair (all -inf)")
+    pairs = np.stack(np.unravel_index(order, scores.shape), axis=1)
+    reachable = np.zeros(len(pairs), dtype=bool)
+    for leg in np.unique(pairs[:, 1]):
+        rows = pairs[:, 1] == leg
+        reachable[rows] = env.reachable_actions(legs[int(leg)], pairs[rows, 0], motions[pairs[rows, 0], leg])
+
+    def action(point, leg, scale=1.0):
+        return pcpolicy.Action(leg=legs[int(leg)], point_index=int(point), motion=scale * motions[point, leg])
+
+    first = np.flatnonzero(reachable[:filter_ranks])
+    if not len(first):
+        return [action(*pairs[0])]
+    kept = [pairs[first[0]]]
+    for point, leg in pairs[reachable]:
+        if len(kept) == n_pairs:
+            break
+        if all(np.linalg.norm(obs.object_points[point] - obs.object_points[p]) >= min_gap_m for p, _ in kept):
+            kept.append((point, leg))
+    return [action(*pair) for pair in kept] + [action(*kept[0], scale=0.5)]
+
+
+def run_lookahead_episodes(env: LegManipEnv, ranker, n: int, seed: int, *, n_pairs: int = 6,
+                           progress: bool = False, on_step=None) -> tuple[list[EpisodeOutcome], dict]:
+    """Returns the outcomes of `n` episodes (episode i as `legmanip eval --seed seed` draws it) acted by one-step
+    lookahead over `ranker`'s candidates (lookahead_candidates), and counters: steps, candidates tried, steps where
+    the policy's own pick was kept. `on_step(episode, step, candidates, flows_m, chosen)`, where given, hears of
+    every step: the candidates, the mean flow each left (m) and the index of the one kept."""
+    drawn = episodes_of(env.task, n, seed, object_names=env._object_names())
+    outcomes, counts = [], {"steps": 0, "candidates": 0, "own_pick_kept": 0}
+    for i in range(n):
+        started = time.perf_counter()
+        _, info, episode = reset_to_episode(env, seed, i, drawn)
+        current, steps, falls, unreachable = env, info["steps"], 0, 0
+        done = info["is_success"] or info["fell"]
+        while not done:
+            tried = []
+            candidates = lookahead_candidates(current, ranker, n_pairs=n_pairs)
+            for k, candidate in enumerate(candidates):
+                twin = current.snapshot()
+                *_, terminated, truncated, twin_info = twin.step(
+                    pcpolicy.spaces.encode_action(candidate, env.config.legs))
+                score = -1.0 if twin_info["is_success"] else np.inf if twin_info["fell"] else twin_info["mean_flow_m"]
+                tried.append((score, k, twin, twin_info, terminated or truncated))
+            score, k, chosen, info, done = min(tried, key=lambda t: (t[0], t[1]))
+            if on_step is not None:
+                on_step(i, steps, candidates, [t[3]["mean_flow_m"] for t in tried], k)
+            for _, _, twin, _, _ in tried:
+                if twin is not chosen:
+                    twin.close()
+            if current is not env:
+                current.close()
+            current = chosen
+            counts["steps"] += 1
+            counts["candidates"] += len(tried)
+            counts["own_pick_kept"] += int(k == 0)
+            steps += 1
+            falls += int(info["fell"])
+            unreachable += int(info["unreachable"])
+        if current is not env:
+            current.close()
+        outcomes.append(EpisodeOutcome(index=i, object_name=object_label(episode.obj), success=bool(info["is_success"]),
+                                       final_flow_m=info["mean_flow_m"], steps=steps, falls=falls,
+                                       unreachable=unreachable, wall_s=time.perf_counter() - started))
+        if progress:
+            print(f"episode {i}: success={outcomes[-1].success} flow={outcomes[-1].final_flow_m:.3f} m",
+                  file=sys.stderr)
+    return outcomes, counts
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Runs the lookahead ceiling of a policy on a task and prints (or writes) eval JSON."""
+    parser = argparse.ArgumentParser(prog="legmanip lookahead", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--task", required=True)
+    parser.add_argument("--fidelity", default="full", choices=("full", "proxy"))
+    parser.add_argument("--episodes", type=int, default=40)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--split", default="test", choices=("train", "test"), help="multi-object split")
+    parser.add_argument("--checkpoint", default=None, help="the policy that proposes (default: the bundled one)")
+    parser.add_argument("--pairs", type=int, default=6, help="(point, leg) pairs tried per step, the pick included")
+    parser.add_argument("--json", action="store_true")
+    parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
+    parser.add_argument("--progress", action="store_true")
+    args = parser.parse_args(argv)
+    if args.episodes < 1 or args.pairs < 1:
+        parser.error(f"--episodes and --pairs must be >= 1, got {args.episodes}, {args.pairs}")
+    bundled = bundled_checkpoint_of_run(args.task, "ours", args.checkpoint)
+    if args.checkpoint is None and bundled is None:
+        parser.error(f"no bundled policy for {args.task}; pass --checkpoint")
+    # The bundled policy acts with the executor settings and shield it was measured with.
+    executor_overrides, tip_shield = bundled_acting_settings(bundled)
+    env = LegManipEnv(EnvConfig(task=args.task, fidelity=args.fidelity, legs=("FL", "FR"),
+                                task_overrides=(("object_split", args.split),), executor_overrides=executor_overrides))
+    policy = make_policy("ours", args.task, args.checkpoint or bundled, args.seed, env.executor_config.motion_scale_m)
+    stack = acting_stack(policy, "ours", env, tip_shield=tip_shield, reach_filter=False)
+    outcomes, counts = run_lookahead_episodes(env, stack.policy, args.episodes, args.seed, n_pairs=args.pairs,
+                                              progress=args.progress)
+    env.close()
+    result = summarise(outcomes, task=args.task, method="ours", sim="mujoco", fidelity=args.fidelity,
+                       seed=args.seed, split=args.split if "multi" in args.task else None,
+                       checkpoint=str(args.checkpoint) if args.checkpoint else None,
+                       bundled_checkpoint=bundled.name if bundled else None, reach_filter=True,
+                       executor_overrides=dict(executor_overrides) or None,
+                       executor=dataclasses.asdict(env.executor_config), versions=component_versions(),
+                       tip_shield=None if stack.shield is None else
+                       stack.shield.constraint.settings() | stack.shield.stats(),
+                       lookahead={"pairs": args.pairs, "privileged": True, **counts})
+    emit_json(result, compact=args.json, out=args.out)
+    return 0

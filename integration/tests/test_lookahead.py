@@ -1,0 +1,76 @@
+"""The privileged lookahead ceiling: its candidates start with the filter's pick, and its CLI writes eval JSON."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import pcpolicy
+from legmanip import lookahead
+from legmanip.env import EnvConfig, LegManipEnv
+from legmanip.evaluate import acting_stack, bundled_checkpoint, make_policy, reset_to_episode
+from legmanip.reach_filter import ReachabilityFilter
+from legmanip.report import method_label
+
+
+def test_candidates_start_with_the_filters_pick_are_reachable_spread_out_and_end_with_its_half_motion():
+    env = LegManipEnv(EnvConfig(task="box-push-random", fidelity="proxy", legs=("FL", "FR")))
+    env.reset(seed=3)
+    checkpoint = bundled_checkpoint("box-push-random", "ours")
+    policy = acting_stack(make_policy("ours", "box-push-random", checkpoint, 0, env.executor_config.motion_scale_m),
+                          "ours", env, tip_shield=False, reach_filter=False).policy
+    candidates = lookahead.lookahead_candidates(env, policy, n_pairs=4, min_gap_m=0.02)
+    pick = ReachabilityFilter(policy, env).act(env.observation)
+    assert (candidates[0].leg, candidates[0].point_index) == (pick.leg, pick.point_index)
+    np.testing.assert_array_equal(candidates[0].motion, pick.motion)
+    assert 2 <= len(candidates) <= 5
+    np.testing.assert_allclose(candidates[-1].motion, 0.5 * pick.motion)
+    pairs = candidates[:-1]
+    for a in pairs:
+        assert env.reachable_actions(a.leg, np.array([a.point_index]), a.motion[None])[0]
+    points = env.observation.object_points
+    for i, a in enumerate(pairs):
+        for b in pairs[:i]:
+            assert np.linalg.norm(points[a.point_index] - points[b.point_index]) >= 0.02
+    with pytest.raises(ValueError, match="n_pairs"):
+        lookahead.lookahead_candidates(env, policy, n_pairs=0)
+    env.close()
+
+
+def test_each_step_keeps_the_candidate_that_left_the_least_flow_and_the_first_is_the_policys_own(tmp_path):
+    env = LegManipEnv(EnvConfig(task="box-push-fixed", fidelity="proxy", legs=("FL", "FR")))
+    policy = acting_stack(make_policy("ours", "box-push-fixed", bundled_checkpoint("box-push-fixed", "ours"), 2,
+                                      env.executor_config.motion_scale_m), "ours", env, tip_shield=False,
+                          reach_filter=False).policy
+    # What the policy's own pick leaves after the first step, stepped on its own.
+    reset_to_episode(env, 2, 0)
+    own = ReachabilityFilter(policy, env).act(env.observation)
+    own_flow = env.step(pcpolicy.spaces.encode_action(own, env.config.legs))[4]["mean_flow_m"]
+    heard = []
+    outcomes, counts = lookahead.run_lookahead_episodes(env, policy, 1, 2, n_pairs=3,
+                                                        on_step=lambda *step: heard.append(step))
+    assert len(heard) == counts["steps"] == outcomes[0].steps >= 1
+    assert counts["candidates"] == sum(len(step[2]) for step in heard)
+    episode, step, candidates, flows, chosen = heard[0]
+    assert (episode, step) == (0, 0) and len(candidates) == len(flows) >= 2
+    assert (candidates[0].leg, candidates[0].point_index) == (own.leg, own.point_index)
+    assert flows[0] == pytest.approx(own_flow, abs=1e-9)
+    for _, _, _, step_flows, kept in heard:
+        success = [f < env.task.success_mean_flow_m for f in step_flows]
+        assert kept == (success.index(True) if any(success) else int(np.argmin(step_flows)))
+    assert outcomes[0].final_flow_m == pytest.approx(heard[-1][3][heard[-1][4]], abs=1e-12)
+    env.close()
+
+
+def test_the_cli_writes_eval_json_labelled_as_privileged(tmp_path):
+    out = tmp_path / "lookahead.json"
+    assert lookahead.main(["--task", "box-push-fixed", "--fidelity", "proxy", "--episodes", "1", "--seed", "2",
+                           "--pairs", "2", "--json", "--out", str(out)]) == 0
+    result = json.loads(out.read_text())
+    assert result["episodes"] == 1 and result["lookahead"]["privileged"] is True
+    assert result["lookahead"]["candidates"] >= result["lookahead"]["steps"] >= 1
+    assert "privileged one-step lookahead, 2 pairs" in method_label(result)
+    with pytest.raises(SystemExit):
+        lookahead.main(["--task", "box-push-fixed", "--pairs", "0"])
