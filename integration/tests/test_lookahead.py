@@ -34,6 +34,9 @@ def test_candidates_start_with_the_filters_pick_are_reachable_spread_out_and_end
     for i, a in enumerate(pairs):
         for b in pairs[:i]:
             assert np.linalg.norm(points[a.point_index] - points[b.point_index]) >= 0.02
+    # With no gap the pick is not repeated: every (point, leg) pair appears once.
+    ungapped = lookahead.lookahead_candidates(env, policy, n_pairs=4, min_gap_m=0.0)[:-1]
+    assert len({(a.point_index, a.leg) for a in ungapped}) == len(ungapped) == 4
     with pytest.raises(ValueError, match="n_pairs"):
         lookahead.lookahead_candidates(env, policy, n_pairs=0)
     env.close()

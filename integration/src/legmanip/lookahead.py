@@ -67,11 +67,13 @@ def lookahead_candidates(env: LegManipEnv, ranker, *, n_pairs: int = 6, min_gap_
     first = np.flatnonzero(reachable[:filter_ranks])
     if not len(first):
         return [action(*pairs[0])]
-    kept = [pairs[first[0]]]
-    for point, leg in pairs[reachable]:
+    kept = [tuple(pairs[first[0]])]
+    for index in np.flatnonzero(reachable):
         if len(kept) == n_pairs:
             break
-        if all(np.linalg.norm(obs.object_points[point] - obs.object_points[p]) >= min_gap_m for p, _ in kept):
+        point, leg = pairs[index]
+        if index != first[0] and all(np.linalg.norm(obs.object_points[point] - obs.object_points[p]) >= min_gap_m
+                                     for p, _ in kept):
             kept.append((point, leg))
     return [action(*pair) for pair in kept] + [action(*kept[0], scale=0.5)]
 

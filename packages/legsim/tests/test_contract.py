@@ -29,6 +29,13 @@ def run(sim, steps, push_at=None):
     return states
 
 
+def assert_same_states(a, b):
+    """Asserts two state sequences equal, field by field, bit for bit."""
+    for sa, sb in zip(a, b, strict=True):
+        for field in dataclasses.fields(sa):
+            np.testing.assert_array_equal(getattr(sa, field.name), getattr(sb, field.name))
+
+
 @pytest.fixture(scope="module", params=BACKENDS)
 def sim(request):
     simulator = legsim.make(request.param, "box", seed=3)
@@ -86,9 +93,7 @@ def test_same_seed_gives_same_trajectory(sim):
     try:
         a = run(sim, 150, push_at=20)
         b = run(other, 150, push_at=20)
-        for sa, sb in zip(a, b, strict=True):
-            for field in dataclasses.fields(sa):
-                np.testing.assert_array_equal(getattr(sa, field.name), getattr(sb, field.name))
+        assert_same_states(a, b)
         np.testing.assert_array_equal(sim.object_pose("box"), other.object_pose("box"))
     finally:
         other.close()
@@ -117,9 +122,7 @@ def test_a_copy_mid_run_replays_its_original_and_is_independent(sim):
     try:
         a = run(sim, 80, push_at=5)
         b = run(twin, 80, push_at=5)
-        for sa, sb in zip(a, b, strict=True):
-            for field in dataclasses.fields(sa):
-                np.testing.assert_array_equal(getattr(sa, field.name), getattr(sb, field.name))
+        assert_same_states(a, b)
         np.testing.assert_array_equal(sim.object_pose("box"), twin.object_pose("box"))
         # Stepping or moving things in the copy leaves the original as it was.
         before, box_before = sim.state(), sim.object_pose("box")
@@ -127,8 +130,7 @@ def test_a_copy_mid_run_replays_its_original_and_is_independent(sim):
         moved = twin.object_pose("box")
         moved[0, 3] += 0.05
         twin.set_object_pose("box", moved)
-        for field in dataclasses.fields(before):
-            np.testing.assert_array_equal(getattr(sim.state(), field.name), getattr(before, field.name))
+        assert_same_states([sim.state()], [before])
         np.testing.assert_array_equal(sim.object_pose("box"), box_before)
         # The copy renders with its own renderers, where its box now is.
         np.testing.assert_array_equal(twin.capture("head").points_of("box").shape[1:], (3,))
