@@ -25,3 +25,6 @@ for t in multi-push-random multi-push-fixed; do OMP_NUM_THREADS=1 ../../../.venv
 cd ../../..
 # The ceiling as shipped (legmanip 0.1.34's `legmanip lookahead`), reproducing the probe's seed-1 multi-push-random run
 .venv/bin/legmanip lookahead --task multi-push-random --episodes 40 --seed 1 --json --out results/2026-12-24-s34/lookahead/multi-push-random_seed1.json --progress
+# The ceiling on seed 2, and with 12 pairs on seed 1
+for t in multi-push-random multi-push-fixed; do OMP_NUM_THREADS=1 .venv/bin/legmanip lookahead --task $t --episodes 40 --seed 2 --json --out results/2026-12-24-s34/lookahead/${t}_seed2.json; done
+OMP_NUM_THREADS=1 .venv/bin/legmanip lookahead --task multi-push-random --episodes 40 --seed 1 --pairs 12 --json --out results/2026-12-24-s34/lookahead/multi-push-random_seed1_pairs12.json
