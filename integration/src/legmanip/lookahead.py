@@ -34,7 +34,7 @@ from legmanip.evaluate import (
     reset_to_episode,
     summarise,
 )
-from legmanip.reach_filter import scored_maps
+from legmanip.reach_filter import ranked_pairs, reachable_mask, scored_maps
 from legmanip.tasks import episodes as episodes_of
 
 
@@ -51,15 +51,11 @@ def lookahead_candidates(env: LegManipEnv, ranker, *, n_pairs: int = 6, min_gap_
     obs = env.observation
     scores, motions = scored_maps(ranker, obs)
     legs = ranker.legs
-    order = np.argsort(-scores, axis=None, kind="stable")[:ranked]
-    order = order[np.isfinite(scores.ravel()[order])]
-    if not len(order):
+    pairs = ranked_pairs(scores, ranked)
+    if not len(pairs):
         raise ValueError("the policy's score map rules out every (point, leg) pair (all -inf)")
-    pairs = np.stack(np.unravel_index(order, scores.shape), axis=1)
-    reachable = np.zeros(len(pairs), dtype=bool)
-    for leg in np.unique(pairs[:, 1]):
-        rows = pairs[:, 1] == leg
-        reachable[rows] = env.reachable_actions(legs[int(leg)], pairs[rows, 0], motions[pairs[rows, 0], leg])
+    reachable = reachable_mask(lambda leg, points, pushes: env.reachable_actions(legs[leg], points, pushes),
+                               pairs, motions)
 
     def action(point, leg, scale=1.0):
         return pcpolicy.Action(leg=legs[int(leg)], point_index=int(point), motion=scale * motions[point, leg])

@@ -33,13 +33,28 @@ def scored_maps(policy, observation: pcpolicy.Observation) -> tuple[np.ndarray, 
     raise TypeError(f"{type(policy).__name__} does not rank (point, leg) pairs; nothing to filter")
 
 
-def first_reachable(reachable, pairs: np.ndarray, motion_map: np.ndarray) -> int | None:
-    """Returns the index into `pairs` (K, 2) of (point, leg index) of the first one that
-    `reachable(leg_index, points (k,), motions (k, 3)) -> (k,) bool` accepts, or None. One call per leg."""
+def ranked_pairs(scores: np.ndarray, limit: int) -> np.ndarray:
+    """Returns (K, 2) (point, leg index) of the at most `limit` best-scoring pairs of `scores` (N_o, L), best first
+    (ties in index order); -inf scores (pairs a wrapper rules out) are left out."""
+    order = np.argsort(-scores, axis=None, kind="stable")[:limit]
+    order = order[np.isfinite(scores.ravel()[order])]
+    return np.stack(np.unravel_index(order, scores.shape), axis=1)
+
+
+def reachable_mask(reachable, pairs: np.ndarray, motion_map: np.ndarray) -> np.ndarray:
+    """Returns (K,) bool: which of `pairs` (K, 2) of (point, leg index) `reachable(leg_index, points (k,), motions
+    (k, 3)) -> (k,) bool` accepts, with the motions of `motion_map` (N_o, L, 3). One call per leg."""
     ok = np.zeros(len(pairs), dtype=bool)
     for leg in np.unique(pairs[:, 1]):
         rows = pairs[:, 1] == leg
         ok[rows] = reachable(int(leg), pairs[rows, 0], motion_map[pairs[rows, 0], leg])
+    return ok
+
+
+def first_reachable(reachable, pairs: np.ndarray, motion_map: np.ndarray) -> int | None:
+    """Returns the index into `pairs` (K, 2) of (point, leg index) of the first one that
+    `reachable(leg_index, points (k,), motions (k, 3)) -> (k,) bool` accepts, or None. One call per leg."""
+    ok = reachable_mask(reachable, pairs, motion_map)
     return int(np.argmax(ok)) if ok.any() else None
 
 
@@ -73,9 +88,7 @@ class ReachabilityFilter(pcpolicy.PointCloudPolicy):
             raise ValueError("the policy's score map contains NaN or +inf values")
         if np.all(np.isneginf(scores)):
             raise ValueError("the policy's score map rules out every (point, leg) pair (all -inf)")
-        order = np.argsort(-scores, axis=None, kind="stable")[: self.max_candidates]
-        order = order[np.isfinite(scores.ravel()[order])]  # -inf: a pair the wrapped policy rules out
-        pairs = np.stack(np.unravel_index(order, scores.shape), axis=1)
+        pairs = ranked_pairs(scores, self.max_candidates)
         for start in range(0, len(pairs), self.chunk):
             chunk = pairs[start:start + self.chunk]
             k = first_reachable(self._reachable, chunk, motions)
