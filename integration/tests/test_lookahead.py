@@ -10,7 +10,7 @@ import pytest
 import pcpolicy
 from legmanip import lookahead
 from legmanip.env import EnvConfig, LegManipEnv
-from legmanip.evaluate import acting_stack, bundled_checkpoint, make_policy, reset_to_episode
+from legmanip.evaluate import acting_stack, bundled_checkpoint, make_policy, reset_to_episode, run_episodes
 from legmanip.reach_filter import ReachabilityFilter
 from legmanip.report import method_label
 
@@ -52,18 +52,39 @@ def test_each_step_keeps_the_candidate_that_left_the_least_flow_and_the_first_is
     own = ReachabilityFilter(policy, env).act(env.observation)
     own_flow = env.step(pcpolicy.spaces.encode_action(own, env.config.legs))[4]["mean_flow_m"]
     heard = []
-    outcomes, counts = lookahead.run_lookahead_episodes(env, policy, 1, 2, n_pairs=3,
-                                                        on_step=lambda *step: heard.append(step))
+    outcomes, counts = lookahead.run_lookahead_episodes(env, policy, 1, 2, n_pairs=3, on_step=heard.append)
     assert len(heard) == counts["steps"] == outcomes[0].steps >= 1
-    assert counts["candidates"] == sum(len(step[2]) for step in heard)
-    episode, step, candidates, flows, chosen = heard[0]
-    assert (episode, step) == (0, 0) and len(candidates) == len(flows) >= 2
-    assert (candidates[0].leg, candidates[0].point_index) == (own.leg, own.point_index)
-    assert flows[0] == pytest.approx(own_flow, abs=1e-9)
-    for _, _, _, step_flows, kept in heard:
-        success = [f < env.task.success_mean_flow_m for f in step_flows]
-        assert kept == (success.index(True) if any(success) else int(np.argmin(step_flows)))
-    assert outcomes[0].final_flow_m == pytest.approx(heard[-1][3][heard[-1][4]], abs=1e-12)
+    assert counts["candidates"] == sum(len(step.candidates) for step in heard)
+    first = heard[0]
+    assert (first.episode, first.step) == (0, 0) and len(first.candidates) == len(first.flows_m) >= 2
+    assert (first.candidates[0].leg, first.candidates[0].point_index) == (own.leg, own.point_index)
+    assert first.flows_m[0] == pytest.approx(own_flow, abs=1e-9)
+    assert first.next_options is None and first.object_name.startswith("box")
+    for step in heard:
+        success = [f < env.task.success_mean_flow_m for f in step.flows_m]
+        assert step.chosen == (success.index(True) if any(success) else int(np.argmin(step.flows_m)))
+    assert outcomes[0].final_flow_m == pytest.approx(heard[-1].flows_m[heard[-1].chosen], abs=1e-12)
+    env.close()
+
+
+def test_a_chooser_that_keeps_the_policys_pick_replays_eval_and_counts_each_outcomes_next_candidates():
+    env = LegManipEnv(EnvConfig(task="box-push-fixed", fidelity="proxy", legs=("FL", "FR")))
+    policy = acting_stack(make_policy("ours", "box-push-fixed", bundled_checkpoint("box-push-fixed", "ours"), 2,
+                                      env.executor_config.motion_scale_m), "ours", env, tip_shield=False,
+                          reach_filter=False).policy
+    [plain] = run_episodes(env, ReachabilityFilter(policy, env), 1, 2)
+    heard, ended = [], []
+    outcomes, counts = lookahead.run_lookahead_episodes(env, policy, 1, 2, n_pairs=2, on_step=heard.append,
+                                                        choose=lambda current, candidates: 0, next_options=True,
+                                                        on_episode=ended.append)
+    assert ended == outcomes and counts["own_pick_kept"] == counts["steps"] == len(heard)
+    assert (outcomes[0].success, outcomes[0].steps) == (plain.success, plain.steps)
+    assert outcomes[0].final_flow_m == pytest.approx(plain.final_flow_m, abs=1e-9)
+    for step in heard:
+        assert step.chosen == 0 and len(step.next_options) == len(step.candidates)
+        assert all(n >= 0 for n in step.next_options)
+    with pytest.raises(ValueError, match="choose returned 9"):
+        lookahead.run_lookahead_episodes(env, policy, 1, 2, n_pairs=2, choose=lambda current, candidates: 9)
     env.close()
 
 

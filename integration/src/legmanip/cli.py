@@ -15,6 +15,7 @@ SUBCOMMANDS = {
     "train": ("legmanip.train", "train a manipulation policy on a task"),
     "eval": ("legmanip.evaluate", "evaluate a policy or baseline on a task"),
     "lookahead": ("legmanip.lookahead", "privileged ceiling: a policy's candidates tried in simulator copies"),
+    "rerank": ("legmanip.rerank", "label a policy's candidates by lookahead, fit a ranker to choose among them"),
     "report": ("legmanip.report", "turn eval JSON files into a table and a bar plot"),
     "bench": ("legmanip.bench", "env steps per second and training updates per second"),
     "long-push": ("legmanip.long_horizon", "push an object to a distant goal, walking between pushes"),

@@ -44,6 +44,16 @@ from legmanip.tasks import episodes, parse_task_overrides
 from legmanip.tip_shield import TipShield
 
 CHECKPOINT_DIR = Path(__file__).parent / "checkpoints"
+RERANKED_METHODS = ("ours",)  # what legmanip.rerank's candidates are drawn from: the critic map
+
+
+def bundled_ranker(checkpoint: Path | str | None) -> Path | None:
+    """Returns the shipped candidate ranker (legmanip.rerank) fitted to a bundled policy file's candidates, or
+    None where none ships."""
+    if checkpoint is None:
+        return None
+    path = CHECKPOINT_DIR / "rankers" / Path(checkpoint).name
+    return path if Path(checkpoint).parent == CHECKPOINT_DIR and path.exists() else None
 
 
 def bundled_checkpoint(task: str, method: str, variant: str | None = None) -> Path | None:
@@ -305,6 +315,16 @@ def main(argv: list[str] | None = None) -> int:
                              "ReachMasked; the setting of a policy trained with `legmanip train --reach-mask`, whose "
                              "run keeps its grid in RUN/reach_grid.npz); recorded in the JSON")
     add_constraint_arguments(parser, "rank only the pairs this map constraint allows, with its motions")
+    parser.add_argument("--rerank", default=None, metavar="RANKER_PT|bundled",
+                        help="choose among the policy's candidates (its pick, more reachable pairs, its pick at half "
+                             "motion) with a learned one-step ranker (legmanip rerank); 'bundled': the one shipped "
+                             "for the bundled policy")
+    parser.add_argument("--rerank-gate", type=float, default=0.0, metavar="CM",
+                        help="with --rerank: override the policy's pick only where the ranker predicts this much "
+                             "more progress (cm)")
+    parser.add_argument("--rerank-caution", type=float, default=1.0, metavar="K",
+                        help="with --rerank and an ensemble: a candidate's score is the members' mean minus K "
+                             "times their spread")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
     parser.add_argument("--progress", action="store_true")
@@ -316,6 +336,11 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(constraint_error("--reach-mask", args.method))
     if args.reach_mask is not None and not args.reach_mask.is_file():
         parser.error(f"--reach-mask: no grid file {args.reach_mask}")
+    if args.rerank is not None and (args.method not in RERANKED_METHODS or args.no_reach_filter):
+        parser.error(f"--rerank chooses among the reachable candidates of a critic-map policy "
+                     f"({', '.join(RERANKED_METHODS)}), behind the reachability filter")
+    if not args.rerank_gate >= 0 or not args.rerank_caution >= 0:
+        parser.error(f"--rerank-gate and --rerank-caution must be >= 0, got {args.rerank_gate}, {args.rerank_caution}")
 
     try:
         task_overrides = parse_task_overrides(args.task_set)
@@ -345,9 +370,20 @@ def main(argv: list[str] | None = None) -> int:
     policy = make_policy(args.method, args.task, args.checkpoint or bundled, args.seed,
                          env.executor_config.motion_scale_m)
     grid = ReachGrid.load(args.reach_mask) if args.reach_mask else None
-    stack = acting_stack(policy, args.method, env, tip_shield=tip_shield, reach_filter=not args.no_reach_filter,
+    stack = acting_stack(policy, args.method, env, tip_shield=tip_shield,
+                         reach_filter=not args.no_reach_filter and args.rerank is None,
                          reach_grid=grid, map_constraint=user_constraint)
     policy, shield, mask = stack.policy, stack.shield, stack.reach_mask
+    ranker_path = None
+    if args.rerank is not None:
+        from legmanip.rerank import RankedChoice, load_rankers
+
+        ranker_path = bundled_ranker(args.checkpoint or bundled) if args.rerank == "bundled" else Path(args.rerank)
+        if ranker_path is None or not ranker_path.is_file():
+            parser.error(f"--rerank: no ranker file {args.rerank}" if args.rerank != "bundled" else
+                         f"--rerank bundled: no ranker ships for {args.checkpoint or bundled}")
+        policy = RankedChoice(policy, env, load_rankers(ranker_path), gate_cm=args.rerank_gate,
+                              caution=args.rerank_caution)
     outcomes = run_episodes(env, policy, args.episodes, args.seed, progress=args.progress)
     env.close()
     filtered = isinstance(policy, ReachabilityFilter)
@@ -361,7 +397,10 @@ def main(argv: list[str] | None = None) -> int:
                        lateral_offset_m=list(args.lateral_offset) if args.lateral_offset else None,
                        task_overrides=dict(task_overrides) or None, start_phase=args.start_phase or None,
                        start_checkpoint=args.start_checkpoint or None,
-                       reach_filter=filtered, reach_filter_stats=policy.stats() if filtered else None,
+                       reach_filter=filtered or ranker_path is not None,
+                       reach_filter_stats=policy.stats() if filtered else None,
+                       rerank=None if ranker_path is None else {
+                           "ranker_file": str(ranker_path), "ranker_sha256": _sha256(ranker_path), **policy.stats()},
                        executor_overrides=dict(executor_overrides) or None,
                        executor=dataclasses.asdict(env.executor_config), versions=component_versions(),
                        tip_shield=None if shield is None else shield.constraint.settings() | shield.stats(),

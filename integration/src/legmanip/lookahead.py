@@ -74,12 +74,37 @@ def lookahead_candidates(env: LegManipEnv, ranker, *, n_pairs: int = 6, min_gap_
     return [action(*pair) for pair in kept] + [action(*kept[0], scale=0.5)]
 
 
+@dataclasses.dataclass(frozen=True)
+class LookaheadStep:
+    """One step of run_lookahead_episodes: every candidate tried in a copy of the env, and the one kept."""
+
+    episode: int
+    step: int
+    object_name: str  # as eval JSON names it
+    observation: pcpolicy.Observation  # before the step
+    flow_before_m: float  # mean goal flow before the step (m)
+    candidates: list  # pcpolicy.Action, lookahead_candidates' order
+    flows_m: list  # mean flow each candidate left (m)
+    chosen: int  # the index of the candidate the episode went on from
+    next_options: list | None  # how many candidates each outcome leaves (1: none reachable, 0: episode over)
+
+
+def least_flow(steps_info: list[dict]) -> int:
+    """Returns the index of the outcome that wins (the first), else of the least mean flow, a fall counting as
+    none left."""
+    scores = [-1.0 if info["is_success"] else np.inf if info["fell"] else info["mean_flow_m"] for info in steps_info]
+    return int(np.argmin(scores))
+
+
 def run_lookahead_episodes(env: LegManipEnv, ranker, n: int, seed: int, *, n_pairs: int = 6,
-                           progress: bool = False, on_step=None) -> tuple[list[EpisodeOutcome], dict]:
+                           progress: bool = False, on_step=None, choose=None, next_options: bool = False,
+                           on_episode=None) -> tuple[list[EpisodeOutcome], dict]:
     """Returns the outcomes of `n` episodes (episode i as `legmanip eval --seed seed` draws it) acted by one-step
     lookahead over `ranker`'s candidates (lookahead_candidates), and counters: steps, candidates tried, steps where
-    the policy's own pick was kept. `on_step(episode, step, candidates, flows_m, chosen)`, where given, hears of
-    every step: the candidates, the mean flow each left (m) and the index of the one kept."""
+    the policy's own pick was kept. `on_step(LookaheadStep)`, where given, hears of every step. `choose(env,
+    candidates) -> index`, where given, picks the candidate to go on from instead of the least flow (from the
+    observation alone, a deployable chooser: the episodes are then its own, the copies only label them).
+    `next_options`: also count the candidates each outcome leaves. `on_episode(outcome)` hears of each episode."""
     drawn = episodes_of(env.task, n, seed, object_names=env._object_names())
     outcomes, counts = [], {"steps": 0, "candidates": 0, "own_pick_kept": 0}
     for i in range(n):
@@ -89,17 +114,23 @@ def run_lookahead_episodes(env: LegManipEnv, ranker, n: int, seed: int, *, n_pai
         done = info["is_success"] or info["fell"]
         while not done:
             tried = []
+            flow_before = info["mean_flow_m"]
             candidates = lookahead_candidates(current, ranker, n_pairs=n_pairs)
-            for k, candidate in enumerate(candidates):
+            for candidate in candidates:
                 twin = current.snapshot()
                 *_, terminated, truncated, twin_info = twin.step(
                     pcpolicy.spaces.encode_action(candidate, env.config.legs))
-                score = -1.0 if twin_info["is_success"] else np.inf if twin_info["fell"] else twin_info["mean_flow_m"]
-                tried.append((score, k, twin, twin_info, terminated or truncated))
-            score, k, chosen, info, done = min(tried, key=lambda t: (t[0], t[1]))
+                tried.append((twin, twin_info, terminated or truncated))
+            k = least_flow([t[1] for t in tried]) if choose is None else int(choose(current, candidates))
+            if not 0 <= k < len(candidates):
+                raise ValueError(f"choose returned {k} for {len(candidates)} candidates")
             if on_step is not None:
-                on_step(i, steps, candidates, [t[3]["mean_flow_m"] for t in tried], k)
-            for _, _, twin, _, _ in tried:
+                options = [0 if over else len(lookahead_candidates(twin, ranker, n_pairs=n_pairs))
+                           for twin, _, over in tried] if next_options else None
+                on_step(LookaheadStep(i, steps, object_label(episode.obj), current.observation, flow_before,
+                                      candidates, [t[1]["mean_flow_m"] for t in tried], k, options))
+            chosen, info, done = tried[k]
+            for twin, _, _ in tried:
                 if twin is not chosen:
                     twin.close()
             if current is not env:
@@ -116,6 +147,8 @@ def run_lookahead_episodes(env: LegManipEnv, ranker, n: int, seed: int, *, n_pai
         outcomes.append(EpisodeOutcome(index=i, object_name=object_label(episode.obj), success=bool(info["is_success"]),
                                        final_flow_m=info["mean_flow_m"], steps=steps, falls=falls,
                                        unreachable=unreachable, wall_s=time.perf_counter() - started))
+        if on_episode is not None:
+            on_episode(outcomes[-1])
         if progress:
             print(f"episode {i}: success={outcomes[-1].success} flow={outcomes[-1].final_flow_m:.3f} m",
                   file=sys.stderr)

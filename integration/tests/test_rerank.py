@@ -1,0 +1,165 @@
+"""The candidate ranker: its features, that fitting it lowers the regret on held-out states, that it acts among the
+policy's own candidates, and its collect / fit / eval commands."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import pcpolicy
+from legmanip import evaluate, rerank
+from legmanip.env import EnvConfig, LegManipEnv
+from legmanip.evaluate import acting_stack, bundled_checkpoint, make_policy, reset_to_episode
+from legmanip.lookahead import lookahead_candidates
+from legmanip.reach_filter import ReachabilityFilter
+from legmanip.report import method_label
+
+
+def test_planar_motion_recovers_a_known_turn_and_shift():
+    rng = np.random.default_rng(0)
+    points = rng.uniform(-0.05, 0.05, size=(1, 200, 3))
+    yaw, shift = 0.3, np.array([0.05, -0.02])
+    turn = np.array([[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]])
+    centred = points[0, :, :2] - points[0, :, :2].mean(0)
+    moved = centred @ turn.T + points[0, :, :2].mean(0) + shift
+    flow = np.zeros_like(points)
+    flow[0, :, :2] = moved - points[0, :, :2]
+    got_yaw, got_shift = rerank.planar_motion(points, flow)
+    assert got_yaw[0] == pytest.approx(yaw, abs=1e-9)
+    np.testing.assert_allclose(got_shift[0], shift, atol=1e-9)
+
+
+def test_features_have_their_shape_the_lever_arms_sign_and_refuse_bad_input():
+    points = np.array([[[0.0, 0.0, 0.0], [0.0, -0.04, 0.02], [0.0, 0.04, 0.02], [0.02, 0.0, 0.04]]])
+    flow = np.tile([0.05, 0.0, 0.0], (1, 4, 1))
+    push_x = np.array([[[1.0, 0.0, 0.0], [1.0, 0.0, 0.0]]])
+    features = rerank.candidate_features(points, flow, np.array([[1, 2]]), push_x, np.array([[0, 1]]),
+                                         motion_scale_m=0.12)
+    assert features.shape == (1, 2, rerank.N_FEATURES) and np.isfinite(features).all()
+    lever = features[0, :, 20]  # a push along +x below the centroid (in y) turns the object anticlockwise
+    assert lever[0] > 0 > lever[1]
+    with pytest.raises(ValueError, match="expected"):
+        rerank.candidate_features(points, flow[:, :3], np.array([[1, 2]]), push_x, np.array([[0, 1]]),
+                                  motion_scale_m=0.12)
+    with pytest.raises(ValueError, match="non-finite"):
+        rerank.candidate_features(points * np.nan, flow, np.array([[1, 2]]), push_x, np.array([[0, 1]]),
+                                  motion_scale_m=0.12)
+
+
+def synthetic_labels(n_states: int, seed: int) -> dict:
+    """States where a candidate's one-step progress is how well its push lines up with the goal's direction, the
+    policy's own pick (slot 0) being a random one of them."""
+    rng = np.random.default_rng(seed)
+    k, n = 5, 64
+    points = rng.normal(scale=0.03, size=(n_states, n, 3))
+    heading = rng.uniform(-np.pi, np.pi, size=n_states)
+    flow = np.zeros_like(points)
+    flow[..., 0], flow[..., 1] = 0.1 * np.cos(heading)[:, None], 0.1 * np.sin(heading)[:, None]
+    angle = rng.uniform(-np.pi, np.pi, size=(n_states, k))
+    motion = np.stack([np.cos(angle), np.sin(angle), np.zeros_like(angle)], axis=-1)
+    progress = 0.05 * np.cos(angle - heading[:, None])
+    return {"object_points": points.astype(np.float32), "goal_flow": flow.astype(np.float32),
+            "flow_before": np.full(n_states, 0.1), "cand_leg": rng.integers(0, 2, size=(n_states, k)),
+            "cand_point": rng.integers(0, n, size=(n_states, k)), "cand_motion": motion.astype(np.float32),
+            "cand_flow": 0.1 - progress, "cand_valid": np.ones((n_states, k), dtype=bool),
+            "cand_next_options": np.full((n_states, k), -1), "episode": np.arange(n_states),
+            "object": np.array([f"blob{i % 6:03d}" for i in range(n_states)]), "motion_scale_m": 0.12}
+
+
+def test_fitting_the_ranker_lowers_its_regret_on_held_out_objects_below_the_policys_pick():
+    labels = synthetic_labels(600, seed=1)
+    fit_rows, held_rows, held = next(rerank.held_out_object_folds(labels["object"], folds=1))
+    assert held and not set(labels["object"][fit_rows]) & set(held)
+    untrained = rerank.ranking_report(rerank.CandidateRanker(), labels, held_rows)
+    ranker = rerank.fit_ranker(labels, epochs=15, win_bonus_m=0.0, rows=fit_rows)
+    report = rerank.ranking_report(ranker, labels, held_rows)
+    assert report["regret_ranker_cm"] < 0.3 * report["regret_own_cm"]
+    assert report["regret_ranker_cm"] < 0.5 * untrained["regret_ranker_cm"]
+
+
+def test_a_cautious_pick_overrides_the_policys_pick_only_where_the_members_agree():
+    agree = np.array([[0.0, 2.0, 1.0], [0.2, 2.2, 0.9], [-0.1, 1.9, 1.1]])  # (members, candidates), cm
+    assert rerank.cautious_pick(agree) == 1
+    split = np.array([[0.0, 4.0, 0.0], [0.0, -3.0, 0.0], [0.0, 0.5, 0.0]])  # one member likes candidate 1
+    assert rerank.cautious_pick(split) == 0 and rerank.cautious_pick(split, caution=0.0) == 1
+    assert rerank.cautious_pick(agree, gate_cm=3.0) == 0
+    np.testing.assert_array_equal(rerank.cautious_pick(np.stack([agree, split], axis=1)), [1, 0])
+
+
+def test_the_ranker_saves_and_loads_and_refuses_other_files(tmp_path):
+    ranker = rerank.fit_ranker(synthetic_labels(40, seed=2), epochs=1)
+    ranker.save(tmp_path / "r.pt")
+    loaded = rerank.CandidateRanker.load(tmp_path / "r.pt")
+    features = rerank.candidate_features(*[synthetic_labels(3, 3)[key] for key in (
+        "object_points", "goal_flow", "cand_point", "cand_motion", "cand_leg")], motion_scale_m=0.12)
+    import torch
+
+    with torch.no_grad():
+        np.testing.assert_array_equal(ranker(torch.as_tensor(features)), loaded(torch.as_tensor(features)))
+    assert loaded.provenance["epochs"] == 1
+    members = [ranker, rerank.fit_ranker(synthetic_labels(40, seed=2), epochs=1, seed=1)]
+    rerank.save_rankers(tmp_path / "ensemble.pt", members)
+    back = rerank.load_rankers(tmp_path / "ensemble.pt")
+    assert len(back) == 2 and len(rerank.load_rankers(tmp_path / "r.pt")) == 1
+    with torch.no_grad():
+        np.testing.assert_array_equal(members[1](torch.as_tensor(features)), back[1](torch.as_tensor(features)))
+    with pytest.raises(ValueError, match="CandidateRankers"):
+        rerank.RankedChoice(None, None, [])
+    torch.save({"critic": {}}, tmp_path / "other.pt")
+    with pytest.raises(ValueError, match="not a legmanip CandidateRanker"):
+        rerank.CandidateRanker.load(tmp_path / "other.pt")
+    np.savez(tmp_path / "bad.npz", episode=np.arange(3))
+    with pytest.raises(ValueError, match="lacks"):
+        rerank.load_labels([tmp_path / "bad.npz"])
+
+
+def test_ranked_choice_acts_with_one_of_the_policys_candidates_and_a_high_gate_keeps_its_pick():
+    env = LegManipEnv(EnvConfig(task="box-push-random", fidelity="proxy", legs=("FL", "FR")))
+    policy = acting_stack(make_policy("ours", "box-push-random", bundled_checkpoint("box-push-random", "ours"), 0,
+                                      env.executor_config.motion_scale_m), "ours", env, tip_shield=False,
+                          reach_filter=False).policy
+    reset_to_episode(env, 0, 0)
+    ranker = rerank.fit_ranker(synthetic_labels(40, seed=4), epochs=1)
+    candidates = lookahead_candidates(env, policy)
+    chooser = rerank.RankedChoice(policy, env, ranker)
+    action = chooser.act(env.observation)
+    assert any(a.point_index == action.point_index and a.leg == action.leg and np.array_equal(a.motion, action.motion)
+               for a in candidates)
+    pick = ReachabilityFilter(policy, env).act(env.observation)
+    kept = rerank.RankedChoice(policy, env, ranker, gate_cm=1e6).act(env.observation)
+    assert (kept.point_index, kept.leg) == (pick.point_index, pick.leg)
+    assert chooser.stats()["acts"] == 1
+    other = env.observation
+    env.step(pcpolicy.spaces.encode_action(pick, env.config.legs))
+    with pytest.raises(ValueError, match="current state"):
+        chooser.act(other)
+    with pytest.raises(ValueError, match="gate_cm"):
+        rerank.RankedChoice(policy, env, ranker, gate_cm=-1)
+    assert rerank.RankedChoice(policy, env, [ranker, ranker]).stats()["members"] == 2
+    env.close()
+
+
+def test_collect_fit_and_eval_with_a_ranker_from_the_command_line(tmp_path, capsys):
+    data, ranker = tmp_path / "labels.npz", tmp_path / "ranker.pt"
+    assert rerank.main(["collect", "--task", "box-push-fixed", "--fidelity", "proxy", "--episodes", "1",
+                        "--seed", "2", "--pairs", "2", "--out", str(data)]) == 0
+    labels = rerank.load_labels([data])
+    assert len(labels["episode"]) >= 1 and labels["motion_scale_m"] == pytest.approx(0.12)
+    assert labels["cand_valid"][:, :2].all() and np.isfinite(labels["cand_flow"][labels["cand_valid"]]).all()
+    assert (labels["cand_next_options"][labels["cand_valid"]] >= 0).all()
+    assert rerank.main(["fit", "--data", str(data), "--epochs", "2", "--folds", "0", "--members", "2",
+                        "--out", str(ranker)]) == 0
+    members = rerank.load_rankers(ranker)
+    assert len(members) == 2 and members[0].provenance["data"] == [str(data)]
+    out = tmp_path / "eval.json"
+    assert evaluate.main(["--task", "box-push-fixed", "--method", "ours", "--fidelity", "proxy", "--episodes", "1",
+                          "--seed", "2", "--rerank", str(ranker), "--json", "--out", str(out)]) == 0
+    result = json.loads(out.read_text())
+    assert result["rerank"]["acts"] >= 1 and result["rerank"]["members"] == 2 and result["reach_filter"] is True
+    assert "(reranked ranker)" in method_label(result)
+    with pytest.raises(SystemExit):
+        evaluate.main(["--task", "box-push-fixed", "--method", "ours", "--rerank", "bundled"])  # none ships for it
+    with pytest.raises(SystemExit):
+        evaluate.main(["--task", "box-push-fixed", "--method", "planning", "--rerank", str(ranker)])
