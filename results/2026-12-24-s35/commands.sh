@@ -35,3 +35,10 @@ python compare.py "evals/r2de0_{task}_seed{seed}.json" > r2de0_vs_bundled.txt
 OMP_NUM_THREADS=1 python -m legmanip rerank fit --data $P2/train_mpr_seed101.npz $P2/train_mpr_seed102.npz $P2/own_mpr_seed103.npz $P2/v2_mpr_train_seed104.npz $P2/v2_mpf_train_seed105.npz $P2/v3_mpf_train_seed106.npz $P2/v3_mpr_train_seed107.npz --members 5 --out ../../../integration/src/legmanip/checkpoints/rankers/multi-push-random__ours.pt > bundled_fit.json 2> bundled_fit.folds.log
 # It through legmanip eval --rerank bundled: the same 40 outcomes as ens5 seed 3
 OMP_NUM_THREADS=1 python -m legmanip eval --task multi-push-random --method ours --episodes 40 --seed 3 --rerank bundled --json --out evals/bundled_rerank_multi-push-random_seed3.json
+# PyBullet, seed 0: the bundled policy and the same with the bundled ranker (run from results/2026-12-24-s35)
+for t in multi-push-random multi-push-fixed; do OMP_NUM_THREADS=1 python -m legmanip eval --task $t --method ours --sim pybullet --episodes 40 --seed 0 --json --out pybullet/bundled_${t}_seed0.json; done
+for t in multi-push-random multi-push-fixed; do OMP_NUM_THREADS=1 python -m legmanip eval --task $t --method ours --sim pybullet --episodes 40 --seed 0 --rerank bundled --json --out pybullet/rerank_${t}_seed0.json; done
+OMP_NUM_THREADS=1 python -m legmanip rerank fit --data $P2/train_mpr_seed101.npz $P2/train_mpr_seed102.npz $P2/own_mpr_seed103.npz $P2/v2_mpr_train_seed104.npz $P2/v2_mpf_train_seed105.npz $P2/v3_mpf_train_seed106.npz $P2/v3_mpr_train_seed107.npz $P2/r3_mpf_train_seed108.npz --members 5 --folds 0 --out ranker_r3_ens5.pt > ranker_r3_ens5.json
+# Round 3 (adds r3_mpf_train_seed108), five members, all five seeds (a candidate for a later bundle; not shipped)
+for t in multi-push-random multi-push-fixed; do for s in 0 1 2 3 4; do OMP_NUM_THREADS=1 python -m legmanip eval --task $t --method ours --episodes 40 --seed $s --rerank ranker_r3_ens5.pt --json --out evals/r3ens5_${t}_seed$s.json; done; done
+python compare.py "evals/r3ens5_{task}_seed{seed}.json" 0,1,2,3,4 > r3ens5_vs_bundled.txt

@@ -90,8 +90,8 @@ class LookaheadStep:
 
 
 def least_flow(steps_info: list[dict]) -> int:
-    """Returns the index of the outcome that wins (the first), else of the least mean flow, a fall counting as
-    none left."""
+    """Returns the index of the first of the step outcomes `steps_info` (env info dicts) that wins, else of the one
+    leaving the least mean flow; a fall ranks last."""
     scores = [-1.0 if info["is_success"] else np.inf if info["fell"] else info["mean_flow_m"] for info in steps_info]
     return int(np.argmin(scores))
 
@@ -104,7 +104,8 @@ def run_lookahead_episodes(env: LegManipEnv, ranker, n: int, seed: int, *, n_pai
     the policy's own pick was kept. `on_step(LookaheadStep)`, where given, hears of every step. `choose(env,
     candidates) -> index`, where given, picks the candidate to go on from instead of the least flow (from the
     observation alone, a deployable chooser: the episodes are then its own, the copies only label them).
-    `next_options`: also count the candidates each outcome leaves. `on_episode(outcome)` hears of each episode."""
+    `next_options`: also count, for on_step, the candidates each outcome leaves. `on_episode(outcome)` hears of
+    each episode's end."""
     drawn = episodes_of(env.task, n, seed, object_names=env._object_names())
     outcomes, counts = [], {"steps": 0, "candidates": 0, "own_pick_kept": 0}
     for i in range(n):
