@@ -42,3 +42,6 @@ OMP_NUM_THREADS=1 python -m legmanip rerank fit --data $P2/train_mpr_seed101.npz
 # Round 3 (adds r3_mpf_train_seed108), five members, all five seeds (a candidate for a later bundle; not shipped)
 for t in multi-push-random multi-push-fixed; do for s in 0 1 2 3 4; do OMP_NUM_THREADS=1 python -m legmanip eval --task $t --method ours --episodes 40 --seed $s --rerank ranker_r3_ens5.pt --json --out evals/r3ens5_${t}_seed$s.json; done; done
 python compare.py "evals/r3ens5_{task}_seed{seed}.json" 0,1,2,3,4 > r3ens5_vs_bundled.txt
+# Round 4, started at the end of the session for the next one (saved after every episode; the .npz stays in the
+# working tree, not committed): multi-push-random states the shipped ensemble visits
+OMP_NUM_THREADS=1 python -m legmanip rerank collect --task multi-push-random --episodes 80 --seed 109 --ranker ../../../integration/src/legmanip/checkpoints/rankers/multi-push-random__ours.pt --out data/pkg/r4_mpr_train_seed109.npz --progress > data/r4_mpr_train_seed109.json
