@@ -45,3 +45,7 @@ python compare.py "evals/r3ens5_{task}_seed{seed}.json" 0,1,2,3,4 > r3ens5_vs_bu
 # Round 4, started at the end of the session for the next one (saved after every episode; the .npz stays in the
 # working tree, not committed): multi-push-random states the shipped ensemble visits
 OMP_NUM_THREADS=1 python -m legmanip rerank collect --task multi-push-random --episodes 80 --seed 109 --ranker ../../../integration/src/legmanip/checkpoints/rankers/multi-push-random__ours.pt --out data/pkg/r4_mpr_train_seed109.npz --progress > data/r4_mpr_train_seed109.json
+# (the round-4 collection was stopped after the episodes its .npz holds, to free a core for:)
+# PyBullet, seeds 1 and 2: the same pair
+for s in 1 2; do for t in multi-push-random multi-push-fixed; do OMP_NUM_THREADS=1 python -m legmanip eval --task $t --method ours --sim pybullet --episodes 40 --seed $s --json --out pybullet/bundled_${t}_seed$s.json; OMP_NUM_THREADS=1 python -m legmanip eval --task $t --method ours --sim pybullet --episodes 40 --seed $s --rerank bundled --json --out pybullet/rerank_${t}_seed$s.json; done; done
+python pybullet/pair.py 0,1,2 > pybullet/pair_seeds012.txt
