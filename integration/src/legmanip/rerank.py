@@ -95,6 +95,21 @@ def planar_motion(points: np.ndarray, flow: np.ndarray) -> tuple[np.ndarray, np.
     return np.arctan2(cross, (a * b).sum(-1).sum(1)), flow[..., :2].mean(axis=1)
 
 
+def action_features(observation: pcpolicy.Observation, actions: list[pcpolicy.Action], legs: tuple[str, ...],
+                    motion_scale_m: float) -> np.ndarray:
+    """Returns (K, N_FEATURES) candidate_features of `actions` (pcpolicy.Action, legs named in `legs`) at one
+    observation."""
+    if not actions:
+        raise ValueError("no candidates to rank")
+    unknown = [a.leg for a in actions if a.leg not in legs]
+    if unknown:
+        raise ValueError(f"candidates name legs {unknown} not in {legs}")
+    return candidate_features(
+        observation.object_points[None], observation.goal_flow[None], np.array([[a.point_index for a in actions]]),
+        np.stack([a.motion for a in actions])[None], np.array([[legs.index(a.leg) for a in actions]]),
+        motion_scale_m=motion_scale_m)[0]
+
+
 class CandidateRanker(nn.Module):
     """An MLP from candidate_features to predicted one-step progress (units of PROGRESS_SCALE_M)."""
 
@@ -112,19 +127,14 @@ class CandidateRanker(nn.Module):
         return self.net(features).squeeze(-1)
 
     @torch.no_grad()
+    def progress_cm(self, features: np.ndarray) -> np.ndarray:
+        """Returns (K,) predicted one-step progress (cm) from (K, N_FEATURES) features (action_features)."""
+        return 100 * PROGRESS_SCALE_M * self(torch.as_tensor(features)).numpy()
+
     def predicted_progress_cm(self, observation: pcpolicy.Observation, actions: list[pcpolicy.Action],
                               legs: tuple[str, ...], motion_scale_m: float) -> np.ndarray:
         """Returns (K,) predicted one-step progress (cm) of `actions` at `observation`."""
-        if not actions:
-            raise ValueError("no candidates to rank")
-        unknown = [a.leg for a in actions if a.leg not in legs]
-        if unknown:
-            raise ValueError(f"candidates name legs {unknown} not in {legs}")
-        features = candidate_features(
-            observation.object_points[None], observation.goal_flow[None],
-            np.array([[a.point_index for a in actions]]), np.stack([a.motion for a in actions])[None],
-            np.array([[legs.index(a.leg) for a in actions]]), motion_scale_m=motion_scale_m)
-        return 100 * PROGRESS_SCALE_M * self(torch.as_tensor(features))[0].numpy()
+        return self.progress_cm(action_features(observation, actions, legs, motion_scale_m))
 
     def save(self, path: Path | str) -> None:
         """Writes the weights, width and provenance (data, target, validation) to `path`."""
@@ -198,8 +208,8 @@ def cautious_pick(predicted: np.ndarray, gate_cm: float = 0.0, caution: float = 
 def choose(rankers, observation, candidates, legs, motion_scale_m: float, *, gate_cm: float = 0.0,
            caution: float = 1.0) -> int:
     """Returns the index of the candidate to act with at `observation` (cautious_pick over `rankers`)."""
-    predicted = np.stack([r.predicted_progress_cm(observation, candidates, legs, motion_scale_m)
-                          for r in as_rankers(rankers)])
+    features = action_features(observation, candidates, legs, motion_scale_m)  # once for every member
+    predicted = np.stack([r.progress_cm(features) for r in as_rankers(rankers)])
     if not np.isfinite(predicted).all():
         raise ValueError(f"the ranker predicted non-finite progress {predicted}")
     return int(cautious_pick(predicted, gate_cm, caution))
