@@ -64,7 +64,23 @@ def test_each_step_keeps_the_candidate_that_left_the_least_flow_and_the_first_is
         success = [f < env.task.success_mean_flow_m for f in step.flows_m]
         assert step.chosen == (success.index(True) if any(success) else int(np.argmin(step.flows_m)))
     assert outcomes[0].final_flow_m == pytest.approx(heard[-1].flows_m[heard[-1].chosen], abs=1e-12)
+    for step in heard:  # a push task's goal keeps the box upright
+        assert len(step.tilts_deg) == len(step.candidates) and np.isfinite(step.tilts_deg).all()
+        assert 0 <= step.tilt_before_deg < lookahead.FLIP_TILT_DEG
     env.close()
+
+
+def test_a_flip_penalty_ranks_a_flipped_outcome_above_a_nearer_one_still_unflipped():
+    infos = [{"is_success": False, "fell": False, "mean_flow_m": flow} for flow in (0.06, 0.09, 0.12)]
+    tilts = [90.0, 3.0, 80.0]  # only the second outcome brought the goal face up
+    assert lookahead.least_flow(infos) == 0 and lookahead.least_flow(infos, tilts, 0.0) == 0
+    assert lookahead.least_flow(infos, tilts, 0.10) == 1
+    fell = [dict(infos[1], fell=True)] + infos[:1]
+    assert lookahead.least_flow(fell, [3.0, 90.0], 0.10) == 1  # a fall ranks last, flipped or not
+    won = infos[:2] + [dict(infos[2], is_success=True)]
+    assert lookahead.least_flow(won, tilts, 0.10) == 2
+    with pytest.raises(ValueError, match="one goal tilt per outcome"):
+        lookahead.least_flow(infos, None, 0.10)
 
 
 def test_a_chooser_that_keeps_the_policys_pick_replays_eval_and_counts_each_outcomes_next_candidates():
@@ -95,6 +111,11 @@ def test_the_cli_writes_eval_json_labelled_as_privileged(tmp_path):
     result = json.loads(out.read_text())
     assert result["episodes"] == 1 and result["lookahead"]["privileged"] is True
     assert result["lookahead"]["candidates"] >= result["lookahead"]["steps"] >= 1
-    assert "privileged one-step lookahead, 2 pairs" in method_label(result)
+    assert "privileged one-step lookahead, 2 pairs)" in method_label(result)
+    assert result["lookahead"]["flip_penalty_m"] == 0.0
+    flipped = dict(result, lookahead=dict(result["lookahead"], flip_penalty_m=0.1))
+    assert "privileged one-step lookahead, 2 pairs, flip penalty 10 cm" in method_label(flipped)
     with pytest.raises(SystemExit):
         lookahead.main(["--task", "box-push-fixed", "--pairs", "0"])
+    with pytest.raises(SystemExit):
+        lookahead.main(["--task", "box-push-fixed", "--flip-penalty", "-0.1"])

@@ -7,6 +7,7 @@ import json
 
 import numpy as np
 import pytest
+import torch
 
 import pcpolicy
 from legmanip import evaluate, rerank
@@ -79,6 +80,46 @@ def test_fitting_the_ranker_lowers_its_regret_on_held_out_objects_below_the_poli
     assert report["regret_ranker_cm"] < 0.5 * untrained["regret_ranker_cm"]
 
 
+def test_a_flip_penalty_teaches_the_ranker_to_pick_the_candidates_that_flip():
+    # Candidates with a contact high on the object flip it (the goal face comes up) but leave 1 cm more flow.
+    labels = synthetic_labels(600, seed=5)
+    rows = np.arange(600)[:, None]
+    high = labels["object_points"][rows, labels["cand_point"], 2] > 0.02
+    labels["cand_flow"] = labels["cand_flow"] + 0.01 * high
+    labels["tilt_before"], labels["cand_tilt"] = np.full(600, 90.0), np.where(high, 4.0, 90.0)
+    plain, _ = rerank._targets(labels, 0.0, 0.03, 0.0)
+    flip, _ = rerank._targets(labels, 0.0, 0.03, 0.0, flip_penalty_m=0.10)
+    np.testing.assert_allclose(flip - plain, high * 0.10 / rerank.PROGRESS_SCALE_M)
+    fit_rows, held_rows, _ = next(rerank.held_out_object_folds(labels["object"], folds=1))
+    some = held_rows[high[held_rows].any(axis=1)]  # held-out states where some candidate flips
+
+    def flips_picked(penalty):
+        ranker = rerank.fit_ranker(labels, epochs=15, win_bonus_m=0.0, flip_penalty_m=penalty, rows=fit_rows)
+        features = torch.as_tensor(rerank.candidate_features(*[labels[key][some] for key in (
+            "object_points", "goal_flow", "cand_point", "cand_motion", "cand_leg")], motion_scale_m=0.12))
+        with torch.no_grad():
+            pick = ranker(features).numpy().argmax(axis=1)
+        return float(np.mean(high[some, pick]))
+
+    with_penalty, without = flips_picked(0.10), flips_picked(0.0)
+    assert with_penalty > 0.8 and without < 0.5
+    report = rerank.ranking_report(rerank.fit_ranker(labels, epochs=1, rows=fit_rows), labels, held_rows,
+                                   flip_penalty_m=0.10)
+    assert report["regret_own_cm"] > 0
+
+
+def test_labels_without_goal_tilts_load_but_refuse_a_flip_penalty(tmp_path):
+    labels = synthetic_labels(20, seed=4)
+    np.savez(tmp_path / "old.npz", **{key: labels[key] for key in rerank.DATA_KEYS}, motion_scale_m=0.12)
+    loaded = rerank.load_labels([tmp_path / "old.npz"])
+    assert np.isnan(loaded["tilt_before"]).all() and loaded["cand_tilt"].shape == loaded["cand_flow"].shape
+    rerank.fit_ranker(loaded, epochs=1)
+    with pytest.raises(ValueError, match="goal tilts"):
+        rerank.fit_ranker(loaded, epochs=1, flip_penalty_m=0.10)
+    with pytest.raises(ValueError, match="flip_penalty_m"):
+        rerank.fit_ranker(loaded, epochs=1, flip_penalty_m=-1.0)
+
+
 def test_a_cautious_pick_overrides_the_policys_pick_only_where_the_members_agree():
     agree = np.array([[0.0, 2.0, 1.0], [0.2, 2.2, 0.9], [-0.1, 1.9, 1.1]])  # (members, candidates), cm
     assert rerank.cautious_pick(agree) == 1
@@ -149,10 +190,12 @@ def test_collect_fit_and_eval_with_a_ranker_from_the_command_line(tmp_path, caps
     assert len(labels["episode"]) >= 1 and labels["motion_scale_m"] == pytest.approx(0.12)
     assert labels["cand_valid"][:, :2].all() and np.isfinite(labels["cand_flow"][labels["cand_valid"]]).all()
     assert (labels["cand_next_options"][labels["cand_valid"]] >= 0).all()
+    assert np.isfinite(labels["tilt_before"]).all() and np.isfinite(labels["cand_tilt"][labels["cand_valid"]]).all()
     assert rerank.main(["fit", "--data", str(data), "--epochs", "2", "--folds", "0", "--members", "2",
-                        "--out", str(ranker)]) == 0
+                        "--flip-penalty", "0.1", "--out", str(ranker)]) == 0
     members = rerank.load_rankers(ranker)
     assert len(members) == 2 and members[0].provenance["data"] == [str(data)]
+    assert members[0].provenance["flip_penalty_m"] == 0.1
     out = tmp_path / "eval.json"
     assert evaluate.main(["--task", "box-push-fixed", "--method", "ours", "--fidelity", "proxy", "--episodes", "1",
                           "--seed", "2", "--rerank", str(ranker), "--json", "--out", str(out)]) == 0

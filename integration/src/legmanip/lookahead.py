@@ -3,11 +3,14 @@
 At every step the policy proposes candidates: its own pick (the reachability filter's: the best-ranked reachable
 (point, leg) pair), the next best-ranked reachable pairs whose contacts lie at least `min_gap_m` from those already
 kept, and its pick with half the motion. Each runs on `LegManipEnv.snapshot()` (simulator, controller, executor),
-and the episode goes on from the copy that leaves the object nearest its goal (one that wins, first). It reads the
+and the episode goes on from the copy that leaves the object nearest its goal (one that wins, first; with a flip
+penalty, an outcome whose goal still tilts the object's up axis by more than FLIP_TILT_DEG counts that much farther,
+so that a flip beats a slide toward the goal: greedy least flow loses flip episodes). It reads the
 true simulator, so it is not a method a robot could run: it measures how far choosing among what the policy already
 proposes, perfectly for one step, would take it. MuJoCo only (a PyBullet simulator cannot be copied).
 
     legmanip lookahead --task multi-push-random --episodes 40 --seed 1 --json
+    legmanip lookahead --task box-flip-push --flip-penalty 0.10 --episodes 40 --seed 1 --json
 """
 
 from __future__ import annotations
@@ -36,6 +39,9 @@ from legmanip.evaluate import (
 )
 from legmanip.reach_filter import ranked_pairs, reachable_mask, scored_maps
 from legmanip.tasks import episodes as episodes_of
+
+#: The goal tilt (deg) above which an outcome counts as not yet flipped (the tip shield's and the planner's test).
+FLIP_TILT_DEG = 45.0
 
 
 def lookahead_candidates(env: LegManipEnv, ranker, *, n_pairs: int = 6, min_gap_m: float = 0.015,
@@ -87,25 +93,40 @@ class LookaheadStep:
     flows_m: list  # mean flow each candidate left (m)
     chosen: int  # the index of the candidate the episode went on from
     next_options: list | None  # how many candidates each outcome leaves (1: none reachable, 0: episode over)
+    tilt_before_deg: float = 0.0  # how far the goal tilts the object's up axis before the step (deg)
+    tilts_deg: list | None = None  # the same after each candidate (deg)
 
 
-def least_flow(steps_info: list[dict]) -> int:
+def goal_tilt_of(env: LegManipEnv) -> float:
+    """Returns how far the goal tilts the object's up axis at `env`'s last observation (deg)."""
+    obs = env.observation
+    return pcpolicy.goal_tilt_deg(obs.object_points, obs.goal_flow)
+
+
+def least_flow(steps_info: list[dict], tilts_deg: list | None = None, flip_penalty_m: float = 0.0) -> int:
     """Returns the index of the first of the step outcomes `steps_info` (env info dicts) that wins, else of the one
-    leaving the least mean flow; a fall ranks last."""
-    scores = [-1.0 if info["is_success"] else np.inf if info["fell"] else info["mean_flow_m"] for info in steps_info]
+    leaving the least mean flow plus `flip_penalty_m` (m) where its goal tilt (`tilts_deg`, deg) is above
+    FLIP_TILT_DEG; a fall ranks last."""
+    if flip_penalty_m and (tilts_deg is None or len(tilts_deg) != len(steps_info)):
+        raise ValueError(f"a flip penalty needs one goal tilt per outcome, got {tilts_deg} for {len(steps_info)}")
+    unflipped = [float(t > FLIP_TILT_DEG) for t in tilts_deg] if flip_penalty_m else [0.0] * len(steps_info)
+    scores = [-1.0 if info["is_success"] else np.inf if info["fell"] else info["mean_flow_m"] + flip_penalty_m * u
+              for info, u in zip(steps_info, unflipped, strict=True)]
     return int(np.argmin(scores))
 
 
 def run_lookahead_episodes(env: LegManipEnv, ranker, n: int, seed: int, *, n_pairs: int = 6,
                            progress: bool = False, on_step=None, choose=None, next_options: bool = False,
-                           on_episode=None) -> tuple[list[EpisodeOutcome], dict]:
+                           on_episode=None, flip_penalty_m: float = 0.0) -> tuple[list[EpisodeOutcome], dict]:
     """Returns the outcomes of `n` episodes (episode i as `legmanip eval --seed seed` draws it) acted by one-step
     lookahead over `ranker`'s candidates (lookahead_candidates), and counters: steps, candidates tried, steps where
     the policy's own pick was kept. `on_step(LookaheadStep)`, where given, hears of every step. `choose(env,
     candidates) -> index`, where given, picks the candidate to go on from instead of the least flow (from the
     observation alone, a deployable chooser: the episodes are then its own, the copies only label them).
-    `next_options`: also count, for on_step, the candidates each outcome leaves. `on_episode(outcome)` hears of
-    each episode's end."""
+    `flip_penalty_m`: the least-flow rule's penalty for an outcome not yet flipped (least_flow). `next_options`:
+    also count, for on_step, the candidates each outcome leaves. `on_episode(outcome)` hears of each episode's end."""
+    if not (np.isfinite(flip_penalty_m) and flip_penalty_m >= 0):
+        raise ValueError(f"flip_penalty_m must be finite and >= 0 (m), got {flip_penalty_m}")
     drawn = episodes_of(env.task, n, seed, object_names=env._object_names())
     outcomes, counts = [], {"steps": 0, "candidates": 0, "own_pick_kept": 0}
     for i in range(n):
@@ -122,14 +143,17 @@ def run_lookahead_episodes(env: LegManipEnv, ranker, n: int, seed: int, *, n_pai
                 *_, terminated, truncated, twin_info = twin.step(
                     pcpolicy.spaces.encode_action(candidate, env.config.legs))
                 tried.append((twin, twin_info, terminated or truncated))
-            k = least_flow([t[1] for t in tried]) if choose is None else int(choose(current, candidates))
+            tilts = [goal_tilt_of(twin) for twin, _, _ in tried]
+            k = (least_flow([t[1] for t in tried], tilts, flip_penalty_m) if choose is None
+                 else int(choose(current, candidates)))
             if not 0 <= k < len(candidates):
                 raise ValueError(f"choose returned {k} for {len(candidates)} candidates")
             if on_step is not None:
                 options = [0 if over else len(lookahead_candidates(twin, ranker, n_pairs=n_pairs))
                            for twin, _, over in tried] if next_options else None
                 on_step(LookaheadStep(i, steps, object_label(episode.obj), current.observation, flow_before,
-                                      candidates, [t[1]["mean_flow_m"] for t in tried], k, options))
+                                      candidates, [t[1]["mean_flow_m"] for t in tried], k, options,
+                                      goal_tilt_of(current), tilts))
             chosen, info, done = tried[k]
             for twin, _, _ in tried:
                 if twin is not chosen:
@@ -167,12 +191,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--split", default="test", choices=("train", "test"), help="multi-object split")
     parser.add_argument("--checkpoint", default=None, help="the policy that proposes (default: the bundled one)")
     parser.add_argument("--pairs", type=int, default=6, help="(point, leg) pairs tried per step, the pick included")
+    parser.add_argument("--flip-penalty", type=float, default=0.0,
+                        help="m of flow added to an outcome whose goal still tilts the object by more than 45 deg")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
     parser.add_argument("--progress", action="store_true")
     args = parser.parse_args(argv)
-    if args.episodes < 1 or args.pairs < 1:
-        parser.error(f"--episodes and --pairs must be >= 1, got {args.episodes}, {args.pairs}")
+    if args.episodes < 1 or args.pairs < 1 or not (np.isfinite(args.flip_penalty) and args.flip_penalty >= 0):
+        parser.error(f"--episodes and --pairs must be >= 1 and --flip-penalty >= 0, got {args.episodes}, "
+                     f"{args.pairs}, {args.flip_penalty}")
     bundled = bundled_checkpoint_of_run(args.task, "ours", args.checkpoint)
     if args.checkpoint is None and bundled is None:
         parser.error(f"no bundled policy for {args.task}; pass --checkpoint")
@@ -183,7 +210,7 @@ def main(argv: list[str] | None = None) -> int:
     policy = make_policy("ours", args.task, args.checkpoint or bundled, args.seed, env.executor_config.motion_scale_m)
     stack = acting_stack(policy, "ours", env, tip_shield=tip_shield, reach_filter=False)
     outcomes, counts = run_lookahead_episodes(env, stack.policy, args.episodes, args.seed, n_pairs=args.pairs,
-                                              progress=args.progress)
+                                              progress=args.progress, flip_penalty_m=args.flip_penalty)
     env.close()
     result = summarise(outcomes, task=args.task, method="ours", sim="mujoco", fidelity=args.fidelity,
                        seed=args.seed, split=args.split if "multi" in args.task else None,
@@ -193,6 +220,7 @@ def main(argv: list[str] | None = None) -> int:
                        executor=dataclasses.asdict(env.executor_config), versions=component_versions(),
                        tip_shield=None if stack.shield is None else
                        stack.shield.constraint.settings() | stack.shield.stats(),
-                       lookahead={"pairs": args.pairs, "privileged": True, **counts})
+                       lookahead={"pairs": args.pairs, "privileged": True, "flip_penalty_m": args.flip_penalty,
+                                  **counts})
     emit_json(result, compact=args.json, out=args.out)
     return 0

@@ -68,7 +68,9 @@ def method_label(result: dict) -> str:
         gate = result["rerank"].get("gate_cm", 0)
         label += f" (reranked {Path(result['rerank']['ranker_file']).stem}" + (f", gate {gate:g} cm)" if gate else ")")
     if result.get("lookahead"):  # `legmanip lookahead`: candidates tried in copies of the simulator
-        label += f" (privileged one-step lookahead, {result['lookahead']['pairs']} pairs)"
+        penalty = result["lookahead"].get("flip_penalty_m") or 0.0
+        label += (f" (privileged one-step lookahead, {result['lookahead']['pairs']} pairs"
+                  + (f", flip penalty {100 * penalty:g} cm)" if penalty else ")"))
     if result.get("pose_source", "ground_truth") != "ground_truth":  # goal flow from the camera, not the simulator
         label += f" (pose: {result['pose_source']})"
     if result.get("executor_overrides"):

@@ -25,7 +25,7 @@ import torch
 from torch import nn
 
 import pcpolicy
-from legmanip.lookahead import lookahead_candidates, run_lookahead_episodes
+from legmanip.lookahead import FLIP_TILT_DEG, lookahead_candidates, run_lookahead_episodes
 
 PROGRESS_SCALE_M = 0.05  # the ranker predicts one-step progress in units of this
 LIST_TEMPERATURE_M = 0.01  # softness of the listwise target
@@ -34,6 +34,9 @@ FEATURE_SCALE = 10.0  # features in m (and rad / 10) times this: about unit size
 N_FEATURES = 26
 DATA_KEYS = ("object_points", "goal_flow", "flow_before", "cand_leg", "cand_point", "cand_motion", "cand_flow",
              "cand_valid", "cand_next_options", "episode", "object")
+# Goal tilts (deg) before the step and after each candidate: what a flip penalty reads. Files from before legmanip
+# 0.1.36 lack them; they load as NaN, which fitting with a flip penalty refuses.
+TILT_KEYS = ("tilt_before", "cand_tilt")
 
 
 def candidate_features(object_points: np.ndarray, goal_flow: np.ndarray, point_index: np.ndarray,
@@ -244,9 +247,10 @@ def collect_labels(env, proposer, n: int, seed: int, *, rankers=None, caution: f
     number of next candidates, 1 being a dead end; and the motion scale) and the episodes' outcomes, over `n`
     episodes of `env` (episode i as `legmanip eval --seed seed` draws it). The episodes go on from the choice of
     `rankers` (one or an ensemble, with `caution`: choose; DAgger), or where none is given from the policy's own
-    pick; so the outcomes are the deployable chooser's. `out`: an .npz written after every episode, so that a
+    pick; so the outcomes are the deployable chooser's. The labels also hold the goal tilt before each step and
+    after each candidate (TILT_KEYS, deg), for a flip penalty. `out`: an .npz written after every episode, so that a
     stopped run keeps what it finished."""
-    rows = {key: [] for key in DATA_KEYS}
+    rows = {key: [] for key in DATA_KEYS + TILT_KEYS}
     width = n_pairs + 1
 
     def advance(current, candidates):
@@ -270,6 +274,8 @@ def collect_labels(env, proposer, n: int, seed: int, *, rankers=None, caution: f
         rows["cand_flow"].append(list(step.flows_m) + [np.nan] * pad)
         rows["cand_valid"].append([True] * len(step.candidates) + [False] * pad)
         rows["cand_next_options"].append(list(step.next_options) + [0] * pad)
+        rows["tilt_before"].append(step.tilt_before_deg)
+        rows["cand_tilt"].append(list(step.tilts_deg) + [np.nan] * pad)
         rows["episode"].append(step.episode)
         rows["object"].append(step.object_name)
 
@@ -299,26 +305,32 @@ def load_labels(paths: list[Path | str]) -> dict:
             if missing:
                 raise ValueError(f"{path} lacks {missing}: not a `legmanip rerank collect` file")
             data = {key: part[key] for key in DATA_KEYS}
+            states, width = data["cand_flow"].shape
+            data["tilt_before"] = part["tilt_before"] if "tilt_before" in part else np.full(states, np.nan)
+            data["cand_tilt"] = part["cand_tilt"] if "cand_tilt" in part else np.full((states, width), np.nan)
             scale = float(part["motion_scale_m"]) if "motion_scale_m" in part else None
         if scale is None or (parts and scale != parts[0][1]):
             raise ValueError(f"{path}: motion scale {scale} m, expected one scale for all files")
         data["episode"] = data["episode"] + 1_000_000 * j
         parts.append((data, scale))
-    return {key: np.concatenate([p[key] for p, _ in parts]) for key in DATA_KEYS} | {"motion_scale_m": parts[0][1]}
+    return {key: np.concatenate([p[key] for p, _ in parts]) for key in DATA_KEYS + TILT_KEYS} | {
+        "motion_scale_m": parts[0][1]}
 
 
 # Fit
 
 
 def fit_ranker(labels: dict, *, epochs: int = 60, win_bonus_m: float = 0.10,
-               success_flow_m: float = 0.03, dead_end_m: float = 0.0, width: int = 64, seed: int = 0,
-               rows: np.ndarray | None = None) -> CandidateRanker:
+               success_flow_m: float = 0.03, dead_end_m: float = 0.0, flip_penalty_m: float = 0.0, width: int = 64,
+               seed: int = 0, rows: np.ndarray | None = None) -> CandidateRanker:
     """Returns a ranker fitted listwise (softmax over each state's candidates) to one-step progress, plus
-    `win_bonus_m` for a candidate that wins (flow after below `success_flow_m`) and minus `dead_end_m` for one
-    that leaves no reachable candidate, over the states `rows` of `labels` (load_labels; default all)."""
+    `win_bonus_m` for a candidate that wins (flow after below `success_flow_m`), minus `dead_end_m` for one
+    that leaves no reachable candidate and minus `flip_penalty_m` for one whose goal still tilts the object by more
+    than FLIP_TILT_DEG (plus it where the state's did: progress in flow + penalty while unflipped), over the states
+    `rows` of `labels` (load_labels; default all)."""
     if epochs < 1:
         raise ValueError(f"epochs must be >= 1, got {epochs}")
-    target, valid = _targets(labels, win_bonus_m, success_flow_m, dead_end_m)
+    target, valid = _targets(labels, win_bonus_m, success_flow_m, dead_end_m, flip_penalty_m)
     x = torch.as_tensor(candidate_features(labels["object_points"], labels["goal_flow"], labels["cand_point"],
                                            labels["cand_motion"], labels["cand_leg"],
                                            motion_scale_m=labels["motion_scale_m"]))
@@ -327,6 +339,7 @@ def fit_ranker(labels: dict, *, epochs: int = 60, win_bonus_m: float = 0.10,
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
     ranker = CandidateRanker(width, provenance={"win_bonus_m": win_bonus_m, "dead_end_m": dead_end_m,
+                                                "flip_penalty_m": flip_penalty_m,
                                                 "epochs": epochs, "states": int(len(rows)), "seed": seed,
                                                 "motion_scale_m": float(labels["motion_scale_m"])})
     optimiser = torch.optim.Adam(ranker.parameters(), lr=1e-3, weight_decay=1e-4)
@@ -345,24 +358,35 @@ def fit_ranker(labels: dict, *, epochs: int = 60, win_bonus_m: float = 0.10,
     return ranker.eval()
 
 
-def _targets(labels, win_bonus_m, success_flow_m, dead_end_m):
+def _targets(labels, win_bonus_m, success_flow_m, dead_end_m, flip_penalty_m=0.0):
     valid = labels["cand_valid"].astype(bool)
     flow = np.where(valid, labels["cand_flow"], np.nan)
     if not np.isfinite(flow[valid]).all():
         raise ValueError("labels hold non-finite flows for valid candidates")
+    if not (np.isfinite(flip_penalty_m) and flip_penalty_m >= 0):
+        raise ValueError(f"flip_penalty_m must be finite and >= 0 (m), got {flip_penalty_m}")
+    flip = 0.0
+    if flip_penalty_m:
+        before, after = labels["tilt_before"], np.where(valid, labels["cand_tilt"], 0.0)
+        if not (np.isfinite(before).all() and np.isfinite(after).all()):
+            raise ValueError("a flip penalty needs goal tilts for every state and candidate; these labels lack some "
+                             "(files collected before legmanip 0.1.36)")
+        flip = flip_penalty_m * ((before[:, None] > FLIP_TILT_DEG).astype(float) - (after > FLIP_TILT_DEG))
     wins = valid & (np.nan_to_num(flow, nan=np.inf) < success_flow_m)
-    target = (labels["flow_before"][:, None] - flow + wins * win_bonus_m - (labels["cand_next_options"] == 1)
+    target = (labels["flow_before"][:, None] - flow + flip + wins * win_bonus_m - (labels["cand_next_options"] == 1)
               * dead_end_m) / PROGRESS_SCALE_M
     return np.nan_to_num(target), valid
 
 
 def ranking_report(rankers, labels: dict, rows: np.ndarray, *, caution: float = 1.0,
-                   success_flow_m: float = 0.03) -> dict:
-    """Returns, over the states `rows`: the mean one-step regret (cm of flow, against the best candidate) of the
-    policy's own pick and of the rankers' (cautious_pick), where some candidate wins how often each picks a winner,
-    and how often the rankers override the pick."""
+                   success_flow_m: float = 0.03, flip_penalty_m: float = 0.0) -> dict:
+    """Returns, over the states `rows`: the mean one-step regret (cm of flow, plus `flip_penalty_m` where an outcome
+    is not yet flipped, against the best candidate) of the policy's own pick and of the rankers' (cautious_pick),
+    where some candidate wins how often each picks a winner, and how often the rankers override the pick."""
     valid = labels["cand_valid"][rows].astype(bool)
     flow = np.where(valid, labels["cand_flow"][rows], np.inf)
+    if flip_penalty_m:
+        flow = flow + flip_penalty_m * (np.nan_to_num(labels["cand_tilt"][rows]) > FLIP_TILT_DEG)
     features = torch.as_tensor(candidate_features(
         labels["object_points"][rows], labels["goal_flow"][rows], labels["cand_point"][rows],
         labels["cand_motion"][rows], labels["cand_leg"][rows], motion_scale_m=labels["motion_scale_m"]))
@@ -371,7 +395,7 @@ def ranking_report(rankers, labels: dict, rows: np.ndarray, *, caution: float = 
     pick = cautious_pick(predicted, caution=caution)
     picked = flow[np.arange(len(rows)), pick]
     best = flow.min(axis=1)
-    winnable = best < success_flow_m
+    winnable = best < success_flow_m  # a win is never penalised: its goal face is up
     return {"states": int(len(rows)), "regret_own_cm": round(100 * float(np.mean(flow[:, 0] - best)), 3),
             "regret_ranker_cm": round(100 * float(np.mean(picked - best)), 3),
             "overrides": round(float(np.mean(pick > 0)), 3), "winnable": int(winnable.sum()),
@@ -419,6 +443,8 @@ def main(argv: list[str] | None = None) -> int:
     fit.add_argument("--epochs", type=int, default=60)
     fit.add_argument("--win-bonus", type=float, default=0.10, help="m of progress added to a winning candidate")
     fit.add_argument("--dead-end", type=float, default=0.0, help="m taken off one that leaves nothing reachable")
+    fit.add_argument("--flip-penalty", type=float, default=0.0,
+                     help="m taken off one whose goal still tilts the object by more than 45 deg (box-flip-push)")
     fit.add_argument("--width", type=int, default=64)
     fit.add_argument("--members", type=int, default=5, help="ensemble members (seeds 0..K-1)")
     fit.add_argument("--caution", type=float, default=1.0, help="spreads taken off in the folds' report")
@@ -426,26 +452,29 @@ def main(argv: list[str] | None = None) -> int:
     fit.add_argument("--out", type=Path, required=True)
     args = parser.parse_args(argv)
     if args.job == "fit":
-        if args.epochs < 1 or args.width < 1 or args.folds < 0 or args.members < 1 or not args.caution >= 0:
-            parser.error(f"need --epochs, --width, --members >= 1 and --folds, --caution >= 0, got {args.epochs}, "
-                         f"{args.width}, {args.members}, {args.folds}, {args.caution}")
+        if args.epochs < 1 or args.width < 1 or args.folds < 0 or args.members < 1 or not args.caution >= 0 \
+                or not args.flip_penalty >= 0:
+            parser.error(f"need --epochs, --width, --members >= 1 and --folds, --caution, --flip-penalty >= 0, got "
+                         f"{args.epochs}, {args.width}, {args.members}, {args.folds}, {args.caution}, "
+                         f"{args.flip_penalty}")
         labels = load_labels(args.data)
         report = {"data": [str(p) for p in args.data], "states": int(len(labels["episode"])), "folds": []}
 
         def ensemble(rows=None):
             return [fit_ranker(labels, epochs=args.epochs, win_bonus_m=args.win_bonus, dead_end_m=args.dead_end,
-                               width=args.width, seed=seed, rows=rows) for seed in range(args.members)]
+                               flip_penalty_m=args.flip_penalty, width=args.width, seed=seed, rows=rows)
+                    for seed in range(args.members)]
 
         for fit_rows, held_rows, held in held_out_object_folds(labels["object"], args.folds) if args.folds else ():
-            report["folds"].append({"held_objects": held, **ranking_report(ensemble(fit_rows), labels, held_rows,
-                                                                           caution=args.caution)})
+            report["folds"].append({"held_objects": held, **ranking_report(
+                ensemble(fit_rows), labels, held_rows, caution=args.caution, flip_penalty_m=args.flip_penalty)})
             print(json.dumps(report["folds"][-1]), file=sys.stderr, flush=True)
         members = ensemble()
         for member in members:
             member.provenance |= {"data": report["data"], "held_out_object_folds": report["folds"]}
         save_rankers(args.out, members)
         print(json.dumps(report | {"fit": ranking_report(members, labels, np.arange(report["states"]),
-                                                           caution=args.caution)}))
+                                                           caution=args.caution, flip_penalty_m=args.flip_penalty)}))
         return 0
     from legmanip.env import EnvConfig, LegManipEnv
     from legmanip.evaluate import acting_stack, bundled_acting_settings, bundled_checkpoint, make_policy
