@@ -103,30 +103,54 @@ def test_eval_of_a_bundled_policy_applies_and_records_its_acting_settings(tmp_pa
         assert (result["tip_shield"] is not None) == acts_with["tip_shield"]
 
 
-def test_the_bundled_ranker_records_its_making_serves_the_multi_tasks_and_ranks_a_real_state():
+RANKERS = sorted((CHECKPOINT_DIR / "rankers").glob("*.pt"))
+
+
+def test_rankers_ship_for_the_multi_and_flip_policies_only():
+    from legmanip.evaluate import bundled_ranker
+
+    assert [p.name for p in RANKERS] == ["box-flip-push__ours.pt", "multi-push-random__ours.pt"]
+    for task in ("multi-push-random", "multi-push-fixed", "box-flip-push"):
+        assert bundled_ranker(bundled_checkpoint(task, "ours")) in RANKERS
+    assert bundled_ranker(bundled_checkpoint("box-push-fixed", "ours")) is None and bundled_ranker(None) is None
+
+
+@pytest.mark.parametrize("path", RANKERS, ids=[p.stem for p in RANKERS])
+def test_each_bundled_ranker_records_its_making_serves_its_tasks_and_ranks_a_real_state(path):
     from legmanip.evaluate import acting_stack, bundled_acting_settings, bundled_ranker, make_policy
     from legmanip.lookahead import lookahead_candidates
     from legmanip.rerank import RankedChoice, load_rankers
 
-    path = CHECKPOINT_DIR / "rankers" / "multi-push-random__ours.pt"
-    for task in ("multi-push-random", "multi-push-fixed"):
-        assert bundled_ranker(bundled_checkpoint(task, "ours")) == path
-    assert bundled_ranker(bundled_checkpoint("box-push-fixed", "ours")) is None and bundled_ranker(None) is None
     record = json.loads(path.with_suffix(".json").read_text())
+    for task in record["serves"]:
+        assert bundled_ranker(bundled_checkpoint(task, "ours")) == path
     assert record["sha256"] == hashlib.sha256(path.read_bytes()).hexdigest()
     proposer_file = CHECKPOINT_DIR / record["proposer"]
     assert record["proposer_sha256"] == hashlib.sha256(proposer_file.read_bytes()).hexdigest()
     members = load_rankers(path)
     assert len(members) == 5 and all(m.provenance["held_out_object_folds"] for m in members)
+    assert all(m.provenance["states"] == record["data"]["states"] for m in members)
+    task = record["serves"][0]
     executor, shield = bundled_acting_settings(proposer_file)
-    env = LegManipEnv(EnvConfig(task="multi-push-random", fidelity="proxy", legs=("FL", "FR"),
-                                executor_overrides=executor))
+    env = LegManipEnv(EnvConfig(task=task, fidelity="proxy", legs=("FL", "FR"), executor_overrides=executor))
     env.reset(seed=0)
-    proposer = acting_stack(make_policy("ours", "multi-push-random", proposer_file, 0,
-                                        env.executor_config.motion_scale_m), "ours", env, tip_shield=shield,
-                            reach_filter=False).policy
+    proposer = acting_stack(make_policy("ours", task, proposer_file, 0, env.executor_config.motion_scale_m), "ours",
+                            env, tip_shield=shield, reach_filter=False).policy
     action = RankedChoice(proposer, env, members, **{k: v for k, v in record["acts_with"].items()
                                                        if k != "pairs"}, n_pairs=record["acts_with"]["pairs"]
                           ).act(env.observation)
     assert any((a.leg, a.point_index) == (action.leg, action.point_index) for a in lookahead_candidates(env, proposer))
     env.close()
+
+
+def test_eval_with_the_bundled_flip_ranker_acts_with_its_cards_settings_unless_told_otherwise(tmp_path):
+    from legmanip import evaluate
+
+    card = json.loads((CHECKPOINT_DIR / "rankers" / "box-flip-push__ours.json").read_text())
+    for flags, caution in (([], card["acts_with"]["caution"]), (["--rerank-caution", "2"], 2.0)):
+        out = tmp_path / "eval.json"
+        assert evaluate.main(["--task", "box-flip-push", "--method", "ours", "--fidelity", "proxy", "--episodes", "1",
+                              "--seed", "0", "--rerank", "bundled", "--json", "--out", str(out), *flags]) == 0
+        result = json.loads(out.read_text())
+        assert result["rerank"]["caution"] == caution and result["rerank"]["acts"] >= 1
+        assert result["rerank"]["ranker_sha256"] == card["sha256"]

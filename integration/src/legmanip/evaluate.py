@@ -319,12 +319,12 @@ def main(argv: list[str] | None = None) -> int:
                         help="choose among the policy's candidates (its pick, more reachable pairs, its pick at half "
                              "motion) with a learned one-step ranker (legmanip rerank); 'bundled': the one shipped "
                              "for the bundled policy")
-    parser.add_argument("--rerank-gate", type=float, default=0.0, metavar="CM",
+    parser.add_argument("--rerank-gate", type=float, default=None, metavar="CM",
                         help="with --rerank: override the policy's pick only where the ranker predicts this much "
-                             "more progress (cm)")
-    parser.add_argument("--rerank-caution", type=float, default=1.0, metavar="K",
+                             "more progress (cm; default 0, or a bundled ranker's card's acts_with)")
+    parser.add_argument("--rerank-caution", type=float, default=None, metavar="K",
                         help="with --rerank and an ensemble: a candidate's score is the members' mean minus K "
-                             "times their spread")
+                             "times their spread (default 1, or a bundled ranker's card's acts_with)")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
     parser.add_argument("--progress", action="store_true")
@@ -339,7 +339,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.rerank is not None and (args.method not in RERANKED_METHODS or args.no_reach_filter):
         parser.error(f"--rerank chooses among the reachable candidates of a critic-map policy "
                      f"({', '.join(RERANKED_METHODS)}), behind the reachability filter")
-    if not args.rerank_gate >= 0 or not args.rerank_caution >= 0:
+    if any(value is not None and not value >= 0 for value in (args.rerank_gate, args.rerank_caution)):
         parser.error(f"--rerank-gate and --rerank-caution must be >= 0, got {args.rerank_gate}, {args.rerank_caution}")
 
     try:
@@ -382,8 +382,13 @@ def main(argv: list[str] | None = None) -> int:
         if ranker_path is None or not ranker_path.is_file():
             parser.error(f"--rerank: no ranker file {args.rerank}" if args.rerank != "bundled" else
                          f"--rerank bundled: no ranker ships for {args.checkpoint or bundled}")
-        policy = RankedChoice(policy, env, load_rankers(ranker_path), gate_cm=args.rerank_gate,
-                              caution=args.rerank_caution)
+        # A bundled ranker acts with its card's settings (as a bundled policy with its record's acts_with).
+        card = ranker_path.with_suffix(".json")
+        acts_with = (json.loads(card.read_text()).get("acts_with") or {}) if args.rerank == "bundled" and \
+            card.is_file() else {}
+        gate = args.rerank_gate if args.rerank_gate is not None else float(acts_with.get("gate_cm", 0.0))
+        caution = args.rerank_caution if args.rerank_caution is not None else float(acts_with.get("caution", 1.0))
+        policy = RankedChoice(policy, env, load_rankers(ranker_path), gate_cm=gate, caution=caution)
     outcomes = run_episodes(env, policy, args.episodes, args.seed, progress=args.progress)
     env.close()
     filtered = isinstance(policy, ReachabilityFilter)
