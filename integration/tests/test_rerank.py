@@ -116,6 +116,8 @@ def test_labels_without_goal_tilts_load_but_refuse_a_flip_penalty(tmp_path):
     rerank.fit_ranker(loaded, epochs=1)
     with pytest.raises(ValueError, match="goal tilts"):
         rerank.fit_ranker(loaded, epochs=1, flip_penalty_m=0.10)
+    with pytest.raises(ValueError, match="goal tilts"):
+        rerank.ranking_report(rerank.fit_ranker(loaded, epochs=1), loaded, np.arange(20), flip_penalty_m=0.10)
     with pytest.raises(ValueError, match="flip_penalty_m"):
         rerank.fit_ranker(loaded, epochs=1, flip_penalty_m=-1.0)
 

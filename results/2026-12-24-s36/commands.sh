@@ -62,3 +62,7 @@ for s in 0 1; do
   legmanip eval --task box-flip-push --method ours --sim pybullet --episodes 40 --seed $s --rerank bundled --json \
     --out $R/flip/pybullet/rerank_seed$s.json
 done
+
+# The package's rule against the probe's: legmanip lookahead --flip-penalty on seed 1's first 6 episodes
+legmanip lookahead --task box-flip-push --flip-penalty 0.10 --episodes 6 --seed 1 --json \
+  --out $R/flip/lookahead_fp10_seed1_6eps.json

@@ -386,7 +386,11 @@ def ranking_report(rankers, labels: dict, rows: np.ndarray, *, caution: float = 
     valid = labels["cand_valid"][rows].astype(bool)
     flow = np.where(valid, labels["cand_flow"][rows], np.inf)
     if flip_penalty_m:
-        flow = flow + flip_penalty_m * (np.nan_to_num(labels["cand_tilt"][rows]) > FLIP_TILT_DEG)
+        tilt = labels["cand_tilt"][rows]
+        if not np.isfinite(tilt[valid]).all():
+            raise ValueError("a flip penalty needs goal tilts for every candidate; these labels lack some (files "
+                             "collected before legmanip 0.1.36)")
+        flow = flow + flip_penalty_m * (np.where(valid, tilt, 0.0) > FLIP_TILT_DEG)
     features = torch.as_tensor(candidate_features(
         labels["object_points"][rows], labels["goal_flow"][rows], labels["cand_point"][rows],
         labels["cand_motion"][rows], labels["cand_leg"][rows], motion_scale_m=labels["motion_scale_m"]))
