@@ -117,7 +117,13 @@ def test_rankers_ship_for_the_multi_and_flip_policies_only():
 
 @pytest.mark.parametrize("path", RANKERS, ids=[p.stem for p in RANKERS])
 def test_each_bundled_ranker_records_its_making_serves_its_tasks_and_ranks_a_real_state(path):
-    from legmanip.evaluate import acting_stack, bundled_acting_settings, bundled_ranker, make_policy
+    from legmanip.evaluate import (
+        acting_stack,
+        bundled_acting_settings,
+        bundled_ranker,
+        make_policy,
+        ranker_acting_settings,
+    )
     from legmanip.lookahead import lookahead_candidates
     from legmanip.rerank import RankedChoice, load_rankers
 
@@ -136,9 +142,10 @@ def test_each_bundled_ranker_records_its_making_serves_its_tasks_and_ranks_a_rea
     env.reset(seed=0)
     proposer = acting_stack(make_policy("ours", task, proposer_file, 0, env.executor_config.motion_scale_m), "ours",
                             env, tip_shield=shield, reach_filter=False).policy
-    action = RankedChoice(proposer, env, members, **{k: v for k, v in record["acts_with"].items()
-                                                       if k != "pairs"}, n_pairs=record["acts_with"]["pairs"]
-                          ).act(env.observation)
+    settings = ranker_acting_settings(path)
+    assert settings == {"gate_cm": record["acts_with"]["gate_cm"], "caution": record["acts_with"]["caution"],
+                        "n_pairs": record["acts_with"]["pairs"]}
+    action = RankedChoice(proposer, env, members, **settings).act(env.observation)
     assert any((a.leg, a.point_index) == (action.leg, action.point_index) for a in lookahead_candidates(env, proposer))
     env.close()
 

@@ -56,6 +56,15 @@ def bundled_ranker(checkpoint: Path | str | None) -> Path | None:
     return path if Path(checkpoint).parent == CHECKPOINT_DIR and path.exists() else None
 
 
+def ranker_acting_settings(ranker: Path | str) -> dict:
+    """Returns the RankedChoice settings (gate_cm, caution, n_pairs) a ranker file's card (its .json, as a bundled
+    ranker ships with) says it acts with, defaults where it has no card or the card leaves one out."""
+    card = Path(ranker).with_suffix(".json")
+    acts_with = (json.loads(card.read_text()).get("acts_with") or {}) if card.is_file() else {}
+    return {"gate_cm": float(acts_with.get("gate_cm", 0.0)), "caution": float(acts_with.get("caution", 1.0)),
+            "n_pairs": int(acts_with.get("pairs", 6))}
+
+
 def bundled_checkpoint(task: str, method: str, variant: str | None = None) -> Path | None:
     """Returns the shipped checkpoint of a learned method on a task, or None where none ships.
 
@@ -383,12 +392,10 @@ def main(argv: list[str] | None = None) -> int:
             parser.error(f"--rerank: no ranker file {args.rerank}" if args.rerank != "bundled" else
                          f"--rerank bundled: no ranker ships for {args.checkpoint or bundled}")
         # A bundled ranker acts with its card's settings (as a bundled policy with its record's acts_with).
-        card = ranker_path.with_suffix(".json")
-        acts_with = (json.loads(card.read_text()).get("acts_with") or {}) if args.rerank == "bundled" and \
-            card.is_file() else {}
-        gate = args.rerank_gate if args.rerank_gate is not None else float(acts_with.get("gate_cm", 0.0))
-        caution = args.rerank_caution if args.rerank_caution is not None else float(acts_with.get("caution", 1.0))
-        policy = RankedChoice(policy, env, load_rankers(ranker_path), gate_cm=gate, caution=caution)
+        settings = ranker_acting_settings(ranker_path) if args.rerank == "bundled" else {}
+        settings |= {name: value for name, value in (("gate_cm", args.rerank_gate), ("caution", args.rerank_caution))
+                     if value is not None}
+        policy = RankedChoice(policy, env, load_rankers(ranker_path), **settings)
     outcomes = run_episodes(env, policy, args.episodes, args.seed, progress=args.progress)
     env.close()
     filtered = isinstance(policy, ReachabilityFilter)

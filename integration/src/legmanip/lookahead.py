@@ -143,7 +143,7 @@ def run_lookahead_episodes(env: LegManipEnv, ranker, n: int, seed: int, *, n_pai
                 *_, terminated, truncated, twin_info = twin.step(
                     pcpolicy.spaces.encode_action(candidate, env.config.legs))
                 tried.append((twin, twin_info, terminated or truncated))
-            tilts = [goal_tilt_of(twin) for twin, _, _ in tried]
+            tilts = [goal_tilt_of(twin) for twin, _, _ in tried] if flip_penalty_m or on_step is not None else None
             k = (least_flow([t[1] for t in tried], tilts, flip_penalty_m) if choose is None
                  else int(choose(current, candidates)))
             if not 0 <= k < len(candidates):

@@ -358,6 +358,15 @@ def fit_ranker(labels: dict, *, epochs: int = 60, win_bonus_m: float = 0.10,
     return ranker.eval()
 
 
+def _unflipped(tilts_deg: np.ndarray, valid: np.ndarray) -> np.ndarray:
+    """Returns where each valid entry of `tilts_deg` (goal tilts, deg) is above FLIP_TILT_DEG (False elsewhere);
+    ValueError where a valid entry is missing, as in files collected before legmanip 0.1.36."""
+    if not np.isfinite(tilts_deg[valid]).all():
+        raise ValueError("a flip penalty needs goal tilts for every state and candidate; these labels lack some "
+                         "(files collected before legmanip 0.1.36)")
+    return np.where(valid, tilts_deg, 0.0) > FLIP_TILT_DEG
+
+
 def _targets(labels, win_bonus_m, success_flow_m, dead_end_m, flip_penalty_m=0.0):
     valid = labels["cand_valid"].astype(bool)
     flow = np.where(valid, labels["cand_flow"], np.nan)
@@ -367,11 +376,8 @@ def _targets(labels, win_bonus_m, success_flow_m, dead_end_m, flip_penalty_m=0.0
         raise ValueError(f"flip_penalty_m must be finite and >= 0 (m), got {flip_penalty_m}")
     flip = 0.0
     if flip_penalty_m:
-        before, after = labels["tilt_before"], np.where(valid, labels["cand_tilt"], 0.0)
-        if not (np.isfinite(before).all() and np.isfinite(after).all()):
-            raise ValueError("a flip penalty needs goal tilts for every state and candidate; these labels lack some "
-                             "(files collected before legmanip 0.1.36)")
-        flip = flip_penalty_m * ((before[:, None] > FLIP_TILT_DEG).astype(float) - (after > FLIP_TILT_DEG))
+        before = _unflipped(labels["tilt_before"][:, None], np.ones((len(valid), 1), dtype=bool))
+        flip = flip_penalty_m * (before.astype(float) - _unflipped(labels["cand_tilt"], valid))
     wins = valid & (np.nan_to_num(flow, nan=np.inf) < success_flow_m)
     target = (labels["flow_before"][:, None] - flow + flip + wins * win_bonus_m - (labels["cand_next_options"] == 1)
               * dead_end_m) / PROGRESS_SCALE_M
@@ -386,11 +392,7 @@ def ranking_report(rankers, labels: dict, rows: np.ndarray, *, caution: float = 
     valid = labels["cand_valid"][rows].astype(bool)
     flow = np.where(valid, labels["cand_flow"][rows], np.inf)
     if flip_penalty_m:
-        tilt = labels["cand_tilt"][rows]
-        if not np.isfinite(tilt[valid]).all():
-            raise ValueError("a flip penalty needs goal tilts for every candidate; these labels lack some (files "
-                             "collected before legmanip 0.1.36)")
-        flow = flow + flip_penalty_m * (np.where(valid, tilt, 0.0) > FLIP_TILT_DEG)
+        flow = flow + flip_penalty_m * _unflipped(labels["cand_tilt"][rows], valid)
     features = torch.as_tensor(candidate_features(
         labels["object_points"][rows], labels["goal_flow"][rows], labels["cand_point"][rows],
         labels["cand_motion"][rows], labels["cand_leg"][rows], motion_scale_m=labels["motion_scale_m"]))
