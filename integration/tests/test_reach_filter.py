@@ -7,7 +7,7 @@ import pytest
 
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
-from legmanip.reach_filter import ReachabilityFilter, scored_maps
+from legmanip.reach_filter import ReachabilityFilter, ranked_pairs, scored_maps
 from legmanip.train import RolloutReachFilter
 
 N = 64
@@ -120,6 +120,17 @@ def _two_env_rollout(policy, observation):
                                                                       motion=motions[p, leg]), policy.legs)
                         for p, leg in ((3, 0), (5, 1))])
     return motions, choice, vectors
+
+
+def test_rollout_filter_without_draws_takes_the_best_reachable_pair_in_evaluations_order(policy, observation):
+    motions, choice, vectors = _two_env_rollout(policy, observation)
+    blocked = [(p, "FR") for p in range(N)] + [(5, "FL")]
+    venv = ScriptedVecEnv([ScriptedReach([]), ScriptedReach(blocked)])
+    out = RolloutReachFilter(venv, policy.legs, beta=0.05, motion_noise=0.0, seed=0, draws=0)(vectors, choice)
+    best = next((int(p), int(g)) for p, g in ranked_pairs(choice.q_map[1], 32)
+                if (int(p), policy.legs[int(g)]) not in blocked)
+    assert (int(out[1, 0]), int(out[1, 1])) == best
+    np.testing.assert_allclose(out[1, 2:], motions[best], atol=1e-6)
 
 
 def test_rollout_filter_replaces_only_unreachable_samples(policy, observation):

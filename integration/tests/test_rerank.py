@@ -150,6 +150,14 @@ def test_the_ranker_saves_and_loads_and_refuses_other_files(tmp_path):
         np.testing.assert_array_equal(members[1](torch.as_tensor(features)), back[1](torch.as_tensor(features)))
     with pytest.raises(ValueError, match="CandidateRankers"):
         rerank.RankedChoice(None, None, [])
+    with pytest.raises(ValueError, match="ensemble of 2"):
+        rerank.CandidateRanker.load(tmp_path / "ensemble.pt")
+    # the one-ranker kind written until legmanip 0.1.36 still loads
+    torch.save({"kind": "legmanip.CandidateRanker", "width": ranker.width, "state": ranker.state_dict(),
+                "provenance": ranker.provenance}, tmp_path / "old.pt")
+    with torch.no_grad():
+        np.testing.assert_array_equal(ranker(torch.as_tensor(features)),
+                                      rerank.CandidateRanker.load(tmp_path / "old.pt")(torch.as_tensor(features)))
     torch.save({"critic": {}}, tmp_path / "other.pt")
     with pytest.raises(ValueError, match="not a legmanip CandidateRanker"):
         rerank.CandidateRanker.load(tmp_path / "other.pt")

@@ -140,19 +140,16 @@ class CandidateRanker(nn.Module):
         return self.progress_cm(action_features(observation, actions, legs, motion_scale_m))
 
     def save(self, path: Path | str) -> None:
-        """Writes the weights, width and provenance (data, target, validation) to `path`."""
-        torch.save({"kind": "legmanip.CandidateRanker", "width": self.width, "state": self.state_dict(),
-                    "provenance": self.provenance}, path)
+        """Writes this ranker to `path` as an ensemble of one (save_rankers)."""
+        save_rankers(path, [self])
 
     @classmethod
     def load(cls, path: Path | str) -> CandidateRanker:
-        """Returns the ranker saved at `path`; raises ValueError for a file that holds something else."""
-        saved = torch.load(path, weights_only=False)
-        if not isinstance(saved, dict) or saved.get("kind") != "legmanip.CandidateRanker":
-            raise ValueError(f"{path} is not a legmanip CandidateRanker file")
-        ranker = cls(saved["width"], provenance=saved["provenance"])
-        ranker.load_state_dict(saved["state"])
-        return ranker.eval()
+        """Returns the one ranker saved at `path`; ValueError for an ensemble of several or another kind of file."""
+        members = load_rankers(path)
+        if len(members) != 1:
+            raise ValueError(f"{path} holds an ensemble of {len(members)} rankers; load it with load_rankers")
+        return members[0]
 
 
 class RankedChoice(pcpolicy.PointCloudPolicy):
@@ -226,16 +223,20 @@ def save_rankers(path: Path | str, rankers) -> None:
 
 
 def load_rankers(path: Path | str) -> list[CandidateRanker]:
-    """Returns the ranker or ensemble saved at `path` (save_rankers or CandidateRanker.save) as a list."""
+    """Returns the ranker or ensemble saved at `path` (save_rankers; also the one-ranker files of legmanip 0.1.36
+    and before) as a list; ValueError for a file that holds something else."""
     saved = torch.load(path, weights_only=False)
-    if isinstance(saved, dict) and saved.get("kind") == "legmanip.CandidateRankers" and saved.get("members"):
-        members = []
-        for member in saved["members"]:
-            ranker = CandidateRanker(member["width"], provenance=member["provenance"])
-            ranker.load_state_dict(member["state"])
-            members.append(ranker.eval())
-        return members
-    return [CandidateRanker.load(path)]
+    kind = saved.get("kind") if isinstance(saved, dict) else None
+    if kind == "legmanip.CandidateRanker":  # the single-ranker kind that CandidateRanker.save wrote until 0.1.36
+        saved = {"kind": "legmanip.CandidateRankers", "members": [saved]}
+    if kind not in ("legmanip.CandidateRanker", "legmanip.CandidateRankers") or not saved.get("members"):
+        raise ValueError(f"{path} is not a legmanip CandidateRanker file")
+    members = []
+    for member in saved["members"]:
+        ranker = CandidateRanker(member["width"], provenance=member["provenance"])
+        ranker.load_state_dict(member["state"])
+        members.append(ranker.eval())
+    return members
 
 
 # Labels

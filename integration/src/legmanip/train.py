@@ -30,7 +30,7 @@ from legmanip.evaluate import bundled_checkpoint, make_policy, run_episodes, sum
 from legmanip.executor import ExecutorConfig, make_executor
 from legmanip.map_constraints import add_constraint_arguments, constraint_record, plugged_in_constraint
 from legmanip.methods import RANKED_METHODS, TRAINABLE_METHODS, constraint_error, method_legs, tip_shield_error
-from legmanip.reach_filter import ReachabilityFilter, first_reachable
+from legmanip.reach_filter import ReachabilityFilter, first_reachable, ranked_pairs
 from legmanip.reach_map import DEFAULT_RESOLUTION_M, ReachGrid, ReachMapConstraint, reach_constraint
 from legmanip.relabel import FutureGoalRelabeller
 from legmanip.tasks import parse_task_overrides
@@ -159,18 +159,16 @@ class RolloutReachFilter:
             motion_map = choice.motion_map[i]
             if self._reachable(i, leg, np.array([point]), vector[None, pc_spaces.MOTION_SLOTS])[0]:
                 continue
-            flat_q = choice.q_map[i].reshape(-1)
             # the rollout's own location distribution, softmax(Q / beta) over points x legs, minus the refused pair
             weights = location_probabilities(torch.as_tensor(choice.q_map[i][None]), self.beta)[0].double().numpy()
             weights[point * n_legs + leg] = 0.0
             n_draws = min(self.draws, int(np.count_nonzero(weights)))
-            drawn = (self.rng.choice(len(flat_q), size=n_draws, replace=False, p=weights / weights.sum())
+            drawn = (self.rng.choice(choice.q_map[i].size, size=n_draws, replace=False, p=weights / weights.sum())
                      if n_draws else np.empty(0, dtype=np.int64))
-            ranked = np.argsort(-flat_q, kind="stable")
-            ranked = ranked[np.isfinite(flat_q[ranked])][: self.max_candidates]  # a map constraint's -inf: never
             found = None
-            for candidates in (drawn, ranked):
-                pairs = np.stack(np.divmod(candidates, n_legs), axis=1)
+            # the draws, then the best pairs as evaluation ranks them (a map constraint's -inf: never)
+            best = ranked_pairs(choice.q_map[i], self.max_candidates)
+            for pairs in (np.stack(np.divmod(drawn, n_legs), axis=1), best):
                 k = first_reachable(functools.partial(self._reachable, i), pairs, motion_map)
                 if k is not None:
                     found = pairs[k]

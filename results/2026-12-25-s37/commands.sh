@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Session 37 (2026-12-25): every command run, in order, from the repository root with .venv active and
+# OMP_NUM_THREADS=1 (2-core CPU dev machine, no device).
+set -euo pipefail
+R=results/2026-12-25-s37
+S36=results/2026-12-24-s36/flip/data
+SHIPPED=integration/src/legmanip/checkpoints/rankers/box-flip-push__ours.pt
+
+# box-flip-push, DAgger round 2: labels going on from the shipped (round-1) flip ranker's choice at its card's caution 0
+# (training seeds 205 and 206, in parallel)
+for s in 205 206; do
+  legmanip rerank collect --task box-flip-push --episodes 80 --seed $s --ranker $SHIPPED --caution 0 \
+    --out $R/flip/data/r2_flip_seed$s.npz --progress > $R/flip/data/r2_flip_seed$s.json 2> $R/flip/data/r2_flip_seed$s.log
+done
+
+# Offline, beside the collection: goal-tilt features (a 3-D rigid fit of the goal flow) in the held-out-box folds
+(cd $R/flip && python tilt_features.py ../../../$S36/r0_flip_seed20{1,2}.npz ../../../$S36/r1_flip_seed20{3,4}.npz \
+  > tilt_features.jsonl)
+
+# The round-2 ensemble (rounds 0, 1 and 2), as the shipped one was fitted
+legmanip rerank fit --data $S36/r0_flip_seed20{1,2}.npz $S36/r1_flip_seed20{3,4}.npz $R/flip/data/r2_flip_seed20{5,6}.npz \
+  --members 5 --flip-penalty 0.10 --caution 0 --out $R/flip/ranker_r2_fp10.pt > $R/flip/ranker_r2_fp10.json \
+  2> $R/flip/ranker_r2_fp10.folds.log
+
+# Screens, 40 episodes a seed, two at a time (run_evals.sh NAME RANKER|none SEED): the bundled flip policy on the
+# fresh seeds 5 and 6; the shipped ranker (r1c0) on 5 and 6; the round-2 ensemble (r2c0) on 0-6; all at caution 0
+$R/flip/run_evals.sh bundled none 5
+for s in 0 1 2 3 4 5; do $R/flip/run_evals.sh r2c0 $R/flip/ranker_r2_fp10.pt $s; done  # beside the next line
+$R/flip/run_evals.sh bundled none 6; $R/flip/run_evals.sh r1c0 $SHIPPED 5; $R/flip/run_evals.sh r1c0 $SHIPPED 6
+$R/flip/run_evals.sh r2c0 $R/flip/ranker_r2_fp10.pt 6
+
+# Offline: a multi-push-fixed-only fit against the shipped recipe (all multi files), scored on the held-out objects'
+# multi-push-fixed states (session 35's label files)
+P=../../../results/2026-12-24-s35/dagger/data/pkg
+(cd $R/mpf && python task_folds.py 4 $P/v2_mpf_train_seed105.npz,$P/v3_mpf_train_seed106.npz,$P/r3_mpf_train_seed108.npz \
+  $P/train_mpr_seed101.npz,$P/train_mpr_seed102.npz,$P/own_mpr_seed103.npz,$P/v2_mpr_train_seed104.npz,$P/v3_mpr_train_seed107.npz,$P/r4_mpr_train_seed109.npz \
+  > task_folds.jsonl)
+
+# Offline: fit settings in the held-out-box folds (rounds 0-2; width, epochs, win bonus)
+L="../../../$S36/r0_flip_seed201.npz ../../../$S36/r0_flip_seed202.npz ../../../$S36/r1_flip_seed203.npz ../../../$S36/r1_flip_seed204.npz data/r2_flip_seed205.npz data/r2_flip_seed206.npz"
+(cd $R/flip && python capacity_folds.py 128 60 0.10 $L > cap_w128.jsonl; python capacity_folds.py 64 60 0.20 $L > cap_wb20.jsonl)
+(cd $R/flip && python capacity_folds.py 64 120 0.10 $L > cap_e120.jsonl; python capacity_folds.py 256 120 0.10 $L > cap_w256e120.jsonl)
+results/2026-12-25-s37/mpf/run_evals.sh 0 0 1 2 3 4  # the multi ranker at caution 0, both multi tasks, seeds 0-4
