@@ -41,3 +41,20 @@ L="../../../$S36/r0_flip_seed201.npz ../../../$S36/r0_flip_seed202.npz ../../../
 (cd $R/flip && python capacity_folds.py 128 60 0.10 $L > cap_w128.jsonl; python capacity_folds.py 64 60 0.20 $L > cap_wb20.jsonl)
 (cd $R/flip && python capacity_folds.py 64 120 0.10 $L > cap_e120.jsonl; python capacity_folds.py 256 120 0.10 $L > cap_w256e120.jsonl)
 results/2026-12-25-s37/mpf/run_evals.sh 0 0 1 2 3 4  # the multi ranker at caution 0, both multi tasks, seeds 0-4
+
+# Offline: a ranker that sees the cloud around each contact (rounds 0-1 -> round 2; 3 members at OMP 2, then 5 at
+# 64 and 128 points)
+S37=results/2026-12-25-s37/flip/data
+A="$S36/r0_flip_seed201.npz,$S36/r0_flip_seed202.npz,$S36/r1_flip_seed203.npz,$S36/r1_flip_seed204.npz $S37/r2_flip_seed205.npz,$S37/r2_flip_seed206.npz"
+OMP_NUM_THREADS=2 python $R/flip/cloud_ranker.py 3 $A > $R/flip/cloud_ranker.jsonl
+python $R/flip/cloud_ranker.py 5 $A > $R/flip/cloud_ranker_p64_m5.jsonl
+N_POINTS=128 python $R/flip/cloud_ranker.py 5 $A > $R/flip/cloud_ranker_p128_m5.jsonl
+
+# Offline, the other probes on the same labels
+python $R/flip/r1_regret.py $SHIPPED $S37/r2_flip_seed205.npz $S37/r2_flip_seed206.npz > $R/flip/r1_regret.jsonl
+python $R/flip/flip_predictable.py ${A% *} ${A#* } $SHIPPED > $R/flip/flip_predictable.jsonl
+python $R/flip/phase_rankers.py ${A% *} ${A#* } > $R/flip/phase_rankers.jsonl
+
+# How repeatable a flip push is: seed 1's first states, each candidate as proposed and 3 jittered runs (two in parallel)
+(cd $R/flip && python jitter_outcomes.py 1 0 5 3 > jitter_seed1_a.jsonl; python jitter_outcomes.py 1 6 11 3 > jitter_seed1_b.jsonl)
+(cd $R/flip && python jitter_summary.py jitter_seed1_*.jsonl > jitter_summary.json)
