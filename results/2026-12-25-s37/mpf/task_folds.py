@@ -7,7 +7,6 @@ Usage: python task_folds.py FOLDS MPF.npz,... OTHER.npz,... > one JSON line per 
 import json
 import sys
 
-import numpy as np
 
 from legmanip import rerank
 
@@ -16,7 +15,7 @@ mpf, other = sys.argv[2].split(","), sys.argv[3].split(",")
 labels = rerank.load_labels(mpf + other)
 file_of = labels["episode"] // 1_000_000
 is_mpf = file_of < len(mpf)
-for j, (fit_rows, held_rows, held) in enumerate(rerank.held_out_object_folds(labels["object"], folds, seed=1)):
+for j, (fit_rows, held_rows, _held) in enumerate(rerank.held_out_object_folds(labels["object"], folds, seed=1)):
     held_mpf = held_rows[is_mpf[held_rows]]
     arms = {"all_files": fit_rows, "mpf_only": fit_rows[is_mpf[fit_rows]]}
     for arm, rows in arms.items():
