@@ -58,3 +58,7 @@ python $R/flip/phase_rankers.py ${A% *} ${A#* } > $R/flip/phase_rankers.jsonl
 # How repeatable a flip push is: seed 1's first states, each candidate as proposed and 3 jittered runs (two in parallel)
 (cd $R/flip && python jitter_outcomes.py 1 0 5 3 > jitter_seed1_a.jsonl; python jitter_outcomes.py 1 6 11 3 > jitter_seed1_b.jsonl)
 (cd $R/flip && python jitter_summary.py jitter_seed1_*.jsonl > jitter_summary.json)
+
+# PyBullet, seeds 2 and 3: the bundled flip policy and the same with the shipped flip ranker (both arms today)
+results/2026-12-25-s37/flip/pybullet/run.sh 2 3
+# (paired inline with tools/summarise_screens.py paired / mcnemar_p -> flip/pybullet/pair_seeds23.txt)
