@@ -119,3 +119,44 @@ def test_the_cli_writes_eval_json_labelled_as_privileged(tmp_path):
         lookahead.main(["--task", "box-push-fixed", "--pairs", "0"])
     with pytest.raises(SystemExit):
         lookahead.main(["--task", "box-push-fixed", "--flip-penalty", "-0.1"])
+
+
+def test_jittered_runs_label_each_candidate_without_changing_the_episode():
+    env = LegManipEnv(EnvConfig(task="box-push-fixed", fidelity="proxy", legs=("FL", "FR")))
+    policy = acting_stack(make_policy("ours", "box-push-fixed", bundled_checkpoint("box-push-fixed", "ours"), 2,
+                                      env.executor_config.motion_scale_m), "ours", env, tip_shield=False,
+                          reach_filter=False).policy
+    plain, _ = lookahead.run_lookahead_episodes(env, policy, 1, 2, n_pairs=2)
+    heard = []
+    outcomes, counts = lookahead.run_lookahead_episodes(env, policy, 1, 2, n_pairs=2, on_step=heard.append,
+                                                        jitter_runs=2)
+    assert (outcomes[0].success, outcomes[0].final_flow_m, outcomes[0].steps) == (
+        plain[0].success, plain[0].final_flow_m, plain[0].steps)
+    assert counts["jittered_runs"] == 2 * counts["candidates"]
+    for step in heard:
+        assert len(step.jitter_flows_m) == len(step.jitter_tilts_deg) == len(step.candidates)
+        assert all(len(runs) == 2 and np.isfinite(runs).all() for runs in step.jitter_flows_m)
+    # a jittered run is near its candidate's outcome, not equal to it (the push moved)
+    first = heard[0]
+    gaps = np.abs(np.array(first.jitter_flows_m) - np.array(first.flows_m)[:, None])
+    assert gaps.max() > 0 and np.median(gaps) < 0.02
+    with pytest.raises(ValueError, match="jitter_runs"):
+        lookahead.run_lookahead_episodes(env, policy, 1, 2, jitter_runs=-1)
+    env.close()
+
+
+def test_a_jittered_push_keeps_its_contact_and_spreads_its_length_and_direction_as_asked():
+    action = pcpolicy.Action(leg="FL", point_index=7, motion=np.array([0.5, 0.0, -0.2]))
+    rng = np.random.default_rng(0)
+    runs = [lookahead.jittered(action, rng) for _ in range(2000)]
+    assert all((r.leg, r.point_index) == ("FL", 7) for r in runs)
+    motions = np.stack([r.motion for r in runs])
+    lengths = np.linalg.norm(motions, axis=1) / np.linalg.norm(action.motion)
+    turns = np.degrees(np.arctan2(motions[:, 1], motions[:, 0]))
+    assert abs(lengths.mean() - 1) < 0.005 and abs(lengths.std() - lookahead.JITTER_SCALE_SD) < 0.005
+    assert abs(turns.mean()) < 0.2 and abs(turns.std() - lookahead.JITTER_TURN_SD_DEG) < 0.2
+    assert np.abs(np.stack([lookahead.jittered(pcpolicy.Action(leg="FL", point_index=0, motion=np.ones(3)), rng).motion
+                            for _ in range(50)])).max() <= 1.0
+    assert np.array_equal(lookahead.jittered(action, rng, scale_sd=0.0, turn_sd_deg=0.0).motion, action.motion)
+    with pytest.raises(ValueError, match="spreads"):
+        lookahead.jittered(action, rng, scale_sd=-0.1)

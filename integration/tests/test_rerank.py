@@ -122,6 +122,33 @@ def test_labels_without_goal_tilts_load_but_refuse_a_flip_penalty(tmp_path):
         rerank.fit_ranker(loaded, epochs=1, flip_penalty_m=-1.0)
 
 
+def test_a_robust_fit_targets_each_candidates_mean_over_its_jittered_runs(tmp_path):
+    labels = synthetic_labels(30, seed=4)
+    rng = np.random.default_rng(0)
+    labels["tilt_before"] = np.full(30, 90.0)
+    labels["cand_tilt"] = np.where(rng.random((30, 5)) < 0.5, 90.0, 2.0)
+    labels["cand_jitter_flow"] = labels["cand_flow"][..., None] + rng.normal(0, 0.01, size=(30, 5, 3))
+    labels["cand_jitter_tilt"] = np.where(rng.random((30, 5, 3)) < 0.5, 90.0, 2.0)
+    robust, valid = rerank._targets(labels, 0.10, 0.03, 0.0, 0.10, robust=True)
+    each = [rerank._targets(dict(labels, cand_flow=labels["cand_jitter_flow"][..., r],
+                                 cand_tilt=labels["cand_jitter_tilt"][..., r]), 0.10, 0.03, 0.0, 0.10)[0]
+            for r in range(3)]
+    np.testing.assert_allclose(robust, np.mean([rerank._targets(labels, 0.10, 0.03, 0.0, 0.10)[0]] + each, axis=0))
+    assert valid.all()
+    ranker = rerank.fit_ranker(labels, epochs=1, flip_penalty_m=0.10, robust=True)
+    assert ranker.provenance["robust"] is True
+    bare = {key: value for key, value in labels.items() if key not in rerank.JITTER_KEYS}
+    with pytest.raises(ValueError, match="jittered runs"):
+        rerank.fit_ranker(bare, epochs=1, robust=True)
+    # load_labels keeps the jittered runs only where every file has as many
+    arrays = {key: value for key, value in labels.items() if key != "motion_scale_m"}
+    np.savez(tmp_path / "jittered.npz", **arrays, motion_scale_m=0.12)
+    np.savez(tmp_path / "plain.npz", **{k: v for k, v in arrays.items() if k not in rerank.JITTER_KEYS},
+             motion_scale_m=0.12)
+    assert rerank.load_labels([tmp_path / "jittered.npz"])["cand_jitter_flow"].shape == (30, 5, 3)
+    assert "cand_jitter_flow" not in rerank.load_labels([tmp_path / "jittered.npz", tmp_path / "plain.npz"])
+
+
 def test_a_cautious_pick_overrides_the_policys_pick_only_where_the_members_agree():
     agree = np.array([[0.0, 2.0, 1.0], [0.2, 2.2, 0.9], [-0.1, 1.9, 1.1]])  # (members, candidates), cm
     assert rerank.cautious_pick(agree) == 1
@@ -195,17 +222,20 @@ def test_ranked_choice_acts_with_one_of_the_policys_candidates_and_a_high_gate_k
 def test_collect_fit_and_eval_with_a_ranker_from_the_command_line(tmp_path, capsys):
     data, ranker = tmp_path / "labels.npz", tmp_path / "ranker.pt"
     assert rerank.main(["collect", "--task", "box-push-fixed", "--fidelity", "proxy", "--episodes", "1",
-                        "--seed", "2", "--pairs", "2", "--out", str(data)]) == 0
+                        "--seed", "2", "--pairs", "2", "--jitter-runs", "1", "--out", str(data)]) == 0
     labels = rerank.load_labels([data])
     assert len(labels["episode"]) >= 1 and labels["motion_scale_m"] == pytest.approx(0.12)
     assert labels["cand_valid"][:, :2].all() and np.isfinite(labels["cand_flow"][labels["cand_valid"]]).all()
     assert (labels["cand_next_options"][labels["cand_valid"]] >= 0).all()
     assert np.isfinite(labels["tilt_before"]).all() and np.isfinite(labels["cand_tilt"][labels["cand_valid"]]).all()
+    valid = labels["cand_valid"]
+    assert labels["cand_jitter_flow"].shape == labels["cand_flow"].shape + (1,)
+    assert np.isfinite(labels["cand_jitter_flow"][valid]).all() and np.isfinite(labels["cand_jitter_tilt"][valid]).all()
     assert rerank.main(["fit", "--data", str(data), "--epochs", "2", "--folds", "0", "--members", "2",
-                        "--flip-penalty", "0.1", "--out", str(ranker)]) == 0
+                        "--flip-penalty", "0.1", "--robust", "--out", str(ranker)]) == 0
     members = rerank.load_rankers(ranker)
     assert len(members) == 2 and members[0].provenance["data"] == [str(data)]
-    assert members[0].provenance["flip_penalty_m"] == 0.1
+    assert members[0].provenance["flip_penalty_m"] == 0.1 and members[0].provenance["robust"] is True
     out = tmp_path / "eval.json"
     assert evaluate.main(["--task", "box-push-fixed", "--method", "ours", "--fidelity", "proxy", "--episodes", "1",
                           "--seed", "2", "--rerank", str(ranker), "--json", "--out", str(out)]) == 0

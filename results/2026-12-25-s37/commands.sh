@@ -62,3 +62,11 @@ python $R/flip/phase_rankers.py ${A% *} ${A#* } > $R/flip/phase_rankers.jsonl
 # PyBullet, seeds 2 and 3: the bundled flip policy and the same with the shipped flip ranker (both arms today)
 results/2026-12-25-s37/flip/pybullet/run.sh 2 3
 # (paired inline with tools/summarise_screens.py paired / mcnemar_p -> flip/pybullet/pair_seeds23.txt)
+
+# Robust labels (legmanip 0.1.37's collect --jitter-runs): each candidate also run twice with its push jittered, going
+# on from the shipped flip ranker at caution 0, training seeds 207 and 208 (in parallel); started near the session's
+# end for the next one (collect saves after every episode; the .npz stay on the dev machine)
+for s in 207 208; do
+  legmanip rerank collect --task box-flip-push --episodes 80 --seed $s --ranker $SHIPPED --caution 0 --jitter-runs 2 \
+    --out $R/flip/robust/rj2_flip_seed$s.npz --progress > $R/flip/robust/rj2_flip_seed$s.json 2> $R/flip/robust/rj2_flip_seed$s.log
+done

@@ -42,6 +42,8 @@ from legmanip.tasks import episodes as episodes_of
 
 #: The goal tilt (deg) above which an outcome counts as not yet flipped (the tip shield's and the planner's test).
 FLIP_TILT_DEG = 45.0
+JITTER_SCALE_SD = 0.03  # a jittered run's push length: N(1, this) times the candidate's
+JITTER_TURN_SD_DEG = 2.0  # and its direction turned by N(0, this) degrees
 
 
 def lookahead_candidates(env: LegManipEnv, ranker, *, n_pairs: int = 6, min_gap_m: float = 0.015,
@@ -95,12 +97,28 @@ class LookaheadStep:
     next_options: list | None  # how many candidates each outcome leaves (1: none reachable, 0: episode over)
     tilt_before_deg: float = 0.0  # how far the goal tilts the object's up axis before the step (deg)
     tilts_deg: list | None = None  # the same after each candidate (deg)
+    jitter_flows_m: list | None = None  # per candidate, the mean flow after each of its jittered runs (m)
+    jitter_tilts_deg: list | None = None  # per candidate, the goal tilt after each of its jittered runs (deg)
 
 
 def goal_tilt_of(env: LegManipEnv) -> float:
     """Returns how far the goal tilts the object's up axis at `env`'s last observation (deg)."""
     obs = env.observation
     return pcpolicy.goal_tilt_deg(obs.object_points, obs.goal_flow)
+
+
+def jittered(action: pcpolicy.Action, rng: np.random.Generator, *, scale_sd: float = JITTER_SCALE_SD,
+             turn_sd_deg: float = JITTER_TURN_SD_DEG) -> pcpolicy.Action:
+    """Returns `action` with its push scaled by N(1, `scale_sd`) and turned in xy by N(0, `turn_sd_deg`) degrees,
+    clipped to the action space's [-1, 1]: a run of the same candidate as a robot would execute it."""
+    if not (scale_sd >= 0 and turn_sd_deg >= 0):
+        raise ValueError(f"jitter spreads must be >= 0, got {scale_sd}, {turn_sd_deg}")
+    motion = np.asarray(action.motion, dtype=float).copy()
+    turn = np.radians(rng.normal(0.0, turn_sd_deg))
+    c, s = np.cos(turn), np.sin(turn)
+    motion[:2] = [c * motion[0] - s * motion[1], s * motion[0] + c * motion[1]]
+    motion = np.clip(motion * rng.normal(1.0, scale_sd), -1.0, 1.0)
+    return pcpolicy.Action(leg=action.leg, point_index=action.point_index, motion=motion)
 
 
 def least_flow(steps_info: list[dict], tilts_deg: list | None = None, flip_penalty_m: float = 0.0) -> int:
@@ -117,18 +135,25 @@ def least_flow(steps_info: list[dict], tilts_deg: list | None = None, flip_penal
 
 def run_lookahead_episodes(env: LegManipEnv, ranker, n: int, seed: int, *, n_pairs: int = 6,
                            progress: bool = False, on_step=None, choose=None, next_options: bool = False,
-                           on_episode=None, flip_penalty_m: float = 0.0) -> tuple[list[EpisodeOutcome], dict]:
+                           on_episode=None, flip_penalty_m: float = 0.0, jitter_runs: int = 0,
+                           jitter_seed: int = 0) -> tuple[list[EpisodeOutcome], dict]:
     """Returns the outcomes of `n` episodes (episode i as `legmanip eval --seed seed` draws it) acted by one-step
     lookahead over `ranker`'s candidates (lookahead_candidates), and counters: steps, candidates tried, steps where
     the policy's own pick was kept. `on_step(LookaheadStep)`, where given, hears of every step. `choose(env,
     candidates) -> index`, where given, picks the candidate to go on from instead of the least flow (from the
     observation alone, a deployable chooser: the episodes are then its own, the copies only label them).
     `flip_penalty_m`: the least-flow rule's penalty for an outcome not yet flipped (least_flow). `next_options`:
-    also count, for on_step, the candidates each outcome leaves. `on_episode(outcome)` hears of each episode's end."""
+    also count, for on_step, the candidates each outcome leaves. `on_episode(outcome)` hears of each episode's end.
+    `jitter_runs`: also run each candidate this many more times in copies, its push jittered (jittered, drawn from
+    `jitter_seed`), for on_step's labels of how repeatable an outcome is; the episode goes on from the runs as
+    proposed, so its outcomes do not change."""
     if not (np.isfinite(flip_penalty_m) and flip_penalty_m >= 0):
         raise ValueError(f"flip_penalty_m must be finite and >= 0 (m), got {flip_penalty_m}")
+    if jitter_runs < 0:
+        raise ValueError(f"jitter_runs must be >= 0, got {jitter_runs}")
+    jitter_rng = np.random.default_rng(jitter_seed)
     drawn = episodes_of(env.task, n, seed, object_names=env._object_names())
-    outcomes, counts = [], {"steps": 0, "candidates": 0, "own_pick_kept": 0}
+    outcomes, counts = [], {"steps": 0, "candidates": 0, "own_pick_kept": 0, "jittered_runs": 0}
     for i in range(n):
         started = time.perf_counter()
         _, info, episode = reset_to_episode(env, seed, i, drawn)
@@ -144,6 +169,18 @@ def run_lookahead_episodes(env: LegManipEnv, ranker, n: int, seed: int, *, n_pai
                     pcpolicy.spaces.encode_action(candidate, env.config.legs))
                 tried.append((twin, twin_info, terminated or truncated))
             tilts = [goal_tilt_of(twin) for twin, _, _ in tried] if flip_penalty_m or on_step is not None else None
+            jitter_flows, jitter_tilts = ([], []) if jitter_runs else (None, None)
+            for candidate in candidates if jitter_runs else ():
+                flows_here, tilts_here = [], []
+                for _ in range(jitter_runs):
+                    twin = current.snapshot()
+                    *_, twin_info = twin.step(pcpolicy.spaces.encode_action(jittered(candidate, jitter_rng),
+                                                                            env.config.legs))
+                    flows_here.append(twin_info["mean_flow_m"])
+                    tilts_here.append(goal_tilt_of(twin))
+                    twin.close()
+                jitter_flows.append(flows_here)
+                jitter_tilts.append(tilts_here)
             k = (least_flow([t[1] for t in tried], tilts, flip_penalty_m) if choose is None
                  else int(choose(current, candidates)))
             if not 0 <= k < len(candidates):
@@ -153,7 +190,7 @@ def run_lookahead_episodes(env: LegManipEnv, ranker, n: int, seed: int, *, n_pai
                            for twin, _, over in tried] if next_options else None
                 on_step(LookaheadStep(i, steps, object_label(episode.obj), current.observation, flow_before,
                                       candidates, [t[1]["mean_flow_m"] for t in tried], k, options,
-                                      goal_tilt_of(current), tilts))
+                                      goal_tilt_of(current), tilts, jitter_flows, jitter_tilts))
             chosen, info, done = tried[k]
             for twin, _, _ in tried:
                 if twin is not chosen:
@@ -163,6 +200,7 @@ def run_lookahead_episodes(env: LegManipEnv, ranker, n: int, seed: int, *, n_pai
             current = chosen
             counts["steps"] += 1
             counts["candidates"] += len(tried)
+            counts["jittered_runs"] += len(tried) * jitter_runs
             counts["own_pick_kept"] += int(k == 0)
             steps += 1
             falls += int(info["fell"])

@@ -37,6 +37,9 @@ DATA_KEYS = ("object_points", "goal_flow", "flow_before", "cand_leg", "cand_poin
 # Goal tilts (deg) before the step and after each candidate: what a flip penalty reads. Files from before legmanip
 # 0.1.36 lack them; they load as NaN, which fitting with a flip penalty refuses.
 TILT_KEYS = ("tilt_before", "cand_tilt")
+# Each candidate's flows (m) and goal tilts (deg) after its jittered runs (collect --jitter-runs K): (S, slots, K).
+# What a robust fit averages over; files collected without them lack these keys.
+JITTER_KEYS = ("cand_jitter_flow", "cand_jitter_tilt")
 
 
 def candidate_features(object_points: np.ndarray, goal_flow: np.ndarray, point_index: np.ndarray,
@@ -243,15 +246,17 @@ def load_rankers(path: Path | str) -> list[CandidateRanker]:
 
 
 def collect_labels(env, proposer, n: int, seed: int, *, rankers=None, caution: float = 1.0, n_pairs: int = 6,
-                   out: Path | str | None = None, progress: bool = False) -> tuple[dict, list]:
+                   out: Path | str | None = None, progress: bool = False, jitter_runs: int = 0) -> tuple[dict, list]:
     """Returns the lookahead's labels (DATA_KEYS arrays; every candidate's flow after one step, each outcome's
     number of next candidates, 1 being a dead end; and the motion scale) and the episodes' outcomes, over `n`
     episodes of `env` (episode i as `legmanip eval --seed seed` draws it). The episodes go on from the choice of
     `rankers` (one or an ensemble, with `caution`: choose; DAgger), or where none is given from the policy's own
     pick; so the outcomes are the deployable chooser's. The labels also hold the goal tilt before each step and
-    after each candidate (TILT_KEYS, deg), for a flip penalty. `out`: an .npz written after every episode, so that a
-    stopped run keeps what it finished."""
-    rows = {key: [] for key in DATA_KEYS + TILT_KEYS}
+    after each candidate (TILT_KEYS, deg), for a flip penalty, and with `jitter_runs` each candidate's outcomes over
+    that many more runs with its push jittered (JITTER_KEYS; lookahead.jittered), for a robust fit. `out`: an .npz
+    written after every episode, so that a stopped run keeps what it finished."""
+    keys = DATA_KEYS + TILT_KEYS + (JITTER_KEYS if jitter_runs else ())
+    rows = {key: [] for key in keys}
     width = n_pairs + 1
 
     def advance(current, candidates):
@@ -277,6 +282,9 @@ def collect_labels(env, proposer, n: int, seed: int, *, rankers=None, caution: f
         rows["cand_next_options"].append(list(step.next_options) + [0] * pad)
         rows["tilt_before"].append(step.tilt_before_deg)
         rows["cand_tilt"].append(list(step.tilts_deg) + [np.nan] * pad)
+        if jitter_runs:
+            rows["cand_jitter_flow"].append(list(step.jitter_flows_m) + [[np.nan] * jitter_runs] * pad)
+            rows["cand_jitter_tilt"].append(list(step.jitter_tilts_deg) + [[np.nan] * jitter_runs] * pad)
         rows["episode"].append(step.episode)
         rows["object"].append(step.object_name)
 
@@ -289,14 +297,16 @@ def collect_labels(env, proposer, n: int, seed: int, *, rankers=None, caution: f
             np.savez_compressed(out, **stacked())
 
     outcomes, _ = run_lookahead_episodes(env, proposer, n, seed, n_pairs=n_pairs, progress=progress,
-                                         on_step=record, choose=advance, next_options=True, on_episode=save)
+                                         on_step=record, choose=advance, next_options=True, on_episode=save,
+                                         jitter_runs=jitter_runs, jitter_seed=seed)
     if not rows["episode"]:
         raise ValueError("the episodes gave no state with two or more candidates to label")
     return stacked(), outcomes
 
 
 def load_labels(paths: list[Path | str]) -> dict:
-    """Returns the labels of several `collect` files stacked, episodes numbered apart per file."""
+    """Returns the labels of several `collect` files stacked, episodes numbered apart per file; the jittered runs
+    (JITTER_KEYS) only where every file has as many per candidate."""
     if not paths:
         raise ValueError("no label files given")
     parts = []
@@ -309,13 +319,17 @@ def load_labels(paths: list[Path | str]) -> dict:
             states, width = data["cand_flow"].shape
             data["tilt_before"] = part["tilt_before"] if "tilt_before" in part else np.full(states, np.nan)
             data["cand_tilt"] = part["cand_tilt"] if "cand_tilt" in part else np.full((states, width), np.nan)
+            data |= {key: part[key] for key in JITTER_KEYS if key in part}
             scale = float(part["motion_scale_m"]) if "motion_scale_m" in part else None
         if scale is None or (parts and scale != parts[0][1]):
             raise ValueError(f"{path}: motion scale {scale} m, expected one scale for all files")
         data["episode"] = data["episode"] + 1_000_000 * j
         parts.append((data, scale))
-    return {key: np.concatenate([p[key] for p, _ in parts]) for key in DATA_KEYS + TILT_KEYS} | {
-        "motion_scale_m": parts[0][1]}
+    keys = DATA_KEYS + TILT_KEYS
+    runs = {p["cand_jitter_flow"].shape[2] if "cand_jitter_flow" in p else 0 for p, _ in parts}
+    if len(runs) == 1 and runs != {0}:  # every file has jittered runs, as many per candidate
+        keys += JITTER_KEYS
+    return {key: np.concatenate([p[key] for p, _ in parts]) for key in keys} | {"motion_scale_m": parts[0][1]}
 
 
 # Fit
@@ -323,15 +337,17 @@ def load_labels(paths: list[Path | str]) -> dict:
 
 def fit_ranker(labels: dict, *, epochs: int = 60, win_bonus_m: float = 0.10,
                success_flow_m: float = 0.03, dead_end_m: float = 0.0, flip_penalty_m: float = 0.0, width: int = 64,
-               seed: int = 0, rows: np.ndarray | None = None) -> CandidateRanker:
+               seed: int = 0, rows: np.ndarray | None = None, robust: bool = False) -> CandidateRanker:
     """Returns a ranker fitted listwise (softmax over each state's candidates) to one-step progress, plus
     `win_bonus_m` for a candidate that wins (flow after below `success_flow_m`), minus `dead_end_m` for one
     that leaves no reachable candidate and minus `flip_penalty_m` for one whose goal still tilts the object by more
     than FLIP_TILT_DEG (plus it where the state's did: progress in flow + penalty while unflipped), over the states
-    `rows` of `labels` (load_labels; default all)."""
+    `rows` of `labels` (load_labels; default all). `robust`: each candidate's target is the mean of these over its
+    run as proposed and its jittered runs (JITTER_KEYS), so that a knife-edge outcome counts as what it is on
+    average."""
     if epochs < 1:
         raise ValueError(f"epochs must be >= 1, got {epochs}")
-    target, valid = _targets(labels, win_bonus_m, success_flow_m, dead_end_m, flip_penalty_m)
+    target, valid = _targets(labels, win_bonus_m, success_flow_m, dead_end_m, flip_penalty_m, robust)
     x = torch.as_tensor(candidate_features(labels["object_points"], labels["goal_flow"], labels["cand_point"],
                                            labels["cand_motion"], labels["cand_leg"],
                                            motion_scale_m=labels["motion_scale_m"]))
@@ -340,7 +356,7 @@ def fit_ranker(labels: dict, *, epochs: int = 60, win_bonus_m: float = 0.10,
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
     ranker = CandidateRanker(width, provenance={"win_bonus_m": win_bonus_m, "dead_end_m": dead_end_m,
-                                                "flip_penalty_m": flip_penalty_m,
+                                                "flip_penalty_m": flip_penalty_m, "robust": robust,
                                                 "epochs": epochs, "states": int(len(rows)), "seed": seed,
                                                 "motion_scale_m": float(labels["motion_scale_m"])})
     optimiser = torch.optim.Adam(ranker.parameters(), lr=1e-3, weight_decay=1e-4)
@@ -368,21 +384,30 @@ def _unflipped(tilts_deg: np.ndarray, valid: np.ndarray) -> np.ndarray:
     return np.where(valid, tilts_deg, 0.0) > FLIP_TILT_DEG
 
 
-def _targets(labels, win_bonus_m, success_flow_m, dead_end_m, flip_penalty_m=0.0):
+def _targets(labels, win_bonus_m, success_flow_m, dead_end_m, flip_penalty_m=0.0, robust=False):
     valid = labels["cand_valid"].astype(bool)
-    flow = np.where(valid, labels["cand_flow"], np.nan)
-    if not np.isfinite(flow[valid]).all():
-        raise ValueError("labels hold non-finite flows for valid candidates")
     if not (np.isfinite(flip_penalty_m) and flip_penalty_m >= 0):
         raise ValueError(f"flip_penalty_m must be finite and >= 0 (m), got {flip_penalty_m}")
-    flip = 0.0
-    if flip_penalty_m:
-        before = _unflipped(labels["tilt_before"][:, None], np.ones((len(valid), 1), dtype=bool))
-        flip = flip_penalty_m * (before.astype(float) - _unflipped(labels["cand_tilt"], valid))
-    wins = valid & (np.nan_to_num(flow, nan=np.inf) < success_flow_m)
-    target = (labels["flow_before"][:, None] - flow + flip + wins * win_bonus_m - (labels["cand_next_options"] == 1)
-              * dead_end_m) / PROGRESS_SCALE_M
-    return np.nan_to_num(target), valid
+    runs = [(labels["cand_flow"], labels.get("cand_tilt"))]  # tilts read only with a flip penalty
+    if robust:
+        if "cand_jitter_flow" not in labels:
+            raise ValueError("a robust fit needs jittered runs of every candidate (legmanip rerank collect "
+                             "--jitter-runs K, as many in every file); these labels lack them")
+        runs += [(labels["cand_jitter_flow"][..., r], labels["cand_jitter_tilt"][..., r])
+                 for r in range(labels["cand_jitter_flow"].shape[2])]
+    before = _unflipped(labels["tilt_before"][:, None], np.ones((len(valid), 1), dtype=bool)) if flip_penalty_m \
+        else None
+    dead_end = (labels["cand_next_options"] == 1) * dead_end_m
+    targets = []
+    for flows, tilts in runs:
+        flow = np.where(valid, flows, np.nan)
+        if not np.isfinite(flow[valid]).all():
+            raise ValueError("labels hold non-finite flows for valid candidates")
+        flip = flip_penalty_m * (before.astype(float) - _unflipped(tilts, valid)) if flip_penalty_m else 0.0
+        wins = valid & (np.nan_to_num(flow, nan=np.inf) < success_flow_m)
+        targets.append((labels["flow_before"][:, None] - flow + flip + wins * win_bonus_m - dead_end)
+                       / PROGRESS_SCALE_M)
+    return np.nan_to_num(np.mean(targets, axis=0)), valid
 
 
 def ranking_report(rankers, labels: dict, rows: np.ndarray, *, caution: float = 1.0,
@@ -443,6 +468,8 @@ def main(argv: list[str] | None = None) -> int:
                          help="go on from this ranker's (or ensemble's) choice (DAgger)")
     collect.add_argument("--caution", type=float, default=1.0, help="with an ensemble: spreads taken off")
     collect.add_argument("--pairs", type=int, default=6)
+    collect.add_argument("--jitter-runs", type=int, default=0,
+                         help="also run each candidate K more times with its push jittered (for fit --robust)")
     collect.add_argument("--out", type=Path, required=True, help="the labels (.npz)")
     collect.add_argument("--progress", action="store_true")
     fit = jobs.add_parser("fit", help="fit a ranker to collected labels; report held-out-object folds")
@@ -452,6 +479,8 @@ def main(argv: list[str] | None = None) -> int:
     fit.add_argument("--dead-end", type=float, default=0.0, help="m taken off one that leaves nothing reachable")
     fit.add_argument("--flip-penalty", type=float, default=0.0,
                      help="m taken off one whose goal still tilts the object by more than 45 deg (box-flip-push)")
+    fit.add_argument("--robust", action="store_true",
+                     help="fit to each candidate's mean over its jittered runs too (labels from collect --jitter-runs)")
     fit.add_argument("--width", type=int, default=64)
     fit.add_argument("--members", type=int, default=5, help="ensemble members (seeds 0..K-1)")
     fit.add_argument("--caution", type=float, default=1.0, help="spreads taken off in the folds' report")
@@ -469,7 +498,8 @@ def main(argv: list[str] | None = None) -> int:
 
         def ensemble(rows=None):
             return [fit_ranker(labels, epochs=args.epochs, win_bonus_m=args.win_bonus, dead_end_m=args.dead_end,
-                               flip_penalty_m=args.flip_penalty, width=args.width, seed=seed, rows=rows)
+                               flip_penalty_m=args.flip_penalty, width=args.width, seed=seed, rows=rows,
+                               robust=args.robust)
                     for seed in range(args.members)]
 
         for fit_rows, held_rows, held in held_out_object_folds(labels["object"], args.folds) if args.folds else ():
@@ -487,8 +517,9 @@ def main(argv: list[str] | None = None) -> int:
     from legmanip.evaluate import acting_stack, bundled_acting_settings, bundled_checkpoint, make_policy
     from legmanip.tasks import parse_task_overrides
 
-    if args.episodes < 1 or args.pairs < 1:
-        parser.error(f"--episodes and --pairs must be >= 1, got {args.episodes}, {args.pairs}")
+    if args.episodes < 1 or args.pairs < 1 or args.jitter_runs < 0:
+        parser.error(f"--episodes and --pairs must be >= 1 and --jitter-runs >= 0, got {args.episodes}, {args.pairs}, "
+                     f"{args.jitter_runs}")
     try:
         task_set = parse_task_overrides(args.task_set)
     except ValueError as error:
@@ -502,7 +533,8 @@ def main(argv: list[str] | None = None) -> int:
     proposer = acting_stack(policy, "ours", env, tip_shield=tip_shield, reach_filter=False).policy
     rankers = load_rankers(args.ranker) if args.ranker else None
     labels, outcomes = collect_labels(env, proposer, args.episodes, args.seed, rankers=rankers, caution=args.caution,
-                                      n_pairs=args.pairs, out=args.out, progress=args.progress)
+                                      n_pairs=args.pairs, out=args.out, progress=args.progress,
+                                      jitter_runs=args.jitter_runs)
     env.close()
     print(json.dumps({"states": int(len(labels["episode"])), "episodes": len(outcomes),
                       "successes": int(sum(o.success for o in outcomes)), "out": str(args.out)}))
