@@ -70,3 +70,4 @@ for s in 207 208; do
   legmanip rerank collect --task box-flip-push --episodes 80 --seed $s --ranker $SHIPPED --caution 0 --jitter-runs 2 \
     --out $R/flip/robust/rj2_flip_seed$s.npz --progress > $R/flip/robust/rj2_flip_seed$s.json 2> $R/flip/robust/rj2_flip_seed$s.log
 done
+# (stopped at 02:41 UTC after 54 and 52 episodes, 212 and 208 states, to close the session; the .npz hold them)
