@@ -133,6 +133,13 @@ def least_flow(steps_info: list[dict], tilts_deg: list | None = None, flip_penal
     return int(np.argmin(scores))
 
 
+def _step_copy(env: LegManipEnv, action: pcpolicy.Action) -> tuple[LegManipEnv, dict, bool]:
+    """Returns a snapshot of `env` stepped with `action`, its info and whether its episode ended there."""
+    twin = env.snapshot()
+    *_, terminated, truncated, info = twin.step(pcpolicy.spaces.encode_action(action, env.config.legs))
+    return twin, info, terminated or truncated
+
+
 def run_lookahead_episodes(env: LegManipEnv, ranker, n: int, seed: int, *, n_pairs: int = 6,
                            progress: bool = False, on_step=None, choose=None, next_options: bool = False,
                            on_episode=None, flip_penalty_m: float = 0.0, jitter_runs: int = 0,
@@ -164,18 +171,13 @@ def run_lookahead_episodes(env: LegManipEnv, ranker, n: int, seed: int, *, n_pai
             flow_before = info["mean_flow_m"]
             candidates = lookahead_candidates(current, ranker, n_pairs=n_pairs)
             for candidate in candidates:
-                twin = current.snapshot()
-                *_, terminated, truncated, twin_info = twin.step(
-                    pcpolicy.spaces.encode_action(candidate, env.config.legs))
-                tried.append((twin, twin_info, terminated or truncated))
+                tried.append(_step_copy(current, candidate))
             tilts = [goal_tilt_of(twin) for twin, _, _ in tried] if flip_penalty_m or on_step is not None else None
             jitter_flows, jitter_tilts = ([], []) if jitter_runs else (None, None)
             for candidate in candidates if jitter_runs else ():
                 flows_here, tilts_here = [], []
                 for _ in range(jitter_runs):
-                    twin = current.snapshot()
-                    *_, twin_info = twin.step(pcpolicy.spaces.encode_action(jittered(candidate, jitter_rng),
-                                                                            env.config.legs))
+                    twin, twin_info, _ = _step_copy(current, jittered(candidate, jitter_rng))
                     flows_here.append(twin_info["mean_flow_m"])
                     tilts_here.append(goal_tilt_of(twin))
                     twin.close()
