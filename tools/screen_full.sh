@@ -3,7 +3,8 @@
 # acts with (its record's acts_with), so a fine-tune of that policy is measured as it would ship:
 #   [SEED=1] [EPISODES=40] [OUT=DIR] [ACTING="FLAGS"] tools/screen_full.sh TASK NAME [PT]   (no PT: the bundled policy)
 # ACTING fixes the acting flags instead (e.g. "--executor contact_standoff_m=0.023"), for a screen that must run as
-# it was first run whatever the bundled policy becomes. Seed 1 by default, as seed 0 is kept for the report. Writes
+# it was first run whatever the bundled policy becomes. The bundled ranker acts only where ACTING
+# names it (--rerank ...). Seed 1 by default, as seed 0 is kept for the report. Writes
 # OUT/NAME_TASK_seedSEED_fullEPISODES.json (OUT defaults to runs/screens).
 # PROBE=FILE.py runs `python FILE.py eval ...` instead of `legmanip eval ...`: a probe script that changes how the
 # policy acts (e.g. results/2026-12-21-s26/finish/finish_hybrid.py) and then calls legmanip's CLI with its arguments.
@@ -34,6 +35,9 @@ if tip_shield:
 PY
 )
 fi
+# A policy screen: the bundled policy's ranker (fitted to its candidates alone) stays off unless ACTING names one,
+# so that the bundled policy and a candidate are compared on the same footing.
+if [[ " ${acting[*]} " != *" --rerank "* ]]; then acting+=(--rerank none); fi
 ckpt=()
 if [ -n "${3:-}" ]; then ckpt=(--checkpoint "$3"); fi
 runner=("$bin/legmanip")

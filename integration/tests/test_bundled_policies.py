@@ -154,10 +154,48 @@ def test_eval_with_the_bundled_flip_ranker_acts_with_its_cards_settings_unless_t
     from legmanip import evaluate
 
     card = json.loads((CHECKPOINT_DIR / "rankers" / "box-flip-push__ours.json").read_text())
-    for flags, caution in (([], card["acts_with"]["caution"]), (["--rerank-caution", "2"], 2.0)):
+    acts_with = card["acts_with"]
+    for flags, caution, pairs in (([], acts_with["caution"], acts_with["pairs"]),
+                                  (["--rerank-caution", "2", "--rerank-pairs", "3"], 2.0, 3)):
         out = tmp_path / "eval.json"
         assert evaluate.main(["--task", "box-flip-push", "--method", "ours", "--fidelity", "proxy", "--episodes", "1",
                               "--seed", "0", "--rerank", "bundled", "--json", "--out", str(out), *flags]) == 0
         result = json.loads(out.read_text())
-        assert result["rerank"]["caution"] == caution and result["rerank"]["acts"] >= 1
-        assert result["rerank"]["ranker_sha256"] == card["sha256"]
+        assert result["rerank"]["caution"] == caution and result["rerank"]["pairs"] == pairs
+        assert result["rerank"]["acts"] >= 1 and result["rerank"]["ranker_sha256"] == card["sha256"]
+    with pytest.raises(SystemExit):
+        evaluate.main(["--task", "box-flip-push", "--method", "ours", "--episodes", "1", "--rerank", "bundled",
+                       "--rerank-pairs", "0"])
+
+
+def test_a_bundled_ranker_acts_by_default_only_where_its_card_says_and_none_turns_it_off(tmp_path):
+    from legmanip import evaluate
+
+    out = tmp_path / "eval.json"
+
+    def rerank_of(*flags):
+        assert evaluate.main(["--fidelity", "proxy", "--episodes", "1", "--seed", "0", "--json", "--out", str(out),
+                              *flags]) == 0
+        return json.loads(out.read_text())["rerank"]
+
+    flip_card = json.loads((CHECKPOINT_DIR / "rankers" / "box-flip-push__ours.json").read_text())
+    assert flip_card["default_for"] == ["box-flip-push"]
+    default = rerank_of("--task", "box-flip-push", "--method", "ours")
+    assert default["by_default"] and default["ranker_sha256"] == flip_card["sha256"]
+    assert default["caution"] == flip_card["acts_with"]["caution"] and default["acts"] >= 1
+    assert rerank_of("--task", "box-flip-push", "--method", "ours", "--rerank", "none") is None
+    # the multi ranker serves multi-push-fixed on request only: its card names multi-push-random alone
+    assert evaluate.default_ranker("multi-push-random", "ours", evaluate.bundled_checkpoint("multi-push-random",
+                                                                                            "ours")) is not None
+    assert evaluate.default_ranker("multi-push-fixed", "ours", evaluate.bundled_checkpoint("multi-push-fixed",
+                                                                                           "ours")) is None
+    assert evaluate.default_ranker("box-flip-push", "ours-left-leg", evaluate.bundled_checkpoint(
+        "box-flip-push", "ours")) is None
+    # a checkpoint of one's own, even a copy of the bundled file, acts alone: a ranker is fitted to one policy
+    copy = tmp_path / "box-flip-push__ours.pt"
+    copy.write_bytes((CHECKPOINT_DIR / "box-flip-push__ours.pt").read_bytes())
+    assert rerank_of("--task", "box-flip-push", "--method", "ours", "--checkpoint", str(copy)) is None
+    with pytest.raises(SystemExit):
+        evaluate.main(["--task", "box-flip-push", "--method", "ours", "--rerank", "none", "--rerank-caution", "1"])
+    with pytest.raises(SystemExit):
+        evaluate.main(["--task", "box-push-random", "--method", "ours", "--rerank-pairs", "3"])

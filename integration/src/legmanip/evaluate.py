@@ -56,6 +56,21 @@ def bundled_ranker(checkpoint: Path | str | None) -> Path | None:
     return path if Path(checkpoint).parent == CHECKPOINT_DIR and path.exists() else None
 
 
+def default_ranker(task: str, method: str, bundled: Path | None) -> Path | None:
+    """Returns the shipped ranker a bundled policy acts with by default on `task` (its card's `default_for` lists the
+    task: measured to help on several seeds in both simulators), or None: for another method, a policy not bundled
+    (`bundled` None: the run gave its own checkpoint), a task the card leaves out, or a card whose proposer is not
+    this very policy file (a ranker is fitted to one policy's candidates)."""
+    ranker = bundled_ranker(bundled) if method in RERANKED_METHODS else None
+    card = None if ranker is None else ranker.with_suffix(".json")
+    if card is None or not card.is_file():
+        return None
+    record = json.loads(card.read_text())
+    if task not in record.get("default_for", ()) or record.get("proposer_sha256") != _sha256(bundled):
+        return None
+    return ranker
+
+
 def ranker_acting_settings(ranker: Path | str) -> dict:
     """Returns the RankedChoice settings (gate_cm, caution, n_pairs) a ranker file's card (its .json, as a bundled
     ranker ships with) says it acts with, defaults where it has no card or the card leaves one out."""
@@ -324,16 +339,23 @@ def main(argv: list[str] | None = None) -> int:
                              "ReachMasked; the setting of a policy trained with `legmanip train --reach-mask`, whose "
                              "run keeps its grid in RUN/reach_grid.npz); recorded in the JSON")
     add_constraint_arguments(parser, "rank only the pairs this map constraint allows, with its motions")
-    parser.add_argument("--rerank", default=None, metavar="RANKER_PT|bundled",
+    parser.add_argument("--rerank", default=None, metavar="RANKER_PT|bundled|none",
                         help="choose among the policy's candidates (its pick, more reachable pairs, its pick at half "
                              "motion) with a learned one-step ranker (legmanip rerank); 'bundled': the one shipped "
-                             "for the bundled policy")
+                             "for the bundled policy; 'none': the policy's own pick. Default: 'bundled' where that "
+                             "ranker's card names the task in its default_for (box-flip-push, multi-push-random) and "
+                             "the run uses the bundled policy behind its reachability filter, with no reach mask or "
+                             "map constraint; 'none' otherwise")
     parser.add_argument("--rerank-gate", type=float, default=None, metavar="CM",
                         help="with --rerank: override the policy's pick only where the ranker predicts this much "
                              "more progress (cm; default 0, or a bundled ranker's card's acts_with)")
     parser.add_argument("--rerank-caution", type=float, default=None, metavar="K",
                         help="with --rerank and an ensemble: a candidate's score is the members' mean minus K "
                              "times their spread (default 1, or a bundled ranker's card's acts_with)")
+    parser.add_argument("--rerank-pairs", type=int, default=None, metavar="N",
+                        help="with --rerank: how many reachable pairs the candidates hold besides the pick at half "
+                             "motion (legmanip.lookahead.lookahead_candidates; default 6, or a bundled ranker's "
+                             "card's acts_with)")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
     parser.add_argument("--progress", action="store_true")
@@ -345,11 +367,20 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(constraint_error("--reach-mask", args.method))
     if args.reach_mask is not None and not args.reach_mask.is_file():
         parser.error(f"--reach-mask: no grid file {args.reach_mask}")
-    if args.rerank is not None and (args.method not in RERANKED_METHODS or args.no_reach_filter):
+    if args.rerank == "none":
+        args.rerank = None
+    elif args.rerank is None:
+        args.rerank = "default"  # resolved once the bundled policy is known
+    if args.rerank not in (None, "default") and (args.method not in RERANKED_METHODS or args.no_reach_filter):
         parser.error(f"--rerank chooses among the reachable candidates of a critic-map policy "
                      f"({', '.join(RERANKED_METHODS)}), behind the reachability filter")
     if any(value is not None and not value >= 0 for value in (args.rerank_gate, args.rerank_caution)):
         parser.error(f"--rerank-gate and --rerank-caution must be >= 0, got {args.rerank_gate}, {args.rerank_caution}")
+    if args.rerank_pairs is not None and args.rerank_pairs < 1:
+        parser.error(f"--rerank-pairs must be >= 1, got {args.rerank_pairs}")
+    if args.rerank is None and any(value is not None for value in (args.rerank_gate, args.rerank_caution,
+                                                                    args.rerank_pairs)):
+        parser.error("--rerank-gate, --rerank-caution and --rerank-pairs act only with a ranker (--rerank)")
 
     try:
         task_overrides = parse_task_overrides(args.task_set)
@@ -369,6 +400,16 @@ def main(argv: list[str] | None = None) -> int:
                                         LATERAL_VARIANT if args.lateral_offset else None)
     # A bundled policy acts with the executor settings and shield it was measured with; the command line wins.
     acting_executor, acting_shield = bundled_acting_settings(bundled)
+    # And with its ranker where the ranker's card makes it the default for this task, on the plain acting path.
+    rerank_by_default = False
+    if args.rerank == "default":
+        plain_path = not (args.no_reach_filter or args.reach_mask or user_constraint is not None)
+        args.rerank = "bundled" if plain_path and default_ranker(args.task, args.method, bundled) else None
+        rerank_by_default = args.rerank is not None
+        if args.rerank is None and any(value is not None for value in (args.rerank_gate, args.rerank_caution,
+                                                                        args.rerank_pairs)):
+            parser.error("--rerank-gate, --rerank-caution and --rerank-pairs act only with a ranker (--rerank); "
+                         "no ranker acts by default on this run")
     executor_overrides = tuple((dict(acting_executor) | dict(executor_overrides)).items())
     tip_shield = args.tip_shield or (acting_shield and args.method in SHIELDED_METHODS)
     config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(args.method),
@@ -393,8 +434,8 @@ def main(argv: list[str] | None = None) -> int:
                          f"--rerank bundled: no ranker ships for {args.checkpoint or bundled}")
         # A bundled ranker acts with its card's settings (as a bundled policy with its record's acts_with).
         settings = ranker_acting_settings(ranker_path) if args.rerank == "bundled" else {}
-        settings |= {name: value for name, value in (("gate_cm", args.rerank_gate), ("caution", args.rerank_caution))
-                     if value is not None}
+        settings |= {name: value for name, value in (("gate_cm", args.rerank_gate), ("caution", args.rerank_caution),
+                                                     ("n_pairs", args.rerank_pairs)) if value is not None}
         policy = RankedChoice(policy, env, load_rankers(ranker_path), **settings)
     outcomes = run_episodes(env, policy, args.episodes, args.seed, progress=args.progress)
     env.close()
@@ -412,7 +453,8 @@ def main(argv: list[str] | None = None) -> int:
                        reach_filter=filtered or ranker_path is not None,
                        reach_filter_stats=policy.stats() if filtered else None,
                        rerank=None if ranker_path is None else {
-                           "ranker_file": str(ranker_path), "ranker_sha256": _sha256(ranker_path), **policy.stats()},
+                           "ranker_file": str(ranker_path), "ranker_sha256": _sha256(ranker_path),
+                           "by_default": rerank_by_default, **policy.stats()},
                        executor_overrides=dict(executor_overrides) or None,
                        executor=dataclasses.asdict(env.executor_config), versions=component_versions(),
                        tip_shield=None if shield is None else shield.constraint.settings() | shield.stats(),

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Session 38 (2026-12-25): every command behind results/2026-12-26-s38/, in the order run (dev machine, 2 cores).
+set -euo pipefail
+source .venv/bin/activate
+export OMP_NUM_THREADS=1
+R=results/2026-12-26-s38
+S36=results/2026-12-24-s36/flip/data
+S37=results/2026-12-25-s37/flip/data
+SHIPPED=integration/src/legmanip/checkpoints/rankers/box-flip-push__ours.pt
+
+# More robust labels (collect --jitter-runs 2, going on from the shipped flip ranker at caution 0), seeds 209-210 in
+# parallel; stopped after 3 and 2 episodes (21 states) to free the cores once the offline probe below came out flat
+for s in 209 210; do
+  legmanip rerank collect --task box-flip-push --episodes 80 --seed $s --ranker $SHIPPED --caution 0 --jitter-runs 2 \
+    --out $R/flip/robust/rj2_flip_seed$s.npz --progress > $R/flip/robust/rj2_flip_seed$s.json 2> $R/flip/robust/rj2_flip_seed$s.log
+done
+
+# Offline: robust against plain fits, each of session 37's robust files held out in turn (5 members each)
+P="$S36/r0_flip_seed201.npz,$S36/r0_flip_seed202.npz,$S36/r1_flip_seed203.npz,$S36/r1_flip_seed204.npz,$S37/r2_flip_seed205.npz,$S37/r2_flip_seed206.npz"
+RB="results/2026-12-25-s37/flip/robust/rj2_flip_seed207.npz,results/2026-12-25-s37/flip/robust/rj2_flip_seed208.npz"
+python $R/flip/robust_probe.py 5 $P $RB > $R/flip/robust_probe.jsonl 2> $R/flip/robust_probe.log
+
+# The shipped flip ranker acting over 9 pairs instead of 6 (legmanip 0.1.38's --rerank-pairs), seeds 0-6, two at a time
+RERANK_FLAGS='--rerank-pairs 9' $R/flip/run_evals.sh p9 $SHIPPED 1 p9 $SHIPPED 2 p9 $SHIPPED 3 p9 $SHIPPED 4 \
+  p9 $SHIPPED 5 p9 $SHIPPED 6 p9 $SHIPPED 0
+python $R/flip/pair_p9.py > $R/flip/p9_vs_shipped.txt
+
+# The default acting path (legmanip 0.1.38: the bundled ranker acts by default on these tasks) against the opt-in
+# files it should reproduce (results/2026-12-25-s37/flip/evals/r1c0_seed5.json, results/2026-12-24-s35/dagger/evals/
+# ens5_multi-push-random_seed0.json): 40 of 40 episodes identical in each (checked inline)
+legmanip eval --task box-flip-push --method ours --episodes 40 --seed 5 --json --out $R/default/box-flip-push_seed5.json
+legmanip eval --task multi-push-random --method ours --episodes 40 --seed 0 --json --out $R/default/multi-push-random_seed0.json
