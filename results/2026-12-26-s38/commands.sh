@@ -23,10 +23,39 @@ python $R/flip/robust_probe.py 5 $P $RB > $R/flip/robust_probe.jsonl 2> $R/flip/
 # The shipped flip ranker acting over 9 pairs instead of 6 (legmanip 0.1.38's --rerank-pairs), seeds 0-6, two at a time
 RERANK_FLAGS='--rerank-pairs 9' $R/flip/run_evals.sh p9 $SHIPPED 1 p9 $SHIPPED 2 p9 $SHIPPED 3 p9 $SHIPPED 4 \
   p9 $SHIPPED 5 p9 $SHIPPED 6 p9 $SHIPPED 0
-python $R/flip/pair_p9.py > $R/flip/p9_vs_shipped.txt
+python $R/flip/pair_arm.py p9 > $R/flip/p9_vs_shipped.txt
 
 # The default acting path (legmanip 0.1.38: the bundled ranker acts by default on these tasks) against the opt-in
 # files it should reproduce (results/2026-12-25-s37/flip/evals/r1c0_seed5.json, results/2026-12-24-s35/dagger/evals/
 # ens5_multi-push-random_seed0.json): 40 of 40 episodes identical in each (checked inline)
 legmanip eval --task box-flip-push --method ours --episodes 40 --seed 5 --json --out $R/default/box-flip-push_seed5.json
 legmanip eval --task multi-push-random --method ours --episodes 40 --seed 0 --json --out $R/default/multi-push-random_seed0.json
+# the default-path seed-0 flip run for the report (its episodes equal session 36's r1fp10c0_seed0.json)
+legmanip eval --task box-flip-push --method ours --episodes 40 --seed 0 --json --out $R/default/box-flip-push_seed0.json
+
+# A wider reach fallback: where none of the top 64 pairs is reachable, look for reachable pairs over the whole map
+# (default acting path, seeds 0-6, two at a time); summary in widen/summary.txt (paired inline)
+WIDEN=1 $R/flip/widen/run.sh w1 1 2 3 4 5 6 0
+
+# The full table with the default path's rows (the reranked seed-0 runs)
+$R/report/command.sh
+
+# A 10-member flip ensemble: the shipped ranker's 5 members and round 2's 5 (results/2026-12-25-s37/flip/
+# ranker_r2_fp10.pt), at caution 0; seeds 0-6, paired with the shipped ranker
+python - <<'PY'
+from legmanip import rerank
+a = rerank.load_rankers("integration/src/legmanip/checkpoints/rankers/box-flip-push__ours.pt")
+b = rerank.load_rankers("results/2026-12-25-s37/flip/ranker_r2_fp10.pt")
+rerank.save_rankers("results/2026-12-26-s38/flip/r1r2/ranker_r1r2.pt", a + b)
+PY
+E=$R/flip/r1r2/ranker_r1r2.pt
+$R/flip/run_evals.sh r1r2 $E 1 r1r2 $E 2 r1r2 $E 3 r1r2 $E 4 r1r2 $E 5 r1r2 $E 6 r1r2 $E 0
+python $R/flip/pair_arm.py r1r2 > $R/flip/r1r2_vs_shipped.txt
+
+# One fit on every flip label file (rounds 0-2 and session 37's robust files as plain labels: 2236 states)
+legmanip rerank fit --data $S36/r0_flip_seed201.npz $S36/r0_flip_seed202.npz $S36/r1_flip_seed203.npz \
+  $S36/r1_flip_seed204.npz $S37/r2_flip_seed205.npz $S37/r2_flip_seed206.npz \
+  results/2026-12-25-s37/flip/robust/rj2_flip_seed207.npz results/2026-12-25-s37/flip/robust/rj2_flip_seed208.npz \
+  --members 5 --flip-penalty 0.10 --folds 0 --out $R/flip/all/ranker_all_fp10.pt > $R/flip/all/ranker_all_fp10.json
+# Then its seeds 0-6, and the 10-member ensemble against the shipped ranker on fresh seeds 7-10 (both arms today)
+$R/flip/queue.sh

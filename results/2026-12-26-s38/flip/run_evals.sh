@@ -10,7 +10,7 @@ mkdir -p $R
 run() {
   local name=$1 ranker=$2 seed=$3 extra=()
   if [ "$ranker" != none ]; then extra=(--rerank "$ranker" --rerank-caution 0 ${RERANK_FLAGS:-}); fi
-  legmanip eval --task box-flip-push --method ours --episodes 40 --seed "$seed" "${extra[@]}" --json \
+  .venv/bin/legmanip eval --task box-flip-push --method ours --episodes 40 --seed "$seed" "${extra[@]}" --json \
     --out $R/${name}_seed$seed.json > $R/${name}_seed$seed.log 2>&1
 }
 jobs=()
