@@ -134,8 +134,10 @@ def test_each_bundled_ranker_records_its_making_serves_its_tasks_and_ranks_a_rea
     proposer_file = CHECKPOINT_DIR / record["proposer"]
     assert record["proposer_sha256"] == hashlib.sha256(proposer_file.read_bytes()).hexdigest()
     members = load_rankers(path)
-    assert len(members) == 5 and all(m.provenance["held_out_object_folds"] for m in members)
-    assert all(m.provenance["states"] == record["data"]["states"] for m in members)
+    assert len(members) == record["members"] and all(m.provenance["held_out_object_folds"] for m in members)
+    # each member was fitted on one of the label sets the card lists (an ensemble may join several fits)
+    fitted_on = {fit["states"] for fit in record["data"].get("fits", [record["data"]])}
+    assert {m.provenance["states"] for m in members} == fitted_on
     task = record["serves"][0]
     executor, shield = bundled_acting_settings(proposer_file)
     env = LegManipEnv(EnvConfig(task=task, fidelity="proxy", legs=("FL", "FR"), executor_overrides=executor))

@@ -51,6 +51,7 @@ PY
 E=$R/flip/r1r2/ranker_r1r2.pt
 $R/flip/run_evals.sh r1r2 $E 1 r1r2 $E 2 r1r2 $E 3 r1r2 $E 4 r1r2 $E 5 r1r2 $E 6 r1r2 $E 0
 python $R/flip/pair_arm.py r1r2 > $R/flip/r1r2_vs_shipped.txt
+python $R/flip/pair_arm.py r1r2 --against bundled > $R/flip/r1r2_vs_bundled.txt
 
 # One fit on every flip label file (rounds 0-2 and session 37's robust files as plain labels: 2236 states)
 legmanip rerank fit --data $S36/r0_flip_seed201.npz $S36/r0_flip_seed202.npz $S36/r1_flip_seed203.npz \
@@ -59,3 +60,19 @@ legmanip rerank fit --data $S36/r0_flip_seed201.npz $S36/r0_flip_seed202.npz $S3
   --members 5 --flip-penalty 0.10 --folds 0 --out $R/flip/all/ranker_all_fp10.pt > $R/flip/all/ranker_all_fp10.json
 # Then its seeds 0-6, and the 10-member ensemble against the shipped ranker on fresh seeds 7-10 (both arms today)
 $R/flip/queue.sh
+python $R/flip/pair_arm.py all > $R/flip/all_vs_shipped.txt
+python $R/flip/pair_arm.py r1r2 7 8 9 10 > $R/flip/r1r2_vs_shipped_fresh.txt
+python $R/flip/pair_arm.py r1r2 0 1 2 3 4 5 6 7 8 9 10 > $R/flip/r1r2_vs_shipped_seeds0_10.txt
+# PyBullet, seeds 0-3: the 10-member ensemble, paired with sessions 36-37's runs of the shipped ranker and of the
+# policy alone (queued behind the MuJoCo runs)
+$R/flip/pybullet/run.sh 0 1 2 3
+python $R/flip/pybullet/pair.py 0 1 2 3 > $R/flip/pybullet/pair_seeds0123.txt
+python $R/flip/ship_r1r2.py  # shipped: checkpoints/rankers/box-flip-push__ours.pt and its card
+# The shipped 10-member ranker through the default path, seed 10: equal to flip/evals/r1r2_seed10.json (checked inline)
+legmanip eval --task box-flip-push --method ours --episodes 40 --seed 10 --json --out $R/default/box-flip-push_seed10_shipped10.json
+# ... and seed 0 in both simulators, for the report (equal to flip/evals/r1r2_seed0.json and flip/pybullet/r1r2_seed0.json)
+legmanip eval --task box-flip-push --method ours --episodes 40 --seed 0 --json --out $R/default/box-flip-push_seed0_shipped10.json
+legmanip eval --task box-flip-push --method ours --sim pybullet --episodes 40 --seed 0 --json \
+  --out $R/default/box-flip-push_pybullet_seed0_shipped10.json
+# The report again, with the shipped 10-member flip ranker's default-path seed-0 rows
+$R/report/command.sh

@@ -1,8 +1,11 @@
-"""Pairs a flip arm's files (evals/NAME_seed*.json) with the shipped flip ranker's over the same seeds (sessions
-36-37's files, the default acting path's episodes) and prints per seed and the exact McNemar p over all.
+"""Pairs a flip arm's files (evals/NAME_seed*.json) with a baseline's over the same seeds and prints per seed and the
+exact McNemar p over all. Baselines: `shipped`, the shipped flip ranker (sessions 36-37's files, the default acting
+path's episodes; seeds 7-10 from this session's evals/shipped_seed*.json); `bundled`, the flip policy's own pick
+(the files session 36's and 37's pairings used).
 
-Usage: python pair_arm.py NAME [SEED ...]   (seeds 0-6 by default)
+Usage: python pair_arm.py NAME [--against shipped|bundled] [SEED ...]   (seeds 0-6 by default)
 """
+import argparse
 import json
 import sys
 from pathlib import Path
@@ -10,18 +13,33 @@ from pathlib import Path
 sys.path.insert(0, "tools")
 from summarise_screens import mcnemar_p  # noqa: E402
 
-SHIPPED = {s: f"results/2026-12-24-s36/flip/evals/r1fp10c0_seed{s}.json" for s in range(5)} | {
-    s: f"results/2026-12-25-s37/flip/evals/r1c0_seed{s}.json" for s in (5, 6)}
-name = sys.argv[1]
-seeds = [int(s) for s in sys.argv[2:]] or list(range(7))
+EVALS = "results/2026-12-26-s38/flip/evals"
+BASELINES = {
+    "shipped": {s: f"results/2026-12-24-s36/flip/evals/r1fp10c0_seed{s}.json" for s in range(5)}
+    | {s: f"results/2026-12-25-s37/flip/evals/r1c0_seed{s}.json" for s in (5, 6)}
+    | {s: f"{EVALS}/shipped_seed{s}.json" for s in range(7, 11)},
+    "bundled": {0: "results/2026-12-22-s30/recheck/box-flip-push__ours__mujoco__full.json",
+                1: "results/2026-12-24-s32/kp/kp450_box-flip-push_seed1_full40.json",
+                2: "results/2026-12-22-s29/screens/bundled_box-flip-push_seed2_full40.json",
+                3: "results/2026-12-24-s32/kp/bundled_box-flip-push_seed3_full40.json",
+                4: "results/2026-12-24-s32/kp/bundled_box-flip-push_seed4_full40.json",
+                5: "results/2026-12-25-s37/flip/evals/bundled_seed5.json",
+                6: "results/2026-12-25-s37/flip/evals/bundled_seed6.json"},
+}
+parser = argparse.ArgumentParser()
+parser.add_argument("name")
+parser.add_argument("seeds", nargs="*", type=int)
+parser.add_argument("--against", default="shipped", choices=sorted(BASELINES))
+args = parser.parse_args()
+seeds = args.seeds or list(range(7))
 totals = [0, 0, 0, 0]
 for seed in seeds:
-    shipped = json.loads(Path(SHIPPED[seed]).read_text())["per_episode"]
-    arm = json.loads(Path(f"results/2026-12-26-s38/flip/evals/{name}_seed{seed}.json").read_text())["per_episode"]
-    a, b = sum(e["success"] for e in shipped), sum(e["success"] for e in arm)
-    only_shipped = sum(x["success"] and not y["success"] for x, y in zip(shipped, arm, strict=True))
-    only_arm = sum(y["success"] and not x["success"] for x, y in zip(shipped, arm, strict=True))
-    print(f"seed {seed}: shipped {a}, {name} {b}")
-    totals = [totals[0] + a, totals[1] + b, totals[2] + only_shipped, totals[3] + only_arm]
-print(f"seeds {seeds}: shipped {totals[0]}, {name} {totals[1]} of {40 * len(seeds)}; only shipped {totals[2]}, "
-      f"only {name} {totals[3]}, McNemar p = {mcnemar_p(totals[2], totals[3]):.3f}")
+    base = json.loads(Path(BASELINES[args.against][seed]).read_text())["per_episode"]
+    arm = json.loads(Path(f"{EVALS}/{args.name}_seed{seed}.json").read_text())["per_episode"]
+    a, b = sum(e["success"] for e in base), sum(e["success"] for e in arm)
+    only_base = sum(x["success"] and not y["success"] for x, y in zip(base, arm, strict=True))
+    only_arm = sum(y["success"] and not x["success"] for x, y in zip(base, arm, strict=True))
+    print(f"seed {seed}: {args.against} {a}, {args.name} {b}")
+    totals = [totals[0] + a, totals[1] + b, totals[2] + only_base, totals[3] + only_arm]
+print(f"seeds {seeds}: {args.against} {totals[0]}, {args.name} {totals[1]} of {40 * len(seeds)}; only {args.against} "
+      f"{totals[2]}, only {args.name} {totals[3]}, McNemar p = {mcnemar_p(totals[2], totals[3]):.2g}")
