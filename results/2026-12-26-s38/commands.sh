@@ -76,3 +76,31 @@ legmanip eval --task box-flip-push --method ours --sim pybullet --episodes 40 --
   --out $R/default/box-flip-push_pybullet_seed0_shipped10.json
 # The report again, with the shipped 10-member flip ranker's default-path seed-0 rows
 $R/report/command.sh
+
+# The same trick for the multi ranker: its five members and session 35's round-3 fit's five (results/2026-12-24-s35/
+# dagger/ranker_r3_ens5.pt) in one file, caution 1, both multi tasks, seeds 0-4, paired with session 35's ens5 files
+python - <<'PY'
+from legmanip import rerank
+a = rerank.load_rankers("integration/src/legmanip/checkpoints/rankers/multi-push-random__ours.pt")
+b = rerank.load_rankers("results/2026-12-24-s35/dagger/ranker_r3_ens5.pt")
+rerank.save_rankers("results/2026-12-26-s38/multi/r2r3/ranker_r2r3.pt", a + b)
+PY
+E=$R/multi/r2r3/ranker_r2r3.pt
+$R/multi/run_evals.sh r2r3 $E multi-push-random 1 multi-push-random 2 multi-push-fixed 1 multi-push-fixed 2 \
+  multi-push-random 0 multi-push-fixed 0 multi-push-random 3 multi-push-random 4 multi-push-fixed 3 multi-push-fixed 4
+python $R/multi/pair.py r2r3 0 1 2 3 4 > $R/multi/r2r3_vs_shipped.txt
+
+# A 15-member flip ensemble (the shipped 10 and flip/all's 5), seeds 0-12; the shipped ranker on fresh seeds 11-12
+python - <<'PY'
+from legmanip import rerank
+a = rerank.load_rankers("integration/src/legmanip/checkpoints/rankers/box-flip-push__ours.pt")
+b = rerank.load_rankers("results/2026-12-26-s38/flip/all/ranker_all_fp10.pt")
+rerank.save_rankers("results/2026-12-26-s38/flip/r1r2all/ranker_r1r2all.pt", a + b)
+PY
+E=$R/flip/r1r2all/ranker_r1r2all.pt
+$R/flip/run_evals.sh r1r2all $E 11 shipped10 $SHIPPED 11 r1r2all $E 12 shipped10 $SHIPPED 12 r1r2all $E 0 \
+  r1r2all $E 1 r1r2all $E 2 r1r2all $E 3 r1r2all $E 4 r1r2all $E 5 r1r2all $E 6 r1r2all $E 7 r1r2all $E 8 \
+  r1r2all $E 9 r1r2all $E 10
+# (stopped at 04:29 UTC after seeds 11, 12, 0 and 1, level with the shipped ranker, to close the session)
+python $R/flip/pair_arm.py r1r2all --against shipped10 11 12 0 1 > $R/flip/r1r2all_vs_shipped10.txt
+# (the shipped card then got measured.fresh_seeds_11_12 from shipped10_seed{11,12}.json, inline)

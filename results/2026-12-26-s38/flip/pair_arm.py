@@ -1,9 +1,10 @@
 """Pairs a flip arm's files (evals/NAME_seed*.json) with a baseline's over the same seeds and prints per seed and the
-exact McNemar p over all. Baselines: `shipped`, the shipped flip ranker (sessions 36-37's files, the default acting
-path's episodes; seeds 7-10 from this session's evals/shipped_seed*.json); `bundled`, the flip policy's own pick
+exact McNemar p over all. Baselines: `shipped`, the flip ranker shipped before legmanip 0.1.38 (sessions 36-37's
+files; seeds 7-10 from this session's evals/shipped_seed*.json); `shipped10`, the 10-member one shipped in 0.1.38;
+`bundled`, the flip policy's own pick
 (the files session 36's and 37's pairings used).
 
-Usage: python pair_arm.py NAME [--against shipped|bundled] [SEED ...]   (seeds 0-6 by default)
+Usage: python pair_arm.py NAME [--against shipped|shipped10|bundled] [SEED ...]   (seeds 0-6 by default)
 """
 import argparse
 import json
@@ -18,6 +19,9 @@ BASELINES = {
     "shipped": {s: f"results/2026-12-24-s36/flip/evals/r1fp10c0_seed{s}.json" for s in range(5)}
     | {s: f"results/2026-12-25-s37/flip/evals/r1c0_seed{s}.json" for s in (5, 6)}
     | {s: f"{EVALS}/shipped_seed{s}.json" for s in range(7, 11)},
+    # the 10-member ranker shipped in legmanip 0.1.38 (evals/r1r2_seed*.json are its runs before it shipped)
+    "shipped10": {s: f"{EVALS}/r1r2_seed{s}.json" for s in range(11)}
+    | {s: f"{EVALS}/shipped10_seed{s}.json" for s in range(11, 13)},
     "bundled": {0: "results/2026-12-22-s30/recheck/box-flip-push__ours__mujoco__full.json",
                 1: "results/2026-12-24-s32/kp/kp450_box-flip-push_seed1_full40.json",
                 2: "results/2026-12-22-s29/screens/bundled_box-flip-push_seed2_full40.json",
@@ -30,7 +34,7 @@ parser = argparse.ArgumentParser()
 parser.add_argument("name")
 parser.add_argument("seeds", nargs="*", type=int)
 parser.add_argument("--against", default="shipped", choices=sorted(BASELINES))
-args = parser.parse_args()
+args = parser.parse_intermixed_args()
 seeds = args.seeds or list(range(7))
 totals = [0, 0, 0, 0]
 for seed in seeds:
