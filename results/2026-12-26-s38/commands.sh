@@ -104,3 +104,28 @@ $R/flip/run_evals.sh r1r2all $E 11 shipped10 $SHIPPED 11 r1r2all $E 12 shipped10
 # (stopped at 04:29 UTC after seeds 11, 12, 0 and 1, level with the shipped ranker, to close the session)
 python $R/flip/pair_arm.py r1r2all --against shipped10 11 12 0 1 > $R/flip/r1r2all_vs_shipped10.txt
 # (the shipped card then got measured.fresh_seeds_11_12 from shipped10_seed{11,12}.json, inline)
+
+# DAgger round 3 for the flip, going on from the shipped 10-member ranker at caution 0, training seeds 211-212 in
+# parallel, started near the session's end for the next one (collect saves after every episode; the .npz stay on the
+# dev machine)
+for s in 211 212; do
+  legmanip rerank collect --task box-flip-push --episodes 80 --seed $s --ranker $SHIPPED --caution 0 \
+    --out $R/flip/data/r3_flip_seed$s.npz --progress > $R/flip/data/r3_flip_seed$s.json 2> $R/flip/data/r3_flip_seed$s.log
+done
+# (both finished: 80 episodes each, 320 and 329 states; the chooser won 51 and 49 of them)
+
+# Round 3's fit (rounds 0-3, 2465 states) and a 15-member ensemble (the shipped 10 and its 5), screened against the
+# shipped ranker as time allowed (seeds 11, 12, 0, 1, 6, 4, 2, 3 in that order)
+legmanip rerank fit --data $S36/r0_flip_seed201.npz $S36/r0_flip_seed202.npz $S36/r1_flip_seed203.npz \
+  $S36/r1_flip_seed204.npz $S37/r2_flip_seed205.npz $S37/r2_flip_seed206.npz $R/flip/data/r3_flip_seed211.npz \
+  $R/flip/data/r3_flip_seed212.npz --members 5 --flip-penalty 0.10 --folds 0 --out $R/flip/r3/ranker_r3_fp10.pt \
+  > $R/flip/r3/ranker_r3_fp10.json
+python - <<'PY'
+from legmanip import rerank
+a = rerank.load_rankers("integration/src/legmanip/checkpoints/rankers/box-flip-push__ours.pt")
+b = rerank.load_rankers("results/2026-12-26-s38/flip/r3/ranker_r3_fp10.pt")
+rerank.save_rankers("results/2026-12-26-s38/flip/r3/ranker_r1r2r3.pt", a + b)
+PY
+E=$R/flip/r3/ranker_r1r2r3.pt
+$R/flip/run_evals.sh r1r2r3 $E 11 r1r2r3 $E 12 r1r2r3 $E 0 r1r2r3 $E 1 r1r2r3 $E 6 r1r2r3 $E 4 r1r2r3 $E 2 r1r2r3 $E 3
+python $R/flip/pair_arm.py r1r2r3 --against shipped10 11 12 0 1 6 4 2 3 > $R/flip/r1r2r3_vs_shipped10.txt
