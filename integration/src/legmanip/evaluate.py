@@ -378,9 +378,6 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"--rerank-gate and --rerank-caution must be >= 0, got {args.rerank_gate}, {args.rerank_caution}")
     if args.rerank_pairs is not None and args.rerank_pairs < 1:
         parser.error(f"--rerank-pairs must be >= 1, got {args.rerank_pairs}")
-    if args.rerank is None and any(value is not None for value in (args.rerank_gate, args.rerank_caution,
-                                                                    args.rerank_pairs)):
-        parser.error("--rerank-gate, --rerank-caution and --rerank-pairs act only with a ranker (--rerank)")
 
     try:
         task_overrides = parse_task_overrides(args.task_set)
@@ -406,10 +403,10 @@ def main(argv: list[str] | None = None) -> int:
         plain_path = not (args.no_reach_filter or args.reach_mask or user_constraint is not None)
         args.rerank = "bundled" if plain_path and default_ranker(args.task, args.method, bundled) else None
         rerank_by_default = args.rerank is not None
-        if args.rerank is None and any(value is not None for value in (args.rerank_gate, args.rerank_caution,
-                                                                        args.rerank_pairs)):
-            parser.error("--rerank-gate, --rerank-caution and --rerank-pairs act only with a ranker (--rerank); "
-                         "no ranker acts by default on this run")
+    if args.rerank is None and any(value is not None for value in (args.rerank_gate, args.rerank_caution,
+                                                                    args.rerank_pairs)):
+        parser.error("--rerank-gate, --rerank-caution and --rerank-pairs act only with a ranker (--rerank; none "
+                     "acts by default on this run)")
     executor_overrides = tuple((dict(acting_executor) | dict(executor_overrides)).items())
     tip_shield = args.tip_shield or (acting_shield and args.method in SHIELDED_METHODS)
     config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(args.method),

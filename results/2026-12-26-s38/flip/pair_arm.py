@@ -7,12 +7,11 @@ files; seeds 7-10 from this session's evals/shipped_seed*.json); `shipped10`, th
 Usage: python pair_arm.py NAME [--against shipped|shipped10|bundled] [SEED ...]   (seeds 0-6 by default)
 """
 import argparse
-import json
 import sys
 from pathlib import Path
 
 sys.path.insert(0, "tools")
-from summarise_screens import mcnemar_p  # noqa: E402
+from summarise_screens import load, mcnemar_p, paired  # noqa: E402
 
 EVALS = "results/2026-12-26-s38/flip/evals"
 BASELINES = {
@@ -38,11 +37,9 @@ args = parser.parse_intermixed_args()
 seeds = args.seeds or list(range(7))
 totals = [0, 0, 0, 0]
 for seed in seeds:
-    base = json.loads(Path(BASELINES[args.against][seed]).read_text())["per_episode"]
-    arm = json.loads(Path(f"{EVALS}/{args.name}_seed{seed}.json").read_text())["per_episode"]
-    a, b = sum(e["success"] for e in base), sum(e["success"] for e in arm)
-    only_base = sum(x["success"] and not y["success"] for x, y in zip(base, arm, strict=True))
-    only_arm = sum(y["success"] and not x["success"] for x, y in zip(base, arm, strict=True))
+    base, arm = Path(BASELINES[args.against][seed]), Path(f"{EVALS}/{args.name}_seed{seed}.json")
+    a, b = (sum(e["success"] for e in load(path)["per_episode"]) for path in (base, arm))
+    only_base, only_arm = (len(won) for won in paired(base, arm))
     print(f"seed {seed}: {args.against} {a}, {args.name} {b}")
     totals = [totals[0] + a, totals[1] + b, totals[2] + only_base, totals[3] + only_arm]
 print(f"seeds {seeds}: {args.against} {totals[0]}, {args.name} {totals[1]} of {40 * len(seeds)}; only {args.against} "

@@ -11,7 +11,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, "tools")
-from summarise_screens import mcnemar_p  # noqa: E402
+from summarise_screens import load, mcnemar_p, paired  # noqa: E402
 
 from legmanip import rerank  # noqa: E402
 
@@ -32,16 +32,17 @@ PYBULLET = {arm: {s: f"{S36 if s < 2 else S37}/pybullet/{arm}_seed{s}.json" for 
 NEW_PYBULLET = {s: f"{S38}/pybullet/r1r2_seed{s}.json" for s in range(4)}
 
 
-def episodes(path):
-    return [e["success"] for e in json.loads(Path(path).read_text())["per_episode"]]
+def wins(path):
+    return sum(e["success"] for e in load(Path(path))["per_episode"])
 
 
-def paired(base, new, seeds):
-    a, b = [episodes(base[s]) for s in seeds], [episodes(new[s]) for s in seeds]
-    only_base = sum(x and not y for xs, ys in zip(a, b, strict=True) for x, y in zip(xs, ys, strict=True))
-    only_new = sum(y and not x for xs, ys in zip(a, b, strict=True) for x, y in zip(xs, ys, strict=True))
-    return {"seeds": list(seeds), "before": sum(map(sum, a)), "after": sum(map(sum, b)), "of": 40 * len(seeds),
-            "per_seed": [[sum(x), sum(y)] for x, y in zip(a, b, strict=True)], "lost": only_base, "gained": only_new,
+def split(base, new, seeds):
+    """Returns the paired comparison of the files `base[s]` and `new[s]` over `seeds`, as the card records it."""
+    per_seed = [[wins(base[s]), wins(new[s])] for s in seeds]
+    only = [paired(Path(base[s]), Path(new[s])) for s in seeds]
+    only_base, only_new = sum(len(a) for a, _ in only), sum(len(b) for _, b in only)
+    return {"seeds": list(seeds), "before": sum(a for a, _ in per_seed), "after": sum(b for _, b in per_seed),
+            "of": 40 * len(seeds), "per_seed": per_seed, "lost": only_base, "gained": only_new,
             "mcnemar_p": round(mcnemar_p(only_base, only_new), 4)}
 
 
@@ -78,13 +79,13 @@ def main():
         "measured": {
             "how": "MuJoCo, full fidelity, 40 episodes per seed, the bundled flip policy with its acts_with, paired on "
                    "the same episodes; 'before' is the arm named",
-            "against_the_policy_alone": paired(BUNDLED, NEW_MUJOCO, range(7)),
-            "against_the_previous_ranker": paired(PREVIOUS, NEW_MUJOCO, range(11)),
-            "fresh_seeds_7_10_against_the_previous_ranker": paired(PREVIOUS, NEW_MUJOCO, range(7, 11)),
+            "against_the_policy_alone": split(BUNDLED, NEW_MUJOCO, range(7)),
+            "against_the_previous_ranker": split(PREVIOUS, NEW_MUJOCO, range(11)),
+            "fresh_seeds_7_10_against_the_previous_ranker": split(PREVIOUS, NEW_MUJOCO, range(7, 11)),
             "note": "the ensemble was chosen on seeds 0-6 (188 against 181 of 280); seeds 7-10 were first run after "
                     "that choice, both arms the same day",
-            "pybullet_against_the_policy_alone": paired(PYBULLET["bundled"], NEW_PYBULLET, range(4)),
-            "pybullet_against_the_previous_ranker": paired(PYBULLET["rerank"], NEW_PYBULLET, range(4)),
+            "pybullet_against_the_policy_alone": split(PYBULLET["bundled"], NEW_PYBULLET, range(4)),
+            "pybullet_against_the_previous_ranker": split(PYBULLET["rerank"], NEW_PYBULLET, range(4)),
             "files": "results/2026-12-26-s38/flip/evals/r1r2_seed*.json, shipped_seed*.json, pybullet/r1r2_seed*.json "
                      "(the baselines' files: ship_r1r2.py)",
         },

@@ -3,12 +3,11 @@ flip ranker and of the flip policy alone on the same seeds; prints the splits an
 
 Usage: python pair.py SEED [SEED ...]
 """
-import json
 import sys
 from pathlib import Path
 
 sys.path.insert(0, "tools")
-from summarise_screens import mcnemar_p  # noqa: E402
+from summarise_screens import load, mcnemar_p, paired  # noqa: E402
 
 HERE = "results/2026-12-26-s38/flip/pybullet"
 
@@ -22,11 +21,9 @@ seeds = [int(s) for s in sys.argv[1:]]
 for arm in ("rerank", "bundled"):
     totals = [0, 0, 0, 0]
     for seed in seeds:
-        base = json.loads(Path(earlier(arm, seed)).read_text())["per_episode"]
-        new = json.loads(Path(f"{HERE}/r1r2_seed{seed}.json").read_text())["per_episode"]
-        a, b = sum(e["success"] for e in base), sum(e["success"] for e in new)
-        only_base = sum(x["success"] and not y["success"] for x, y in zip(base, new, strict=True))
-        only_new = sum(y["success"] and not x["success"] for x, y in zip(base, new, strict=True))
+        base, new = Path(earlier(arm, seed)), Path(f"{HERE}/r1r2_seed{seed}.json")
+        a, b = (sum(e["success"] for e in load(path)["per_episode"]) for path in (base, new))
+        only_base, only_new = (len(won) for won in paired(base, new))
         totals = [totals[0] + a, totals[1] + b, totals[2] + only_base, totals[3] + only_new]
         print(f"seed {seed}: {arm} {a}, r1r2 {b}")
     print(f"seeds {seeds}: {arm} {totals[0]}, r1r2 {totals[1]} of {40 * len(seeds)}; only {arm} {totals[2]}, only "
