@@ -16,8 +16,9 @@ import numpy as np
 
 import legsim
 import pcpolicy
-from legmanip.executor import ExecutorConfig, PrimitiveResult, make_executor, to_controller_state
+from legmanip.executor import ExecutorConfig, PrimitiveResult, make_executor, to_controller_state, walk_to
 from legmanip.flow import mean_flow, residual_tilt_deg
+from legmanip.geometry import invert, yaw_of
 from legmanip.perception import (
     PerceptionConfig,
     PerceptionError,
@@ -31,6 +32,7 @@ from pcpolicy import spaces as pc_spaces
 
 START_PHASES = ("", "planning-flip", "policy-flip")
 START_PHASE_STEPS = 2  # flip steps a start phase may take (in the session-14 probes the goal face came up at the first)
+WALK_SETTLE_S = 0.3  # QP stand after a walk before the camera looks (as legmanip long-push)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -184,7 +186,9 @@ class LegManipEnv(gym.Env):
         self._observation: pcpolicy.Observation | None = None
         # (T_world_base, T_world_object) at the last observation, kept only with relabel_info
         self._observed_poses: tuple[np.ndarray, np.ndarray] | None = None
+        self._relative_goal_base: np.ndarray | None = None  # the pose source's T_goal_current at the last observation
         self._steps = 0
+        self._walks = 0
         self.frames: list[np.ndarray] = []  # RGB frames of the last primitive (render_mode='rgb_array')
 
     # ----------------------------------------------------------------- accessors
@@ -231,6 +235,42 @@ class LegManipEnv(gym.Env):
         scene = self.scene
         return mean_flow(scene.model_points, scene.sim.object_pose(scene.object_name), scene.goal_pose)
 
+    def object_pose_estimate(self) -> np.ndarray:
+        """Returns the object's world pose (4x4, m) as the pose source estimated it at the last observation (the
+        simulator's pose with the ground-truth source)."""
+        self._require_episode()
+        base = self.scene.base_pose()
+        relative_world = base @ self._relative_goal_base @ invert(base)  # T_goal_current, world
+        return invert(relative_world) @ self.scene.goal_pose
+
+    def walk_closer(self) -> dict:
+        """Walks the robot (legctl's Walking state; full fidelity) to the pose that puts the object, where the pose
+        source last saw it, at the task's nominal place ahead of the nearer front foot, heading kept, and observes
+        again (paper: "If the object is out of reach, the controller moves the robot closer"). Not a step: the
+        step count and the goal stay. Returns legmanip.executor.walk_to's record with `lost_sight` (the object left
+        the camera's view: the observation is then the last one, and nothing more can be done this episode) and
+        `object_base_before` (m). ValueError at proxy fidelity (the held trunk cannot walk)."""
+        self._require_episode()
+        if self.config.fidelity != "full":
+            raise ValueError(f"walk_closer needs the full-fidelity robot; this env is {self.config.fidelity!r}")
+        base, estimate = self.scene.base_pose(), self.object_pose_estimate()
+        local = (invert(base) @ estimate)[:2, 3]
+        nominal = np.array(self.task.object_xy, dtype=float)  # ahead of FL (y > 0)
+        if "FR" in self.config.legs and ("FL" not in self.config.legs or local[1] < 0.0):
+            nominal[1] = -nominal[1]  # ahead of FR, the mirror place
+        yaw = yaw_of(base[:3, :3])
+        rotation = np.array([[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]])
+        target_xy = estimate[:2, 3] - rotation @ nominal
+        walk = walk_to(self.scene, (float(target_xy[0]), float(target_xy[1]), yaw), WALK_SETTLE_S)
+        self._walks += 1
+        walk |= {"object_base_before": np.round(local, 4).tolist(), "lost_sight": False}
+        if not walk["fell"]:
+            try:
+                self._observation = self._observe()
+            except PerceptionError:
+                walk["lost_sight"] = True
+        return walk
+
     def unreachable_step_reward(self) -> float:
         """Returns the reward a step at an unreachable contact would get now: it moves nothing, so minus the current
         mean flow, the unreachable penalty and the step cost (the episode cannot be won, or it would have ended)."""
@@ -251,6 +291,7 @@ class LegManipEnv(gym.Env):
             self.scene = build_episode_scene(episode, self.task, self.config.sim, self.executor,
                                              seed=int(self._rng.integers(2**31)))
             self._steps = 0
+            self._walks = 0
             self.frames = []
             self.pose_source.start_episode(self.scene)
             self._observation = self._observe()
@@ -358,6 +399,7 @@ class LegManipEnv(gym.Env):
                                  seed=int(self._rng.integers(2**31)))
         relative = self.pose_source.relative_goal_base(scene, perceived.raw_object_points)
         flow = observation_flow(perceived.object_points, relative)
+        self._relative_goal_base = relative
         if self.config.relabel_info:
             self._observed_poses = (scene.base_pose().copy(), scene.object_pose().copy())
         return pcpolicy.Observation(object_points=perceived.object_points,
@@ -381,6 +423,7 @@ class LegManipEnv(gym.Env):
             "mean_flow_m": flow,
             "is_success": flow < self.task.success_mean_flow_m,
             "steps": self._steps,
+            "walks": self._walks,
             "unreachable": bool(result.unreachable) if result else False,
             "fell": bool(result.fell) if result else False,
         }

@@ -207,6 +207,7 @@ class EpisodeOutcome:
     unreachable: int
     wall_s: float
     start_phase_ok: bool | None = None  # with a start phase: whether its flip brought the goal face up
+    walks: int = 0  # walks closer (run_episodes' walk_closer), not steps
 
 
 def object_label(obj) -> str:
@@ -235,8 +236,11 @@ def reset_to_episode(env: LegManipEnv, seed: int, index: int, drawn: list | None
     return obs, info, episode
 
 
-def run_episodes(env: LegManipEnv, policy, n: int, seed: int, progress: bool = False) -> list[EpisodeOutcome]:
-    """Returns the outcomes of `n` episodes of `env` under `policy` (episode i drawn from (seed, i))."""
+def run_episodes(env: LegManipEnv, policy, n: int, seed: int, progress: bool = False,
+                 walk_closer: bool = False) -> list[EpisodeOutcome]:
+    """Returns the outcomes of `n` episodes of `env` under `policy` (episode i drawn from (seed, i)).
+    `walk_closer`: where the contact the policy chose fails the controller's reach test, the robot first walks
+    closer (LegManipEnv.walk_closer; not a step) and the policy chooses again, at most once a step."""
     drawn = episodes(env.task, n, seed, object_names=env._object_names())
     outcomes = []
     for i in range(n):
@@ -245,9 +249,22 @@ def run_episodes(env: LegManipEnv, policy, n: int, seed: int, progress: bool = F
         # A start phase (EnvConfig.start_phase) acts before the policy; its steps and failures count.
         steps = info["steps"]
         falls, unreachable = info.get("start_falls", 0), info.get("start_unreachable", 0)
+        walks, walked, ended_walking = 0, False, False
         done = info["is_success"] or info["fell"] or falls > 0
         while not done:
             action = policy.act(pcpolicy.Observation.from_dict(obs))
+            if walk_closer and not walked and not reachable_now(env, action):
+                # Walk
+                walk = env.walk_closer()
+                walks, walked = walks + 1, True
+                falls += int(walk["fell"])
+                if walk["fell"] or walk["lost_sight"]:
+                    ended_walking = True
+                    break
+                obs = env.observation.to_dict()
+                continue
+            # Act
+            walked = False
             vector = pcpolicy.spaces.encode_action(action, env.config.legs)
             obs, _, terminated, truncated, info = env.step(vector)
             steps += 1
@@ -255,15 +272,23 @@ def run_episodes(env: LegManipEnv, policy, n: int, seed: int, progress: bool = F
             unreachable += int(info["unreachable"])
             done = terminated or truncated
         name = object_label(episode.obj)
-        outcomes.append(EpisodeOutcome(index=i, object_name=name, success=bool(info["is_success"]),
-                                       final_flow_m=info["mean_flow_m"],
+        final_flow = env.mean_flow() if ended_walking else info["mean_flow_m"]
+        outcomes.append(EpisodeOutcome(index=i, object_name=name,
+                                       success=bool(info["is_success"]) and not ended_walking,
+                                       final_flow_m=final_flow,
                                        steps=steps, falls=falls, unreachable=unreachable,
                                        wall_s=time.perf_counter() - started,
-                                       start_phase_ok=info.get("start_phase_ok")))
+                                       start_phase_ok=info.get("start_phase_ok"), walks=walks))
         if progress:
             print(f"episode {i}: success={outcomes[-1].success} flow={outcomes[-1].final_flow_m:.3f} m "
-                  f"steps={steps}", file=sys.stderr)
+                  f"steps={steps}" + (f" walks={walks}" if walk_closer else ""), file=sys.stderr)
     return outcomes
+
+
+def reachable_now(env: LegManipEnv, action: pcpolicy.Action) -> bool:
+    """Returns whether the controller's reach test accepts `action` at `env`'s current robot state."""
+    return bool(env.reachable_actions(action.leg, np.array([action.point_index]),
+                                      np.asarray(action.motion, dtype=np.float64)[None])[0])
 
 
 def component_versions() -> dict[str, str]:
@@ -284,13 +309,14 @@ def summarise(outcomes: list[EpisodeOutcome], **header) -> dict:
         "mean_steps": float(np.mean([o.steps for o in outcomes])),
         "falls": int(sum(o.falls for o in outcomes)),
         "unreachable": int(sum(o.unreachable for o in outcomes)),
+        "walks": int(sum(o.walks for o in outcomes)),
         "wall_s": float(sum(o.wall_s for o in outcomes)),
         # with a start phase: in how many episodes its flip brought the goal face up
         "start_phase_ok": (None if all(o.start_phase_ok is None for o in outcomes)
                            else int(sum(bool(o.start_phase_ok) for o in outcomes))),
         "per_episode": [{"index": o.index, "object": o.object_name, "success": o.success,
                          "final_flow_m": round(float(o.final_flow_m), 5), "steps": o.steps,
-                         "unreachable": o.unreachable, "falls": o.falls}
+                         "unreachable": o.unreachable, "falls": o.falls, "walks": o.walks}
                         | ({} if o.start_phase_ok is None else {"start_phase_ok": o.start_phase_ok})
                         for o in outcomes],
     }
@@ -356,10 +382,16 @@ def main(argv: list[str] | None = None) -> int:
                         help="with --rerank: how many reachable pairs the candidates hold besides the pick at half "
                              "motion (legmanip.lookahead.lookahead_candidates; default 6, or a bundled ranker's "
                              "card's acts_with)")
+    parser.add_argument("--walk-closer", action="store_true",
+                        help="full fidelity: where the chosen contact is out of the leg's reach, walk closer first "
+                             "(the paper's Walking state; not a step) and choose again, at most once a step; "
+                             "recorded in the JSON, and the report keeps such rows apart")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
     parser.add_argument("--progress", action="store_true")
     args = parser.parse_args(argv)
+    if args.walk_closer and args.fidelity != "full":
+        parser.error("--walk-closer needs --fidelity full (the proxy holds the trunk: nothing walks)")
     user_constraint, constraint_settings = plugged_in_constraint(parser, args)
     if args.tip_shield and tip_shield_error(args.method):
         parser.error(tip_shield_error(args.method))
@@ -434,7 +466,8 @@ def main(argv: list[str] | None = None) -> int:
         settings |= {name: value for name, value in (("gate_cm", args.rerank_gate), ("caution", args.rerank_caution),
                                                      ("n_pairs", args.rerank_pairs)) if value is not None}
         policy = RankedChoice(policy, env, load_rankers(ranker_path), **settings)
-    outcomes = run_episodes(env, policy, args.episodes, args.seed, progress=args.progress)
+    outcomes = run_episodes(env, policy, args.episodes, args.seed, progress=args.progress,
+                            walk_closer=args.walk_closer)
     env.close()
     filtered = isinstance(policy, ReachabilityFilter)
     result = summarise(outcomes, task=args.task, method=args.method, sim=args.sim, fidelity=args.fidelity,
@@ -447,7 +480,7 @@ def main(argv: list[str] | None = None) -> int:
                        lateral_offset_m=list(args.lateral_offset) if args.lateral_offset else None,
                        task_overrides=dict(task_overrides) or None, start_phase=args.start_phase or None,
                        start_checkpoint=args.start_checkpoint or None,
-                       reach_filter=filtered or ranker_path is not None,
+                       reach_filter=filtered or ranker_path is not None, walk_closer=args.walk_closer,
                        reach_filter_stats=policy.stats() if filtered else None,
                        rerank=None if ranker_path is None else {
                            "ranker_file": str(ranker_path), "ranker_sha256": _sha256(ranker_path),

@@ -19,7 +19,7 @@ import numpy as np
 
 import legctl
 import legsim
-from legmanip.geometry import invert, make_transform, matrix_to_quat, quat_to_matrix
+from legmanip.geometry import invert, make_transform, matrix_to_quat, quat_to_matrix, wrap_angle, yaw_of
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -366,3 +366,54 @@ class FullExecutor(_ReachabilityMixin):
             fell=outcome == "fell", timed_out=outcome == "timeout", sim_time_s=sim.time - t0,
             wall_time_s=time.perf_counter() - started, contact_error_m=contact_error,
             foot_path_world=np.array(path), phase_start_s=phase_start, reason=detail)
+
+
+def walk_to(scene, target: tuple[float, float, float], settle_s: float = 0.3) -> dict:
+    """Walks the robot of a full-fidelity scene (legctl's Walking state) to `target` (x, y, yaw; world frame, m,
+    rad) and returns what happened: the event ("done", "timeout" or "fell"), `fell`, the FSM state, the sim time
+    taken (s), the position and yaw errors at the end (m, rad) and the object's xy in the base frame then (m).
+
+    legctl ends the walk itself: at the target's tolerance, or stalled within a few centimetres of it, or at its
+    timeout, after which the trot is stopped with stand(). The function returns only with the FSM back in QP Stand
+    (or fallen), after `settle_s` (s) more of QP stand unless it fell. ValueError for a scene no full executor
+    prepared (the proxy holds the trunk; nothing walks).
+    """
+    controller = scene.executor_state.get("controller")
+    if controller is None:
+        raise ValueError("walk_to needs a scene prepared by the full-fidelity executor (the proxy cannot walk)")
+    if len(target) != 3 or not all(np.isfinite(v) for v in target):
+        raise ValueError(f"walk target must be three finite numbers (x, y, yaw), got {target}")
+    if not (np.isfinite(settle_s) and settle_s >= 0):
+        raise ValueError(f"settle_s must be >= 0 s, got {settle_s}")
+    sim = scene.sim
+    t0 = sim.time
+    while controller.poll_event() is not None:  # events of earlier commands are history
+        pass
+    controller.walk_to(*target)
+    limit = int(round((controller.config.walk_timeout + 5.0) / sim.dt))
+    kind, stop_requested = "timeout", False
+    for _ in range(limit):
+        sim.step(controller.step(to_controller_state(sim.state())))
+        event = controller.poll_event()
+        if event is not None and event.kind == "fell":
+            kind = "fell"
+            break
+        if event is not None and event.command == "walk_to" and event.kind in ("done", "timeout"):
+            kind = event.kind
+            if controller.fsm_state == "qp_stand":
+                break
+            stop_requested = True  # a walk timeout leaves the trot running: stop it
+            controller.stand()
+        if stop_requested and controller.fsm_state == "qp_stand":
+            break
+    if kind != "fell":
+        for _ in range(int(round(settle_s / sim.dt))):
+            sim.step(controller.step(to_controller_state(sim.state())))
+    base = scene.base_pose()
+    error = float(np.linalg.norm(base[:2, 3] - np.array(target[:2])))
+    object_base = (invert(base) @ scene.object_pose())[:2, 3]
+    return {"event": kind, "fell": kind == "fell", "fsm_state": controller.fsm_state,
+            "sim_time_s": round(sim.time - t0, 3),
+            "target": [round(float(v), 4) for v in target], "position_error_m": round(error, 4),
+            "yaw_error_rad": round(abs(wrap_angle(target[2] - yaw_of(base[:3, :3]))), 4),
+            "object_base_xy": np.round(object_base, 4).tolist()}

@@ -76,6 +76,11 @@ def yaw_of(rotation: np.ndarray) -> float:
     return float(np.arctan2(rotation[1, 0], rotation[0, 0]))
 
 
+def wrap_angle(angle_rad: float) -> float:
+    """Returns an angle (rad) wrapped into [-pi, pi)."""
+    return float((angle_rad + np.pi) % (2 * np.pi) - np.pi)
+
+
 def planar_transform(x: float, y: float, yaw: float, z: float = 0.0) -> np.ndarray:
     """Returns the 4x4 transform of a pose on the ground plane: (x, y, z) and a yaw about z."""
     return make_transform(rotation_about_axis("z", yaw), np.array([x, y, z]))

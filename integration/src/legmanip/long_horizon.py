@@ -40,9 +40,9 @@ import numpy as np
 import legsim
 import pcpolicy
 from legmanip import evaluate
-from legmanip.executor import ExecutorConfig, FullExecutor, to_controller_state
+from legmanip.executor import ExecutorConfig, FullExecutor, walk_to
 from legmanip.flow import mean_flow
-from legmanip.geometry import invert, rotation_about_axis, yaw_of
+from legmanip.geometry import invert, rotation_about_axis, wrap_angle, yaw_of
 from legmanip.methods import METHODS
 from legmanip.perception import (
     PerceptionConfig,
@@ -206,10 +206,6 @@ def approach_pose(object_pose: np.ndarray, goal_pose: np.ndarray, line_heading_r
     return float(base_xy[0]), float(base_xy[1]), yaw
 
 
-def _wrap(angle: float) -> float:
-    return float((angle + np.pi) % (2 * np.pi) - np.pi)
-
-
 # --------------------------------------------------------------------------------------------------- runner
 class LongPushRunner:
     """Runs long-horizon push episodes at full fidelity with one policy."""
@@ -246,7 +242,6 @@ class LongPushRunner:
     # ------------------------------------------------------------------------------------------- the loop
     def _run_scene(self, scene: EpisodeScene, index: int, rng: np.random.Generator, started: float):
         config = self.config
-        controller = scene.executor_state["controller"]
         line_heading = float(scene.episode.robot_base_xy_yaw[2])
         start_distance = float(np.linalg.norm(scene.goal_pose[:2, 3] - scene.start_pose[:2, 3]))
         t0 = scene.sim.time
@@ -292,7 +287,7 @@ class LongPushRunner:
                     reason = f"walk cap ({config.max_walks}) reached"
                     break
                 target = approach_pose(reference, scene.goal_pose, line_heading, config.object_xy_base)
-                walk = self._walk(scene, controller, target)
+                walk = walk_to(scene, target, config.walk_settle_s)
                 walks += 1
                 walks_in_a_row += 1
                 cause = need_walk or reach["out_of_reach"]
@@ -377,52 +372,12 @@ class LongPushRunner:
         local = (invert(base) @ object_pose)[:3, 3]
         dx, dy = local[0] - config.object_xy_base[0], local[1] - config.object_xy_base[1]
         _, _, wanted_yaw = approach_pose(object_pose, scene.goal_pose, line_heading, config.object_xy_base)
-        yaw_error = _wrap(wanted_yaw - yaw_of(base[:3, :3]))
+        yaw_error = wrap_angle(wanted_yaw - yaw_of(base[:3, :3]))
         why = ("ahead" if dx > config.reach_ahead_m else "behind" if dx < -config.reach_behind_m
                else "aside" if abs(dy) > config.reach_lateral_m else "yaw" if abs(yaw_error) > config.reach_yaw_rad
                else "")
         return {"out_of_reach": why, "offset_xy": [round(float(dx), 4), round(float(dy), 4)],
                 "yaw_error_rad": round(yaw_error, 4)}
-
-    def _walk(self, scene: EpisodeScene, controller, target: tuple[float, float, float]) -> dict:
-        """Commands walk_to(target) and runs the FSM until the robot stands at it again; returns what happened.
-
-        legctl ends the walk itself: at the target's tolerance, or stalled within a few centimetres of it (the
-        event's detail says how far), or at its timeout, after which the trot is stopped with stand(). The
-        loop returns only with the FSM back in QP Stand (or fallen).
-        """
-        sim = scene.sim
-        t0 = sim.time
-        while controller.poll_event() is not None:  # events of earlier commands are history
-            pass
-        controller.walk_to(*target)
-        limit = int(round((controller.config.walk_timeout + 5.0) / CONTROL_DT_S))
-        kind, stop_requested = "timeout", False
-        for _ in range(limit):
-            sim.step(controller.step(to_controller_state(sim.state())))
-            event = controller.poll_event()
-            if event is not None and event.kind == "fell":
-                kind = "fell"
-                break
-            if event is not None and event.command == "walk_to" and event.kind in ("done", "timeout"):
-                kind = event.kind
-                if controller.fsm_state == "qp_stand":
-                    break
-                stop_requested = True  # a walk timeout leaves the trot running: stop it
-                controller.stand()
-            if stop_requested and controller.fsm_state == "qp_stand":
-                break
-        if kind != "fell":
-            for _ in range(int(round(self.config.walk_settle_s / CONTROL_DT_S))):
-                sim.step(controller.step(to_controller_state(sim.state())))
-        base = scene.base_pose()
-        error = float(np.linalg.norm(base[:2, 3] - np.array(target[:2])))
-        object_base = (invert(base) @ scene.object_pose())[:2, 3]
-        return {"event": kind, "fell": kind == "fell", "fsm_state": controller.fsm_state,
-                "sim_time_s": round(sim.time - t0, 3),
-                "target": [round(v, 4) for v in target], "position_error_m": round(error, 4),
-                "yaw_error_rad": round(abs(_wrap(target[2] - yaw_of(base[:3, :3]))), 4),
-                "object_base_xy": np.round(object_base, 4).tolist()}
 
 
 # --------------------------------------------------------------------------------------------------- summary

@@ -50,7 +50,8 @@ def method_label(result: dict) -> str:
     """Returns the method name, marked where the policy acted without the reachability filter it defaults to
     (results written before the filter existed carry no `reach_filter` key and are marked too), and tagged with
     the checkpoint where it was not the bundled policy, with the tip shield, the reach mask or a plugged-in map
-    constraint where it acted under one, with the candidate ranker where one chose (`legmanip eval --rerank`), as a
+    constraint where it acted under one, with the candidate ranker where one chose (`legmanip eval --rerank`), where it
+    walked closer to out-of-reach contacts (`legmanip eval --walk-closer`), as a
     privileged lookahead where it was one (`legmanip lookahead`), with
     the pose source where the goal flow came from the camera (`legmanip eval --pose-source`) and with the executor
     settings the run overrode. A bundled policy's tag notes an earlier file of its name (earlier_file_note): a name
@@ -67,6 +68,8 @@ def method_label(result: dict) -> str:
     if result.get("rerank"):  # `legmanip eval --rerank`: a learned ranker chose among the policy's candidates
         gate = result["rerank"].get("gate_cm", 0)
         label += f" (reranked {Path(result['rerank']['ranker_file']).stem}" + (f", gate {gate:g} cm)" if gate else ")")
+    if result.get("walk_closer"):  # `legmanip eval --walk-closer`: walked closer where the contact was out of reach
+        label += " (walks closer)"
     if result.get("lookahead"):  # `legmanip lookahead`: candidates tried in copies of the simulator
         penalty = result["lookahead"].get("flip_penalty_m") or 0.0
         label += (f" (privileged one-step lookahead, {result['lookahead']['pairs']} pairs"

@@ -1,0 +1,122 @@
+"""Walking closer in the short tasks: the pose estimate it walks by, the walk itself at full fidelity, and the
+evaluation loop's use of it."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import pytest
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import pcpolicy  # noqa: E402
+from legmanip.env import EnvConfig, LegManipEnv  # noqa: E402
+from legmanip.evaluate import reachable_now, run_episodes  # noqa: E402
+from legmanip.executor import walk_to  # noqa: E402
+from legmanip.geometry import invert  # noqa: E402
+
+
+def test_the_ground_truth_pose_estimate_is_the_simulators_pose():
+    env = LegManipEnv(EnvConfig(task="box-push-random", fidelity="proxy"))
+    env.reset(seed=3)
+    try:
+        assert np.allclose(env.object_pose_estimate(), env.scene.object_pose(), atol=1e-9)
+    finally:
+        env.close()
+
+
+def test_the_proxy_cannot_walk():
+    env = LegManipEnv(EnvConfig(task="box-push-random", fidelity="proxy"))
+    env.reset(seed=0)
+    try:
+        with pytest.raises(ValueError, match="full-fidelity"):
+            env.walk_closer()
+    finally:
+        env.close()
+
+
+def test_walk_to_refuses_a_proxy_scene_and_a_target_that_is_not_finite():
+    proxy = LegManipEnv(EnvConfig(task="box-push-random", fidelity="proxy"))
+    proxy.reset(seed=0)
+    try:
+        with pytest.raises(ValueError, match="proxy cannot walk"):
+            walk_to(proxy.scene, (0.0, 0.0, 0.0))
+    finally:
+        proxy.close()
+    full = LegManipEnv(EnvConfig(task="box-push-random", fidelity="full"))
+    full.reset(seed=0)
+    try:
+        with pytest.raises(ValueError, match="three finite numbers"):
+            walk_to(full.scene, (0.1, float("nan"), 0.0))
+    finally:
+        full.close()
+
+
+def test_walk_closer_brings_a_box_out_of_reach_back_to_the_nominal_place_without_a_step():
+    env = LegManipEnv(EnvConfig(task="box-push-random", fidelity="full", legs=("FL", "FR")))
+    env.reset(seed=1)
+    try:
+        # Put the box 22 cm further ahead and 15 cm to the right (right of the trunk), out of either foot's reach
+        pose = env.scene.object_pose()
+        moved = pose.copy()
+        moved[:3, 3] += env.scene.base_pose()[:3, :3] @ np.array([0.22, -0.15, 0.0])
+        env.scene.sim.set_object_pose(env.scene.object_name, moved)
+        env._observation = env._observe()
+        push_ahead = np.array([[1.0, 0.0, 0.0]])
+        nearest = int(np.argmin(env.observation.object_points[:, 0]))
+        assert not any(env.reachable_actions(leg, np.array([nearest]), push_ahead)[0] for leg in ("FL", "FR"))
+        steps_before = env._steps
+
+        walk = env.walk_closer()
+
+        assert not walk["fell"] and not walk["lost_sight"] and walk["fsm_state"] == "qp_stand"
+        local = (invert(env.scene.base_pose()) @ env.scene.object_pose())[:3, 3]
+        # the box was right of the trunk's axis after the move: the walk puts it ahead of FR
+        assert local[:2] == pytest.approx([env.task.object_xy[0], -env.task.object_xy[1]], abs=0.04)
+        assert env.scene.base_pose()[2, 3] > 0.2  # still standing
+        assert env._steps == steps_before
+        assert env._info(None)["walks"] == 1
+        # the new observation is of the new place, and a contact is reachable again
+        assert np.allclose(env.observation.object_points.mean(axis=0)[:2], local[:2], atol=0.06)
+        nearest = int(np.argmin(env.observation.object_points[:, 0]))
+        leg = "FR" if local[1] < 0 else "FL"
+        assert env.reachable_actions(leg, np.array([nearest]), push_ahead * 0.3)[0]
+    finally:
+        env.close()
+
+
+def test_the_eval_loop_walks_where_the_chosen_contact_is_out_of_reach_and_then_chooses_again(monkeypatch):
+    env = LegManipEnv(EnvConfig(task="box-push-fixed", fidelity="full"))
+    policy = pcpolicy.PlanningPolicy(legs=env.config.legs, motion_scale=env.executor_config.motion_scale_m)
+    refusals = iter([False])  # the first choice is refused once; then the controller's own answer
+    real = env.reachable_actions
+
+    def reachable(leg, points, motions, executor=None):
+        answer = next(refusals, None)
+        return np.array([answer]) if answer is not None else real(leg, points, motions, executor)
+
+    monkeypatch.setattr(env, "reachable_actions", reachable)
+    walked = []
+    original_walk = env.walk_closer
+    monkeypatch.setattr(env, "walk_closer", lambda: walked.append(original_walk()) or walked[-1])
+    try:
+        (outcome,) = run_episodes(env, policy, 1, seed=0, walk_closer=True)
+        assert outcome.walks == 1 and len(walked) == 1 and not walked[0]["fell"]
+        assert outcome.falls == 0 and outcome.steps >= 1
+        (plain,) = run_episodes(env, policy, 1, seed=0)  # without the flag nothing walks
+        assert plain.walks == 0
+    finally:
+        env.close()
+
+
+def test_reachable_now_asks_the_controller_about_the_chosen_action():
+    env = LegManipEnv(EnvConfig(task="box-push-random", fidelity="proxy"))
+    env.reset(seed=0)
+    try:
+        nearest = int(np.argmin(env.observation.object_points[:, 0]))
+        near = pcpolicy.Action(leg="FL", point_index=nearest, motion=np.array([0.3, 0.0, 0.0]))
+        assert reachable_now(env, near) == bool(env.reachable_actions("FL", np.array([nearest]),
+                                                                      np.array([[0.3, 0.0, 0.0]]))[0])
+    finally:
+        env.close()
