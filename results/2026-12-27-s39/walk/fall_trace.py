@@ -16,8 +16,21 @@ from legmanip.env import LegManipEnv
 walk, step = LegManipEnv.walk_closer, LegManipEnv.step
 
 
+def feet_base_xy(env) -> list:
+    """Returns the four feet's xy in the base frame (m), FL FR RL RR."""
+    from legmanip.executor import robot_model
+    from legmanip.geometry import invert
+
+    state = env.scene.sim.state()
+    feet = robot_model().foot_positions_world(state.base_pos, state.base_quat, state.q)
+    local = (invert(env.scene.base_pose()) @ np.c_[feet, np.ones(4)].T).T[:, :2]
+    return np.round(local, 3).tolist()
+
+
 def traced_walk(self):
+    before = feet_base_xy(self)
     record = walk(self)
+    record |= {"feet_base_xy_before": before, "feet_base_xy_after": feet_base_xy(self)}
     print("WALK " + json.dumps({"steps": self._steps, **record}), file=sys.stderr, flush=True)
     return record
 
@@ -28,9 +41,7 @@ def traced_step(self, action):
     print("STEP " + json.dumps({"steps": info["steps"], "fell": info["fell"], "unreachable": info["unreachable"],
                                 "flow_cm": round(100 * info["mean_flow_m"], 2),
                                 "base_height_m": round(float(self.scene.base_pose()[2, 3]), 3),
-                                "reason": info["primitive"]["reason"] if "primitive" in info else "",
-                                "feet_base_xy": np.round(self.scene.sim.state().foot_positions_base[:, :2], 3).tolist()
-                                if hasattr(self.scene.sim.state(), "foot_positions_base") else None}),
+                                "reason": info["primitive"]["reason"] if "primitive" in info else ""}),
           file=sys.stderr, flush=True)
     return out
 
