@@ -17,33 +17,26 @@ from legmanip.executor import walk_to  # noqa: E402
 from legmanip.geometry import invert  # noqa: E402
 
 
-def test_the_ground_truth_pose_estimate_is_the_simulators_pose():
+@pytest.fixture
+def proxy_env():
     env = LegManipEnv(EnvConfig(task="box-push-random", fidelity="proxy"))
     env.reset(seed=3)
-    try:
-        assert np.allclose(env.object_pose_estimate(), env.scene.object_pose(), atol=1e-9)
-    finally:
-        env.close()
+    yield env
+    env.close()
 
 
-def test_the_proxy_cannot_walk():
-    env = LegManipEnv(EnvConfig(task="box-push-random", fidelity="proxy"))
-    env.reset(seed=0)
-    try:
-        with pytest.raises(ValueError, match="full-fidelity"):
-            env.walk_closer()
-    finally:
-        env.close()
+def test_the_ground_truth_pose_estimate_is_the_simulators_pose(proxy_env):
+    assert np.allclose(proxy_env.object_pose_estimate(), proxy_env.scene.object_pose(), atol=1e-9)
 
 
-def test_walk_to_refuses_a_proxy_scene_and_a_target_that_is_not_finite():
-    proxy = LegManipEnv(EnvConfig(task="box-push-random", fidelity="proxy"))
-    proxy.reset(seed=0)
-    try:
-        with pytest.raises(ValueError, match="proxy cannot walk"):
-            walk_to(proxy.scene, (0.0, 0.0, 0.0))
-    finally:
-        proxy.close()
+def test_the_proxy_cannot_walk(proxy_env):
+    with pytest.raises(ValueError, match="full-fidelity"):
+        proxy_env.walk_closer()
+    with pytest.raises(ValueError, match="proxy cannot walk"):
+        walk_to(proxy_env.scene, (0.0, 0.0, 0.0))
+
+
+def test_walk_to_refuses_a_target_that_is_not_finite():
     full = LegManipEnv(EnvConfig(task="box-push-random", fidelity="full"))
     full.reset(seed=0)
     try:
@@ -110,13 +103,13 @@ def test_the_eval_loop_walks_where_the_chosen_contact_is_out_of_reach_and_then_c
         env.close()
 
 
-def test_reachable_now_asks_the_controller_about_the_chosen_action():
-    env = LegManipEnv(EnvConfig(task="box-push-random", fidelity="proxy"))
-    env.reset(seed=0)
-    try:
-        nearest = int(np.argmin(env.observation.object_points[:, 0]))
-        near = pcpolicy.Action(leg="FL", point_index=nearest, motion=np.array([0.3, 0.0, 0.0]))
-        assert reachable_now(env, near) == bool(env.reachable_actions("FL", np.array([nearest]),
-                                                                      np.array([[0.3, 0.0, 0.0]]))[0])
-    finally:
-        env.close()
+def test_reachable_now_accepts_a_near_contact_and_refuses_one_far_ahead(proxy_env):
+    env = proxy_env
+    nearest = int(np.argmin(env.observation.object_points[:, 0]))
+    assert reachable_now(env, pcpolicy.Action(leg="FL", point_index=nearest, motion=np.array([0.3, 0.0, 0.0])))
+    moved = env.scene.object_pose()
+    moved[:3, 3] += env.scene.base_pose()[:3, :3] @ np.array([0.25, 0.0, 0.0])
+    env.scene.sim.set_object_pose(env.scene.object_name, moved)
+    env._observation = env._observe()
+    nearest = int(np.argmin(env.observation.object_points[:, 0]))
+    assert not reachable_now(env, pcpolicy.Action(leg="FL", point_index=nearest, motion=np.array([0.3, 0.0, 0.0])))
