@@ -26,3 +26,4 @@ for t in "box-flip-push 0 1 2 3 4 5 6 7 8 9 10" "multi-push-random 0 1 2 3 4" "m
 (cd $R/variants && VARIANTS=0 ../../../.venv/bin/python ceiling.py --task box-flip-push --flip-penalty 0.10 --seed 2 --json --progress --out plain_seed2.json > plain_seed2.log 2>&1)
 .venv/bin/python $R/walk/fall_trace.py --task box-push-random --method ours-left-leg --lateral-offset -0.2 -0.1 \
   --walk-closer --episodes 6 --progress --json --out /tmp/ft.json 2> $R/walk/fall_trace_left_leg_eps0-5.log > /dev/null
+bash $R/walk/run_pybullet.sh

@@ -1,5 +1,6 @@
-"""Pairs walk/items/ with the same episodes without walking: session 25's rows of the same policy files, and for random-location and
-flow today's runs without the flag. Prints wins, walks and the episodes each side wins alone.
+"""Pairs walk/items/ and the PyBullet walk runs with the same episodes without walking: session 25's rows of the same
+policy files, for random-location and flow today's runs without the flag, and in PyBullet sessions 38's and 35's
+runs of the default acting path. Prints wins, walks and the episodes each side wins alone.
 
     python results/2026-12-27-s39/walk/pair_items.py
 """
@@ -19,8 +20,17 @@ PAIRS = {  # the issue's rows of the bundled policies (their files' sha256 are c
     "box-push-random__ours-left-leg__right": RECHECK / "box-push-random__ours-left-leg__right.json"} | {
     name: HERE / "items" / f"{name}.json" for name in (
         "box-push-random__random-location__mujoco", "box-push-random__flow__mujoco")}
+WALKED = {name: HERE / "items" / f"wc_{name}.json" for name in PAIRS}
+for seed in (0, 1, 2):  # PyBullet, the default acting path (policy + ranker)
+    name = f"box-flip-push_pybullet_seed{seed}"
+    PAIRS[name] = RESULTS / "2026-12-26-s38" / "flip" / "pybullet" / f"r1r2_seed{seed}.json"
+    WALKED[name] = HERE / "evals" / f"wc_{name}.json"
+for seed in (0, 1):
+    name = f"multi-push-random_pybullet_seed{seed}"
+    PAIRS[name] = RESULTS / "2026-12-24-s35" / "pybullet" / f"rerank_multi-push-random_seed{seed}.json"
+    WALKED[name] = HERE / "evals" / f"wc_{name}.json"
 for name, base in PAIRS.items():
-    walked = HERE / "items" / f"wc_{name}.json"
+    walked = WALKED[name]
     if not (walked.is_file() and base.is_file()):
         print(f"{name}: not run yet")
         continue
