@@ -220,7 +220,7 @@ def test_report_tags_a_row_of_a_bundled_name_that_now_holds_another_file(tmp_pat
     assert report.method_label(base | {"method": "ours", "checkpoint": "runs/x/a__ours.pt"}) == "ours [a__ours]"
 
 
-def test_report_coverage_names_every_missing_cell_and_ignores_ablations_and_proxy(tmp_path):
+def test_report_coverage_names_every_missing_cell_and_ignores_ablations_proxy_and_walks(tmp_path):
     base = {"task": "box-push-random", "method": "ours", "sim": "mujoco", "fidelity": "full", "episodes": 40,
             "mean_final_flow_m": 0.03, "falls": 0, "unreachable": 0, "reach_filter": True, "ci95": [0.7, 0.9]}
     rows = [base | {"success_rate": 0.85},
@@ -229,7 +229,8 @@ def test_report_coverage_names_every_missing_cell_and_ignores_ablations_and_prox
             base | {"success_rate": 0.8, "fidelity": "proxy", "task": "multi-push-fixed"},
             base | {"success_rate": 0.2, "task": "box-flip-push", "task_overrides": {"object_friction": 0.7}},
             base | {"success_rate": 0.7, "task": "multi-push-fixed", "split": "test", "objects_dir": "my_meshes"},
-            base | {"success_rate": 0.5, "pose_source": "registration:multi-rpmnet+icp"}]
+            base | {"success_rate": 0.5, "pose_source": "registration:multi-rpmnet+icp"},
+            base | {"success_rate": 0.9, "walk_closer": True}]
     multi_flow = base | {"method": "flow", "sim": "pybullet", "task": "multi-push-random"}
     rows += [multi_flow | {"success_rate": 0.9, "split": "train"}, multi_flow | {"success_rate": 0.3, "split": "test"}]
     cells = report.coverage(rows)

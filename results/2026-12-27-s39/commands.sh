@@ -27,3 +27,6 @@ for t in "box-flip-push 0 1 2 3 4 5 6 7 8 9 10" "multi-push-random 0 1 2 3 4" "m
 .venv/bin/python $R/walk/fall_trace.py --task box-push-random --method ours-left-leg --lateral-offset -0.2 -0.1 \
   --walk-closer --episodes 6 --progress --json --out /tmp/ft.json 2> $R/walk/fall_trace_left_leg_eps0-5.log > /dev/null
 bash $R/walk/run_pybullet.sh
+.venv/bin/python $R/walk/push_trace.py --task box-push-random --method planning --walk-closer --episodes 1 --json \
+  --out /tmp/pt.json 2>&1 > /dev/null | grep "WALK\|STEP" > $R/walk/push_trace_planning_ep0.log
+sh $R/report/command.sh

@@ -213,15 +213,17 @@ def coverage(results: list[dict]) -> dict[tuple[str, str, str], list[dict]]:
     """Returns the full-fidelity rows of each (task, sim, method) cell of the paper's comparison; a cell with no
     row maps to []. Left out: lateral-offset ablations, multi-object rows not on the held-out objects, and rows on
     another object directory or with changed task settings (they are not the paper's task), rows with a start
-    phase (another method acted first), and rows whose goal flow came from the camera (the paper's simulation
-    results use the simulator's poses)."""
+    phase (another method acted first), rows whose goal flow came from the camera (the paper's simulation
+    results use the simulator's poses) and rows that walked closer (`eval --walk-closer`: measured for a few
+    methods only, so the comparison keeps one acting mode)."""
     cells: dict[tuple[str, str, str], list[dict]] = {
         (task, sim, method): [] for task in TASK_NAMES for sim in COVERAGE_SIMS for method in COVERAGE_METHODS}
     for r in results:
         key = (r["task"], r.get("sim", "mujoco"), r["method"])
         held_out = not r["task"].startswith("multi-") or r.get("split") == "test"
         standard_task = not (r.get("lateral_offset_m") or r.get("objects_dir") or r.get("task_overrides")
-                             or r.get("start_phase") or r.get("pose_source", "ground_truth") != "ground_truth")
+                             or r.get("start_phase") or r.get("pose_source", "ground_truth") != "ground_truth"
+                             or r.get("walk_closer"))
         if key in cells and r.get("fidelity", "full") == "full" and standard_task and held_out:
             cells[key].append(r)
     return cells
