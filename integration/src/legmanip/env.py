@@ -18,7 +18,7 @@ import legsim
 import pcpolicy
 from legmanip.executor import ExecutorConfig, PrimitiveResult, make_executor, to_controller_state, walk_to
 from legmanip.flow import mean_flow, residual_tilt_deg
-from legmanip.geometry import invert, yaw_of
+from legmanip.geometry import invert, stand_pose_for, yaw_of
 from legmanip.perception import (
     PerceptionConfig,
     PerceptionError,
@@ -258,10 +258,8 @@ class LegManipEnv(gym.Env):
         nominal = np.array(self.task.object_xy, dtype=float)  # ahead of FL (y > 0)
         if "FR" in self.config.legs and ("FL" not in self.config.legs or local[1] < 0.0):
             nominal[1] = -nominal[1]  # ahead of FR, the mirror place
-        yaw = yaw_of(base[:3, :3])
-        rotation = np.array([[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]])
-        target_xy = estimate[:2, 3] - rotation @ nominal
-        walk = walk_to(self.scene, (float(target_xy[0]), float(target_xy[1]), yaw), WALK_SETTLE_S)
+        target = stand_pose_for(estimate[:2, 3], yaw_of(base[:3, :3]), nominal)
+        walk = walk_to(self.scene, target, WALK_SETTLE_S)
         self._walks += 1
         walk |= {"object_base_before": np.round(local, 4).tolist(), "lost_sight": False}
         if not walk["fell"]:

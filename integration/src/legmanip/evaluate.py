@@ -272,10 +272,9 @@ def run_episodes(env: LegManipEnv, policy, n: int, seed: int, progress: bool = F
             unreachable += int(info["unreachable"])
             done = terminated or truncated
         name = object_label(episode.obj)
-        final_flow = env.mean_flow() if ended_walking else info["mean_flow_m"]
         outcomes.append(EpisodeOutcome(index=i, object_name=name,
                                        success=bool(info["is_success"]) and not ended_walking,
-                                       final_flow_m=final_flow,
+                                       final_flow_m=env.mean_flow(),
                                        steps=steps, falls=falls, unreachable=unreachable,
                                        wall_s=time.perf_counter() - started,
                                        start_phase_ok=info.get("start_phase_ok"), walks=walks))

@@ -81,6 +81,15 @@ def wrap_angle(angle_rad: float) -> float:
     return float((angle_rad + np.pi) % (2 * np.pi) - np.pi)
 
 
+def stand_pose_for(object_xy_world: np.ndarray, yaw_rad: float,
+                   object_xy_base: tuple[float, float]) -> tuple[float, float, float]:
+    """Returns the base pose (x, y, yaw) on the ground (world, m, rad) that, heading `yaw_rad`, puts an object at
+    `object_xy_world` (2,) at `object_xy_base` (2,) in the base frame (m): where a walk should end."""
+    rotation = rotation_about_axis("z", yaw_rad)[:2, :2]
+    base_xy = np.asarray(object_xy_world, dtype=float)[:2] - rotation @ np.asarray(object_xy_base, dtype=float)
+    return float(base_xy[0]), float(base_xy[1]), float(yaw_rad)
+
+
 def planar_transform(x: float, y: float, yaw: float, z: float = 0.0) -> np.ndarray:
     """Returns the 4x4 transform of a pose on the ground plane: (x, y, z) and a yaw about z."""
     return make_transform(rotation_about_axis("z", yaw), np.array([x, y, z]))

@@ -42,7 +42,7 @@ import pcpolicy
 from legmanip import evaluate
 from legmanip.executor import ExecutorConfig, FullExecutor, walk_to
 from legmanip.flow import mean_flow
-from legmanip.geometry import invert, rotation_about_axis, wrap_angle, yaw_of
+from legmanip.geometry import invert, stand_pose_for, wrap_angle, yaw_of
 from legmanip.methods import METHODS
 from legmanip.perception import (
     PerceptionConfig,
@@ -54,7 +54,6 @@ from legmanip.perception import (
 from legmanip.scene import EpisodeScene, build_episode_scene
 from legmanip.tasks import SUCCESS_MEAN_FLOW_M, Episode, TaskConfig, sample_episode, task_config, with_overrides
 
-CONTROL_DT_S = 0.001  # legsim and legctl both run at 1 kHz
 POLICY_TASK = "box-push-random"  # the close-goal task whose policy is reused for the sub-goals
 
 
@@ -201,9 +200,7 @@ def approach_pose(object_pose: np.ndarray, goal_pose: np.ndarray, line_heading_r
     """
     delta = goal_pose[:2, 3] - object_pose[:2, 3]
     yaw = float(np.arctan2(delta[1], delta[0])) if np.linalg.norm(delta) > turn_min_distance_m else line_heading_rad
-    rotation = rotation_about_axis("z", yaw)[:2, :2]
-    base_xy = object_pose[:2, 3] - rotation @ np.asarray(object_xy_base, dtype=float)
-    return float(base_xy[0]), float(base_xy[1]), yaw
+    return stand_pose_for(object_pose[:2, 3], yaw, object_xy_base)
 
 
 # --------------------------------------------------------------------------------------------------- runner
