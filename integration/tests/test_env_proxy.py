@@ -261,6 +261,34 @@ def test_foot_centre_targets_step_back_along_the_push_and_bad_standoffs_are_refu
             ExecutorConfig(manipulation_kp_n_per_m=bad)
 
 
+def test_a_push_reach_refuses_contacts_whose_push_the_workspace_would_stop_short_of_the_surface():
+    """With push_reach_m the controller's test also asks for the point that far past the surface along the push
+    (legctl's push_reach is the standoff plus it): along a line of contacts ahead of the foot, the far end that the
+    plain test accepts is refused, and the rest is unchanged."""
+    from legmanip.executor import ExecutorConfig, controller_config_for
+
+    standoff, depth = 0.023, 0.01
+    xs = np.linspace(0.30, 0.52, 45)
+    contacts = np.c_[xs, np.full(len(xs), 0.13), np.full(len(xs), -0.25)]
+    pushes = np.tile([0.04, 0.0, 0.0], (len(contacts), 1))
+    reached = {}
+    for reach in (0.0, depth):
+        env = LegManipEnv(EnvConfig(task="box-push-fixed", fidelity="proxy",
+                                    executor_overrides=(("contact_standoff_m", standoff), ("push_reach_m", reach))))
+        env.reset(seed=0)
+        assert env.executor.controller_config.push_reach == pytest.approx(standoff + reach if reach else 0.0)
+        reached[reach] = env.executor.reachable(env.scene, "FL", contacts, pushes)
+        env.close()
+    assert reached[0.0][0] and not reached[0.0][-1]  # the line crosses the edge of the workspace
+    assert not (reached[depth] & ~reached[0.0]).any()
+    edge = {reach: contacts[reached[reach], 0].max() for reach in reached}
+    assert edge[0.0] - edge[depth] == pytest.approx(standoff + depth, abs=0.006), edge
+    assert controller_config_for(ExecutorConfig(push_reach_m=0.0, contact_standoff_m=standoff)).push_reach == 0.0
+    for bad in (-0.01, 0.2, float("nan")):
+        with pytest.raises(ValueError, match="push_reach_m"):
+            ExecutorConfig(push_reach_m=bad)
+
+
 def test_reset_to_episode_starts_the_episode_eval_runs_at_that_index():
     from legmanip.evaluate import reset_seed, reset_to_episode
     from legmanip.tasks import episodes

@@ -77,6 +77,36 @@ def test_on_cell_centres_the_mask_is_the_controllers_reach_test(grid, stand):
     assert (grid.reached[:, 1:].sum() > grid.reached[:, 0].sum())  # a crouch reaches further down and ahead
 
 
+def test_with_a_push_reach_the_mask_is_still_the_controllers_test(grid, stand):
+    """legctl's push_reach adds a point past the foot target along the push; the mask asks the grid for it too."""
+    executor, state = stand
+    push_reach = 0.02  # one cell: the added point lies on a cell centre
+    asking = dataclasses.replace(executor.controller_config, push_reach=push_reach)
+    rng = np.random.default_rng(3)
+    points = _cells(rng, 200)
+    axes = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])
+    motions = 0.25 * np.stack([axes[rng.integers(0, 4, len(points))], axes[rng.integers(0, 4, len(points))]], axis=1)
+    constraint = ReachMapConstraint(grid, standoff_m=STANDOFF, precontact_offset_m=PRECONTACT,
+                                    motion_scale_m=executor.config.motion_scale_m, push_reach_m=push_reach)
+    allowed = constraint({"object_points": torch.as_tensor(points[None])}, torch.as_tensor(motions[None]))[1][0]
+    plain = _constraint(grid, stand)({"object_points": torch.as_tensor(points[None])},
+                                     torch.as_tensor(motions[None]))[1][0]
+    assert not (allowed & ~plain).any() and (plain & ~allowed).any()  # it only takes pairs away
+    for leg_index, leg in enumerate(grid.legs):
+        pushes = motions[:, leg_index] * executor.config.motion_scale_m
+        direction = pushes / np.linalg.norm(pushes, axis=1, keepdims=True)
+        targets = foot_centre_targets(points, pushes, STANDOFF)
+        expected = legctl.reachable_contacts(executor.model, asking, state, leg, targets, pushes)
+        inside = np.all([(p >= np.asarray(LOW) - 1e-9) & (p <= np.asarray(HIGH) + 1e-9)
+                         for p in (targets, targets - PRECONTACT * direction, targets + push_reach * direction)],
+                        axis=(0, 2))
+        assert inside.sum() > 100
+        assert np.array_equal(allowed[inside, leg_index].numpy(), expected[inside]), leg
+    assert constraint.settings()["push_reach_m"] == push_reach
+    with pytest.raises(ValueError, match="push_reach_m"):
+        ReachMapConstraint(grid, standoff_m=0.0, precontact_offset_m=0.04, motion_scale_m=0.12, push_reach_m=-0.01)
+
+
 def test_points_outside_the_grid_are_unreachable_and_an_empty_mask_falls_back(grid, stand):
     constraint = _constraint(grid, stand)
     points = torch.full((2, 5, 3), 2.0, dtype=torch.float64)

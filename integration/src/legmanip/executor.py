@@ -48,6 +48,13 @@ class ExecutorConfig:
     # level pushes of a standing box commanded as 1 cm moved it 3-5 cm). 0 sends it to the point, as the bundled
     # policies were trained.
     contact_standoff_m: float = 0.0
+    # How far past the contact point (m), along the push, the foot must be able to reach for the reach test to pass
+    # (legctl's ControllerConfig.push_reach, which is this plus the standoff). The push is clamped to the leg's
+    # workspace, so with the object at the edge of it a contact passes the test with a push that never meets the
+    # surface: in session 40's probe, 26 of 124 executed steps of multi-push-random (seed 0) moved the object less
+    # than 3 mm, most of them 3-5 cm from the goal. 0: the foot centre's target and pre-contact point only, as the
+    # bundled policies were trained and evaluated up to legmanip 0.1.39.
+    push_reach_m: float = 0.0
     # The manipulating foot's Cartesian stiffness (N/m, the same on x, y, z; legctl's ControllerConfig.gains.kp).
     # The paper's 450, with which every bundled policy was trained. At full fidelity and the flip task's ground
     # friction (1.0), a level push high on a box's back face moves it about 1 cm whatever its length at 450 N/m,
@@ -57,17 +64,22 @@ class ExecutorConfig:
     def __post_init__(self):
         if not (np.isfinite(self.contact_standoff_m) and 0.0 <= self.contact_standoff_m <= 0.05):
             raise ValueError(f"contact_standoff_m must be in [0, 0.05] m, got {self.contact_standoff_m}")
+        if not (np.isfinite(self.push_reach_m) and 0.0 <= self.push_reach_m <= 0.1):
+            raise ValueError(f"push_reach_m must be in [0, 0.1] m, got {self.push_reach_m}")
         if not (np.isfinite(self.manipulation_kp_n_per_m) and 0.0 < self.manipulation_kp_n_per_m <= 5000.0):
             raise ValueError(f"manipulation_kp_n_per_m must be in (0, 5000] N/m, got {self.manipulation_kp_n_per_m}")
 
 
 def controller_config_for(config: ExecutorConfig, **settings) -> legctl.ControllerConfig:
-    """Returns legctl's default controller settings with this executor's approach, crouch and push stiffness, and
-    `settings` (ControllerConfig fields)."""
+    """Returns legctl's default controller settings with this executor's approach, crouch, push reach and push
+    stiffness, and `settings` (ControllerConfig fields)."""
     base = legctl.default_config()
     kp = float(config.manipulation_kp_n_per_m)
+    # legctl sees the foot centre's target, the standoff short of the surface: the push must reach past both.
+    push_reach = config.contact_standoff_m + config.push_reach_m if config.push_reach_m > 0.0 else 0.0
     return dataclasses.replace(base, approach_clearance=config.approach_clearance_m, reach_crouch=config.reach_crouch_m,
-                               gains=dataclasses.replace(base.gains, kp=(kp, kp, kp)), **settings)
+                               push_reach=push_reach, gains=dataclasses.replace(base.gains, kp=(kp, kp, kp)),
+                               **settings)
 
 
 def foot_centre_targets(contacts_base: np.ndarray, pushes_base: np.ndarray, standoff_m: float) -> np.ndarray:
@@ -315,9 +327,10 @@ class FullExecutor(_ReachabilityMixin):
         sim, config = scene.sim, self.config
         controller = scene.executor_state["controller"]
         # The scene's controller was made by the executor that prepared it; this primitive runs with this
-        # executor's approach, crouch and foot stiffness (an env's start phase flips with the task's settings, its
-        # caller pushes with others).
-        own = {name: getattr(self.controller_config, name) for name in ("approach_clearance", "reach_crouch", "gains")}
+        # executor's approach, crouch, push reach and foot stiffness (an env's start phase flips with the task's
+        # settings, its caller pushes with others).
+        own = {name: getattr(self.controller_config, name)
+               for name in ("approach_clearance", "reach_crouch", "push_reach", "gains")}
         if any(getattr(controller.config, name) != value for name, value in own.items()):
             controller.config = dataclasses.replace(controller.config, **own)
         t0 = sim.time

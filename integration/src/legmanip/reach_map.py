@@ -127,15 +127,18 @@ class ReachMapConstraint:
 
     grid: the legs' ReachGrid (its legs in the policy's order); standoff_m: how far (m) the foot centre stops short
     of the contact, back along the push (ExecutorConfig.contact_standoff_m); precontact_offset_m: how far (m) before
-    the foot target the approach starts (legctl's ControllerConfig.precontact_offset); motion_scale_m: the push
-    (m) of a unit motion; inner: a map constraint applied first (e.g. the tip shield), whose motions are tested
-    and whose mask is combined. An observation with no pair left keeps the inner constraint's mask (all pairs
-    without one), so the rollout's true test gives up there as before; `fallbacks` counts them.
+    the foot target the approach starts (legctl's ControllerConfig.precontact_offset); motion_scale_m: the push (m)
+    of a unit motion; push_reach_m: how far (m) past the foot target, along the push (at most its length), the grid
+    must also reach, at the same crouch level (legctl's ControllerConfig.push_reach; 0: not asked); inner: a map
+    constraint applied first (e.g. the tip shield), whose motions are tested and whose mask is combined. An
+    observation with no pair left keeps the inner constraint's mask (all pairs without one), so the rollout's true
+    test gives up there as before; `fallbacks` counts them.
     """
 
     def __init__(self, grid: ReachGrid, *, standoff_m: float, precontact_offset_m: float, motion_scale_m: float,
-                 inner=None):
-        for name, value in (("standoff_m", standoff_m), ("precontact_offset_m", precontact_offset_m)):
+                 push_reach_m: float = 0.0, inner=None):
+        for name, value in (("standoff_m", standoff_m), ("precontact_offset_m", precontact_offset_m),
+                            ("push_reach_m", push_reach_m)):
             if not (np.isfinite(value) and value >= 0.0):
                 raise ValueError(f"{name} must be a finite distance >= 0 (m), got {value}")
         if not (np.isfinite(motion_scale_m) and motion_scale_m > 0.0):
@@ -144,6 +147,7 @@ class ReachMapConstraint:
         self.standoff_m = float(standoff_m)
         self.precontact_offset_m = float(precontact_offset_m)
         self.motion_scale_m = float(motion_scale_m)
+        self.push_reach_m = float(push_reach_m)
         self.inner = inner
         self.calls = 0  # observations constrained
         self.fallbacks = 0  # observations where the grid allowed no pair
@@ -153,7 +157,7 @@ class ReachMapConstraint:
         inner = getattr(self.inner, "settings", None)
         return {"grid": self.grid.settings(), "standoff_m": self.standoff_m,
                 "precontact_offset_m": self.precontact_offset_m, "motion_scale_m": self.motion_scale_m,
-                "inner": inner() if callable(inner) else None}
+                "push_reach_m": self.push_reach_m, "inner": inner() if callable(inner) else None}
 
     def __call__(self, observations: dict[str, torch.Tensor], motion: torch.Tensor):
         """Returns the motions (B, N_o, L, 3) (the inner constraint's, else unchanged) and allowed pairs (B, N_o, L)
@@ -167,7 +171,10 @@ class ReachMapConstraint:
         direction = torch.where(length > 1e-9, push / length.clamp_min(1e-9), torch.zeros_like(push))
         target = points[:, :, None, :] - self.standoff_m * direction
         precontact = target - self.precontact_offset_m * direction
-        allowed = (self.grid.reaches(target) & self.grid.reaches(precontact)).any(dim=-1)  # (B, N_o, L)
+        reached = self.grid.reaches(target) & self.grid.reaches(precontact)  # (B, N_o, L, C)
+        if self.push_reach_m > 0.0:
+            reached = reached & self.grid.reaches(target + torch.clamp(length, max=self.push_reach_m) * direction)
+        allowed = reached.any(dim=-1)  # (B, N_o, L)
         if inner_allowed is not None:
             allowed = allowed & inner_allowed
         empty = ~allowed.reshape(allowed.shape[0], -1).any(dim=1)
@@ -180,14 +187,15 @@ class ReachMapConstraint:
 
 
 def reach_constraint(grid: ReachGrid, executor, inner=None, legs: tuple[str, ...] | None = None) -> ReachMapConstraint:
-    """Returns the ReachMapConstraint of `grid` with the standoff, pre-contact offset and motion scale `executor`
-    (a legmanip executor) acts with, around the map constraint `inner` (or none); a grid of other legs than `legs`
-    (the policy's, when given) raises ValueError."""
+    """Returns the ReachMapConstraint of `grid` with the standoff, pre-contact offset, push reach and motion scale
+    `executor` (a legmanip executor) acts with, around the map constraint `inner` (or none); a grid of other legs
+    than `legs` (the policy's, when given) raises ValueError."""
     if legs is not None and tuple(legs) != grid.legs:
         raise ValueError(f"the reach grid tabulates legs {grid.legs}, the policy's are {tuple(legs)}")
     return ReachMapConstraint(grid, standoff_m=executor.config.contact_standoff_m,
                               precontact_offset_m=executor.controller_config.precontact_offset,
-                              motion_scale_m=executor.config.motion_scale_m, inner=inner)
+                              motion_scale_m=executor.config.motion_scale_m,
+                              push_reach_m=executor.controller_config.push_reach, inner=inner)
 
 
 class ReachMasked(ConstrainedPolicy):

@@ -269,6 +269,51 @@ def test_the_fsm_crouches_to_push_a_far_low_contact_and_stands_back_up(model):
     assert plant.base_pos[2] == pytest.approx(start.base_pos[2], abs=5e-3)
 
 
+# 42 cm ahead, 3 cm above the ground: the front-left foot reaches it from the level COM-shifted stance, but not
+# 2 cm further along a forward push (the edge lies near 43 cm).
+EDGE_CONTACT = np.array([0.42, 0.13, -0.25])
+
+
+def test_push_reach_refuses_a_contact_whose_push_the_workspace_would_clamp(model, fast_controller):
+    plant = KinematicPlant(model)
+    _run(plant, fast_controller, 0.05)
+    state = plant.state()
+    plain = fast_controller.config
+    asking = dataclasses.replace(plain, push_reach=0.02)
+    forward, short, inner = EDGE_CONTACT, np.array([0.005, 0.0, 0.0]), np.array([0.30, 0.13, -0.2])
+    assert reachable_contacts(model, plain, state, "FL", forward[None], FORWARD_PUSH[None])[0]
+    assert not reachable_contacts(model, asking, state, "FL", forward[None], FORWARD_PUSH[None])[0]
+    # a push shorter than push_reach is asked to reach only its own end; one well inside the workspace passes
+    assert reachable_contacts(model, asking, state, "FL", forward[None], short[None])[0]
+    assert reachable_contacts(model, asking, state, "FL", inner[None], FORWARD_PUSH[None])[0]
+    with pytest.raises(UnreachableError, match="cannot reach"):
+        manipulation_pose(model, asking, state, "FL", forward, FORWARD_PUSH)
+    # the FSM runs the same test: it refuses the primitive and says so
+    ctl = LocoManipController(model, asking)
+    _run(KinematicPlant(model), ctl, 0.05)
+    assert not ctl.manipulate("FL", forward, FORWARD_PUSH)
+    _run(KinematicPlant(model), ctl, 0.01)
+    assert ctl.poll_event().kind == "unreachable"
+
+
+def test_the_proxy_executor_asks_for_the_push_reach_too(model):
+    from legctl import LegImpedanceExecutor
+
+    state = KinematicPlant(model).state()
+    contact = np.array([0.47, 0.13, -0.25])  # the held trunk's edge lies near 48 cm
+    plain = dataclasses.replace(default_config(), **FAST)
+    assert LegImpedanceExecutor(model, plain).manipulate(state, "FL", contact, FORWARD_PUSH)
+    executor = LegImpedanceExecutor(model, dataclasses.replace(plain, push_reach=0.02))
+    assert not executor.manipulate(state, "FL", contact, FORWARD_PUSH)
+    assert executor.poll_event().kind == "unreachable"
+
+
+@pytest.mark.parametrize("reach", [-0.01, float("nan"), 0.5])
+def test_a_bad_push_reach_is_named(reach):
+    with pytest.raises(ValueError, match="push_reach"):
+        ControllerConfig(push_reach=reach)
+
+
 @pytest.mark.parametrize("crouch", [-0.01, float("nan"), 0.2])
 def test_a_bad_reach_crouch_is_named(crouch):
     with pytest.raises(ValueError, match="reach_crouch"):

@@ -1,6 +1,6 @@
 """Loco-manipulation controller: kinematics, convex MPC, impedance control, gait, FSM, state estimation."""
 
-__version__ = "0.1.10"
+__version__ = "0.1.11"
 
 from . import state  # noqa: E402,F401
 from .controller import (  # noqa: E402

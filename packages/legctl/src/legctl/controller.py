@@ -74,6 +74,12 @@ class ControllerConfig:
     # the first crouch that reaches. A 5 cm crouch lengthens a front foot's forward reach at 3 cm above the ground
     # by about 4 cm (IK, Go1). Post-Act COM Shift stands back up. 0 (default): the trunk keeps its height.
     reach_crouch: float = 0.0
+    # m: when > 0, the reach test also asks that the foot reach this far along the motion past the contact (or the
+    # motion's length, if shorter), from the same COM-shifted pose. The push is clamped sample by sample to the
+    # workspace, so a contact at the edge of it passes the test with a push that goes nowhere: a caller that sends
+    # the foot centre short of the surface (a standoff) sets this to the standoff plus the depth a push must reach.
+    # 0 (default, as before 0.1.11): the pre-contact point and the contact only.
+    push_reach: float = 0.0
     touch_time: float = 0.25  # s, pre-contact -> contact
     push_speed: float = 0.15  # m/s along the motion vector
     push_hold_time: float = 0.3  # s at the end of the push
@@ -125,6 +131,8 @@ class ControllerConfig:
             raise ValueError(f"stand_height {self.stand_height} m is outside the leg's range")
         if not (np.isfinite(self.reach_crouch) and 0.0 <= self.reach_crouch <= 0.5 * self.stand_height):
             raise ValueError(f"reach_crouch {self.reach_crouch} m must be in [0, stand_height / 2]")
+        if not (np.isfinite(self.push_reach) and 0.0 <= self.push_reach <= 0.2):
+            raise ValueError(f"push_reach {self.push_reach} m must be in [0, 0.2]")
 
 
 def default_config() -> ControllerConfig:
@@ -165,6 +173,17 @@ def _approach_points_world(state: RobotState, contact_b: np.ndarray, motion_b: n
     motion_w = state.rotation @ motion_b
     precontact_w = contact_w - precontact_offset * motion_w / np.linalg.norm(motion_w)
     return [precontact_w, contact_w]
+
+
+def _reach_points_world(state: RobotState, contact_b: np.ndarray, motion_b: np.ndarray | None,
+                        config: ControllerConfig) -> list[np.ndarray]:
+    """World points the reach test asks the foot to reach: `_approach_points_world`'s and, with
+    config.push_reach > 0 and a motion, the point min(push_reach, |motion|) past the contact along the motion."""
+    points = _approach_points_world(state, contact_b, motion_b, config.precontact_offset)
+    if motion_b is None or config.push_reach <= 0.0:
+        return points
+    length = float(np.linalg.norm(motion_b))
+    return [*points, points[-1] + min(config.push_reach, length) / length * (state.rotation @ motion_b)]
 
 
 def clearing_path(start: np.ndarray, end: np.ndarray, contact: np.ndarray, clearance: float) -> list[np.ndarray]:
@@ -252,14 +271,14 @@ def _first_missed(model: RobotModel, leg: str, pose: COMShiftPose, rot_s: np.nda
 def manipulation_pose(model: RobotModel, config: ControllerConfig, state: RobotState, leg: str,
                       contact_b: np.ndarray, motion_b: np.ndarray | None) -> tuple[COMShiftPose, float]:
     """Returns (pose, drop): the COM-shifted trunk pose a manipulation of `leg` runs from, and how far (m) it is
-    lowered below the stand. The level pose when the leg reaches the pre-contact and contact points from it;
-    else the first crouch of `crouch_levels(config)` that does (a crouch whose COM shift is infeasible is
-    skipped). Raises UnreachableError saying how far short the leg is (from the deepest crouch tried) when none
-    does, or when the level COM shift itself is infeasible.
+    lowered below the stand. The level pose when the leg reaches the pre-contact and contact points (and the
+    config.push_reach point past the contact) from it; else the first crouch of `crouch_levels(config)` that does (a
+    crouch whose COM shift is infeasible is skipped). Raises UnreachableError saying how far short the leg is (from
+    the deepest crouch tried) when none does, or when the level COM shift itself is infeasible.
 
     contact_b, motion_b: (3,) m, base frame of `state`; motion_b None for a lift_leg target (contact alone).
     """
-    approach = _approach_points_world(state, contact_b, motion_b, config.precontact_offset)
+    approach = _reach_points_world(state, contact_b, motion_b, config)
     shortfall = ""
     for _, drop, pose, rot_s in _crouch_poses(model, config, state, leg, strict=True):
         missed = _first_missed(model, leg, pose, rot_s, approach)
@@ -276,7 +295,8 @@ def reachable_contacts(model: RobotModel, config: ControllerConfig, state: Robot
                        contacts_base: np.ndarray, motions_base: np.ndarray) -> np.ndarray:
     """Returns (K,) bool: whether `manipulate(leg, contacts_base[k], motions_base[k])` from the four-leg stand
     `state` would pass its reachability check (the COM shift is feasible, and the leg reaches the pre-contact
-    and contact points from the COM-shifted trunk pose, crouched if config.reach_crouch allows). The same test
+    and contact points, and the config.push_reach point past the contact, from the COM-shifted trunk pose,
+    crouched if config.reach_crouch allows). The same test
     the FSM runs (`manipulation_pose`), without side effects.
 
     contacts_base, motions_base: (K, 3) m, base frame of `state`; motions must be non-zero.
@@ -298,7 +318,7 @@ def reachable_contacts(model: RobotModel, config: ControllerConfig, state: Robot
     # manipulation_pose's test, batched: one COM shift per crouch level serves every contact still out.
     for _, _, pose, rot_s in _crouch_poses(model, config, state, leg):
         for k in np.flatnonzero(~reachable):
-            approach = _approach_points_world(state, contacts[k], motions[k], config.precontact_offset)
+            approach = _reach_points_world(state, contacts[k], motions[k], config)
             reachable[k] = _first_missed(model, leg, pose, rot_s, approach) is None
         if reachable.all():
             break
@@ -1084,7 +1104,10 @@ class LegImpedanceExecutor:
         to_base = lambda p: rot.T @ (p - state.base_pos)  # noqa: E731
         direction = motion_b / np.linalg.norm(motion_b)
         pre_b = contact_b - cfg.precontact_offset * direction
-        for p in (pre_b, contact_b):
+        reach = [pre_b, contact_b]
+        if cfg.push_reach > 0.0:  # as _reach_points_world
+            reach.append(contact_b + min(cfg.push_reach, float(np.linalg.norm(motion_b))) * direction)
+        for p in reach:
             if not self.model.inverse_kinematics(leg, p, q_init=state.q).success:
                 self._events.append(ControllerEvent(time=state.time, kind="unreachable", command="manipulate",
                                                     detail=f"{leg} cannot reach {np.round(p, 3).tolist()}"))
