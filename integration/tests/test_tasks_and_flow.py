@@ -248,6 +248,20 @@ def test_report_coverage_names_every_missing_cell_and_ignores_ablations_proxy_an
     assert "Missing cells: 38 of 40:" in table
     assert "- box-flip-push, mujoco, ours" in table and "- box-push-random, mujoco, flow" in table
     assert "- multi-push-random, pybullet, flow" not in table
+    # the walking comparison keeps the rows that walked closer, and only those
+    walking = report.coverage(rows, walking=True)
+    assert [r["success_rate"] for r in walking["box-push-random", "mujoco", "ours"]] == [0.9]
+    assert sum(len(cell) for cell in walking.values()) == 1
+    assert report.plotted_rows(rows, walking=True)["box-push-random", "mujoco", "ours"]["success_rate"] == 0.9
+    assert report.plotted_rows(rows)["box-push-random", "mujoco", "ours"]["success_rate"] == 0.85
+    assert "Missing cells: 39 of 40:" in report.coverage_table(rows, walking=True)
+    for number, row in enumerate(rows):
+        (tmp_path / f"row{number}.json").write_text(json.dumps(row))
+    assert report.main([str(tmp_path), "--out", str(tmp_path / "out"), "--walking"]) == 0
+    written = (tmp_path / "out" / "report.md").read_text()
+    assert "## Coverage (full fidelity, rows that walk closer)" in written
+    assert "| box-push-random | mujoco | 90.0 % (walks closer) | missing | missing | missing |" in written
+    assert (tmp_path / "out" / "success_rates.png").is_file()
 
 
 def test_report_tallies_multi_object_results_by_object(tmp_path):

@@ -384,7 +384,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--walk-closer", action="store_true",
                         help="full fidelity: where the chosen contact is out of the leg's reach, walk closer first "
                              "(the paper's Walking state; not a step) and choose again, at most once a step; "
-                             "recorded in the JSON, and the report keeps such rows apart")
+                             "recorded in the JSON, and the report keeps such rows apart. With --executor "
+                             "push_reach_m=0.01 the reach test also refuses contacts whose push the workspace would "
+                             "stop short of the object, so the robot walks there too")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
     parser.add_argument("--progress", action="store_true")

@@ -209,13 +209,13 @@ def markdown_table(results: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def coverage(results: list[dict]) -> dict[tuple[str, str, str], list[dict]]:
+def coverage(results: list[dict], walking: bool = False) -> dict[tuple[str, str, str], list[dict]]:
     """Returns the full-fidelity rows of each (task, sim, method) cell of the paper's comparison; a cell with no
     row maps to []. Left out: lateral-offset ablations, multi-object rows not on the held-out objects, and rows on
     another object directory or with changed task settings (they are not the paper's task), rows with a start
     phase (another method acted first), rows whose goal flow came from the camera (the paper's simulation
-    results use the simulator's poses) and rows that walked closer (`eval --walk-closer`: measured for a few
-    methods only, so the comparison keeps one acting mode)."""
+    results use the simulator's poses), and the rows of the other acting mode: the comparison keeps one, the
+    rows that did not walk closer or, with `walking`, those that did (`eval --walk-closer`)."""
     cells: dict[tuple[str, str, str], list[dict]] = {
         (task, sim, method): [] for task in TASK_NAMES for sim in COVERAGE_SIMS for method in COVERAGE_METHODS}
     for r in results:
@@ -223,7 +223,7 @@ def coverage(results: list[dict]) -> dict[tuple[str, str, str], list[dict]]:
         held_out = not r["task"].startswith("multi-") or r.get("split") == "test"
         standard_task = not (r.get("lateral_offset_m") or r.get("objects_dir") or r.get("task_overrides")
                              or r.get("start_phase") or r.get("pose_source", "ground_truth") != "ground_truth"
-                             or r.get("walk_closer"))
+                             or bool(r.get("walk_closer")) != walking)
         if key in cells and r.get("fidelity", "full") == "full" and standard_task and held_out:
             cells[key].append(r)
     return cells
@@ -234,11 +234,11 @@ def _version_note(result: dict) -> str:
     return f" (legctl {result['versions']['legctl']})" if "legctl" in result.get("versions", {}) else ""
 
 
-def coverage_table(results: list[dict]) -> str:
+def coverage_table(results: list[dict], walking: bool = False) -> str:
     """Returns a Markdown matrix of the comparison's cells: each cell's full-fidelity success rates (policy tag in
     brackets where it was not the bundled policy; the legctl version where the result records it), or "missing";
-    then the list of missing cells."""
-    cells = coverage(results)
+    then the list of missing cells. `walking`: the comparison of the rows that walked closer (coverage)."""
+    cells = coverage(results, walking)
     lines = ["| task | sim | " + " | ".join(COVERAGE_METHODS) + " |", "|---|---|" + "---|" * len(COVERAGE_METHODS)]
     for task in TASK_NAMES:
         for sim in COVERAGE_SIMS:
@@ -323,15 +323,16 @@ def acts_with_shipped_file(result: dict) -> bool:
             and file_of_result(name, result, history) == history[name][-1]["sha256"])
 
 
-def plotted_rows(results: list[dict]) -> dict[tuple[str, str, str], dict]:
+def plotted_rows(results: list[dict], walking: bool = False) -> dict[tuple[str, str, str], dict]:
     """Returns the row each (task, sim, method) cell of the comparison plots, for the cells with any row.
 
     ours: a row of the policy that ships now (acts_with_shipped_file), else of a bundled policy, else any. Every
     other method: a row acting with the same executor settings as that cell's ours row where one exists (like for
     like: the planner under the standoff the learned policy pushes with), else any. Ties go to rows behind the
-    reachability filter, then to the newest legmanip version, then to more episodes.
+    reachability filter, then to the newest legmanip version, then to more episodes. `walking`: among the rows that
+    walked closer (coverage).
     """
-    cells = coverage(results)
+    cells = coverage(results, walking)
 
     def best(rows: list[dict], *preferences) -> dict:
         return min(rows, key=lambda r: (*(not prefer(r) for prefer in preferences),
@@ -351,25 +352,26 @@ def plotted_rows(results: list[dict]) -> dict[tuple[str, str, str], dict]:
     return chosen
 
 
-def plotted_rows_table(results: list[dict]) -> str:
-    """Returns a Markdown list of the row behind each bar of the plot (plotted_rows), with its label."""
+def plotted_rows_table(results: list[dict], walking: bool = False) -> str:
+    """Returns a Markdown list of the row behind each bar of the plot (plotted_rows(results, walking)), with its
+    label."""
     lines = ["| task | sim | method | plotted row | success |", "|---|---|---|---|---|"]
-    for (task, sim, method), r in sorted(plotted_rows(results).items(),
+    for (task, sim, method), r in sorted(plotted_rows(results, walking).items(),
                                          key=lambda item: (item[0][0], item[0][1], _method_rank(item[0][2]))):
         lines.append(f"| {task} | {sim} | {method} | {method_label(r)}{_version_note(r)} | "
                      f"{100 * r['success_rate']:.1f} % |")
     return "\n".join(lines) + "\n"
 
 
-def bar_plot(results: list[dict], path: Path) -> Path:
+def bar_plot(results: list[dict], path: Path, walking: bool = False) -> Path:
     """Writes a grouped bar plot like the paper's Fig. 6: success rate at full fidelity by task (groups) and method
-    (bars), one panel per simulator, one row per bar (plotted_rows; the table lists them all)."""
+    (bars), one panel per simulator, one row per bar (plotted_rows(results, walking); the table lists them all)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    chosen = plotted_rows(results)
+    chosen = plotted_rows(results, walking)
     sims = [sim for sim in COVERAGE_SIMS if any(key[1] == sim for key in chosen)] or list(COVERAGE_SIMS[:1])
     width = 0.8 / len(COVERAGE_METHODS)
     fig, axes = plt.subplots(1, len(sims), figsize=(6.5 * len(sims) + 1.5, 4.2), squeeze=False, sharey=True)
@@ -389,7 +391,7 @@ def bar_plot(results: list[dict], path: Path) -> Path:
             ax.bar(xs, heights, width, yerr=errors, capsize=2, label=method, color=colours[j % len(colours)])
         ax.set_xticks(range(len(TASK_NAMES)), TASK_NAMES, rotation=20, ha="right")
         ax.set_ylim(0, 105)
-        ax.set_title(f"{sim}, full fidelity")
+        ax.set_title(f"{sim}, full fidelity" + (", walks closer" if walking else ""))
         if not any(key[1] == sim for key in chosen):
             ax.text(0.5, 0.5, "no full-fidelity rows of the comparison", transform=ax.transAxes, ha="center")
     axes[0][0].set_ylabel("success rate (%), 95 % Wilson intervals")
@@ -406,16 +408,21 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="legmanip report", description=__doc__)
     parser.add_argument("inputs", nargs="+", type=Path, help="eval JSON files or directories of them")
     parser.add_argument("--out", type=Path, default=Path("out"))
+    parser.add_argument("--walking", action="store_true",
+                        help="compare (coverage, plotted rows, plot) the rows that walked closer (eval --walk-closer) "
+                             "instead of those that did not; the full table lists every row either way")
     args = parser.parse_args(argv)
     results = load_results(args.inputs)
     args.out.mkdir(parents=True, exist_ok=True)
-    table = markdown_table(results) + "\n## Coverage (full fidelity)\n\n" + coverage_table(results)
-    table += "\n## Plotted rows (success_rates.png)\n\n" + plotted_rows_table(results)
+    mode = ", rows that walk closer" if args.walking else ""
+    table = (markdown_table(results) + f"\n## Coverage (full fidelity{mode})\n\n"
+             + coverage_table(results, args.walking))
+    table += f"\n## Plotted rows (success_rates.png{mode})\n\n" + plotted_rows_table(results, args.walking)
     objects = per_object_tables(results)
     if objects:
         table += "\n## Multi-object results by object (successes / episodes)\n\n" + objects
     (args.out / "report.md").write_text(table)
-    plot = bar_plot(results, args.out / "success_rates.png")
+    plot = bar_plot(results, args.out / "success_rates.png", args.walking)
     print(table)
     print(f"wrote {args.out / 'report.md'} and {plot}")
     return 0
