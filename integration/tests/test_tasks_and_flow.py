@@ -162,6 +162,26 @@ def test_the_plot_shows_the_shipped_policy_and_baselines_acting_like_it(tmp_path
     assert report.bar_plot(rows, tmp_path / "plot.png").stat().st_size > 1000
 
 
+def test_the_plot_legend_gives_each_method_its_colour_even_where_a_panel_lacks_its_bars(tmp_path, monkeypatch):
+    import matplotlib.colors
+    import matplotlib.figure
+
+    base = {"task": "box-push-random", "fidelity": "full", "episodes": 40, "ci95": [0.5, 0.9], "reach_filter": True}
+    rows = [base | {"method": method, "sim": "mujoco", "success_rate": 0.5} for method in report.COVERAGE_METHODS]
+    rows.append(base | {"method": "ours", "sim": "pybullet", "success_rate": 0.7})  # the legend's panel: ours only
+    saved = []
+    original = matplotlib.figure.Figure.savefig
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig",
+                        lambda self, *args, **kwargs: (saved.append(self), original(self, *args, **kwargs))[1])
+    report.bar_plot(rows, tmp_path / "plot.png")
+    legend = saved[0].axes[-1].get_legend()
+    assert [text.get_text() for text in legend.get_texts()] == list(report.COVERAGE_METHODS)
+    colours = {matplotlib.colors.to_hex(handle.get_facecolor()) for handle in legend.legend_handles}
+    assert len(colours) == len(report.COVERAGE_METHODS)
+    bars = {matplotlib.colors.to_hex(patch.get_facecolor()) for patch in saved[0].axes[0].patches}
+    assert bars == colours  # the first panel's bars, one colour per method, as the legend says
+
+
 def test_report_tags_checkpoints_and_lateral_offsets(tmp_path):
     base = {"task": "box-push-random", "sim": "mujoco", "fidelity": "full", "episodes": 40,
             "mean_final_flow_m": 0.03, "falls": 0, "unreachable": 0, "reach_filter": True}

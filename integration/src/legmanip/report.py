@@ -370,6 +370,7 @@ def bar_plot(results: list[dict], path: Path, walking: bool = False) -> Path:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.patches import Patch
 
     chosen = plotted_rows(results, walking)
     sims = [sim for sim in COVERAGE_SIMS if any(key[1] == sim for key in chosen)] or list(COVERAGE_SIMS[:1])
@@ -395,7 +396,10 @@ def bar_plot(results: list[dict], path: Path, walking: bool = False) -> Path:
         if not any(key[1] == sim for key in chosen):
             ax.text(0.5, 0.5, "no full-fidelity rows of the comparison", transform=ax.transAxes, ha="center")
     axes[0][0].set_ylabel("success rate (%), 95 % Wilson intervals")
-    axes[0][-1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    # Legend patches of their own: a panel where a method has no bar would give that method an empty handle, which
+    # matplotlib draws in the default colour.
+    handles = [Patch(color=colours[j % len(colours)], label=method) for j, method in enumerate(COVERAGE_METHODS)]
+    axes[0][-1].legend(handles=handles, fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120)
