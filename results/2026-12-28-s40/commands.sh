@@ -24,6 +24,7 @@ bash $a/run_depth.sh
 bash $a/run_fresh.sh
 bash $a/run_depth30.sh
 bash $a/run_fresh_walk.sh
+bash $a/run_baselines.sh
 for t in box-flip-push multi-push-random multi-push-fixed; do
   python3 $a/pair_walk.py $t ours 0 1 2 3 4 5 6 7 8 9 10
 done > $a/pairs_walk.txt
