@@ -19,7 +19,8 @@ import numpy as np
 
 import legctl
 import legsim
-from legmanip.geometry import invert, make_transform, matrix_to_quat, quat_to_matrix, wrap_angle, yaw_of
+from legctl.state import wrap_angle
+from legmanip.geometry import invert, make_transform, matrix_to_quat, quat_to_matrix, yaw_of
 
 
 @dataclass(frozen=True, kw_only=True)

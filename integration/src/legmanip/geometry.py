@@ -76,11 +76,6 @@ def yaw_of(rotation: np.ndarray) -> float:
     return float(np.arctan2(rotation[1, 0], rotation[0, 0]))
 
 
-def wrap_angle(angle_rad: float) -> float:
-    """Returns an angle (rad) wrapped into [-pi, pi)."""
-    return float((angle_rad + np.pi) % (2 * np.pi) - np.pi)
-
-
 def stand_pose_for(object_xy_world: np.ndarray, yaw_rad: float,
                    object_xy_base: tuple[float, float]) -> tuple[float, float, float]:
     """Returns the base pose (x, y, yaw) on the ground (world, m, rad) that, heading `yaw_rad`, puts an object at

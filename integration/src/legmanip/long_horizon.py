@@ -39,10 +39,11 @@ import numpy as np
 
 import legsim
 import pcpolicy
+from legctl.state import wrap_angle
 from legmanip import evaluate
 from legmanip.executor import ExecutorConfig, FullExecutor, walk_to
 from legmanip.flow import mean_flow
-from legmanip.geometry import invert, stand_pose_for, wrap_angle, yaw_of
+from legmanip.geometry import invert, stand_pose_for, yaw_of
 from legmanip.methods import METHODS
 from legmanip.perception import (
     PerceptionConfig,

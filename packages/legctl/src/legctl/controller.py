@@ -182,8 +182,13 @@ def _reach_points_world(state: RobotState, contact_b: np.ndarray, motion_b: np.n
     points = _approach_points_world(state, contact_b, motion_b, config.precontact_offset)
     if motion_b is None or config.push_reach <= 0.0:
         return points
-    length = float(np.linalg.norm(motion_b))
-    return [*points, points[-1] + min(config.push_reach, length) / length * (state.rotation @ motion_b)]
+    return [*points, _push_reach_point(points[-1], state.rotation @ motion_b, config.push_reach)]
+
+
+def _push_reach_point(contact: np.ndarray, motion: np.ndarray, push_reach: float) -> np.ndarray:
+    """The point min(push_reach, |motion|) (m) past `contact` (3,) along `motion` (3,), both in one frame."""
+    length = float(np.linalg.norm(motion))
+    return contact + min(push_reach, length) / length * motion
 
 
 def clearing_path(start: np.ndarray, end: np.ndarray, contact: np.ndarray, clearance: float) -> list[np.ndarray]:
@@ -1106,7 +1111,7 @@ class LegImpedanceExecutor:
         pre_b = contact_b - cfg.precontact_offset * direction
         reach = [pre_b, contact_b]
         if cfg.push_reach > 0.0:  # as _reach_points_world
-            reach.append(contact_b + min(cfg.push_reach, float(np.linalg.norm(motion_b))) * direction)
+            reach.append(_push_reach_point(contact_b, motion_b, cfg.push_reach))
         for p in reach:
             if not self.model.inverse_kinematics(leg, p, q_init=state.q).success:
                 self._events.append(ControllerEvent(time=state.time, kind="unreachable", command="manipulate",
