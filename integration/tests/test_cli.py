@@ -119,8 +119,8 @@ def test_eval_start_phase_counts_the_planners_flip_and_the_report_keeps_it_apart
     assert result["per_episode"][0]["start_phase_ok"] is True and result["start_phase_ok"] == 1
     assert report.task_label(result) == "box-flip-push (planning flips first)"
     full = result | {"fidelity": "full"}
-    assert report.coverage([full])[("box-flip-push", "mujoco", "planning")] == []
-    assert report.coverage([full | {"start_phase": None}])[("box-flip-push", "mujoco", "planning")] == [
+    assert report.coverage([full], walking=False)[("box-flip-push", "mujoco", "planning")] == []
+    assert report.coverage([full | {"start_phase": None}], walking=False)[("box-flip-push", "mujoco", "planning")] == [
         full | {"start_phase": None}]
 
 

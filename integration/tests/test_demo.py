@@ -60,3 +60,31 @@ def test_critic_map_figure_greys_out_ruled_out_pairs(tmp_path, monkeypatch):
         offsets = scatter.get_offsets()
         assert len(offsets) == 40 and np.ma.count_masked(offsets) == 0  # every point drawn
         assert int(np.isnan(np.ma.getdata(scatter.get_array())).sum()) == 20  # the ruled-out ones in grey
+
+
+@pytest.mark.slow
+def test_the_full_fidelity_demo_walks_where_the_chosen_contact_is_out_of_reach_and_films_the_walk(
+        tmp_path, capsys, monkeypatch):
+    refusals = iter([False])  # the first choice is refused once; then the controller's own answer
+    real = demo.reachable_now
+
+    def reachable(env, action):
+        answer = next(refusals, None)
+        return answer if answer is not None else real(env, action)
+
+    monkeypatch.setattr(demo, "reachable_now", reachable)
+    frames_per_walk = []
+    real_walk = demo.LegManipEnv.walk_closer
+
+    def walk(env):
+        record = real_walk(env)
+        frames_per_walk.append(len(env.frames))
+        return record
+
+    monkeypatch.setattr(demo.LegManipEnv, "walk_closer", walk)
+    assert demo.main(["--task", "box-push-fixed", "--out", str(tmp_path), "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert summary["fidelity"] == "full" and summary["walk_closer"] and summary["walks"] == 1
+    assert summary["executor_overrides"]["push_reach_m"] == 0.01  # the walking mode's reach test
+    assert len(frames_per_walk) == 1 and frames_per_walk[0] >= 5  # the GIF holds the walk
+    assert summary["steps"] >= 1 and (tmp_path / "demo.gif").stat().st_size > 1000

@@ -124,7 +124,7 @@ def test_report_writes_table_and_plot(tmp_path):
             "success_rate": rate, "ci95": [lo, hi], "mean_final_flow_m": 0.02, "mean_steps": 4.0,
             "falls": 0, "unreachable": 1, "reach_filter": filtered}))
     out = tmp_path / "out"
-    assert report.main([str(tmp_path), "--out", str(out)]) == 0
+    assert report.main([str(tmp_path), "--out", str(out), "--no-walking"]) == 0  # rows that held their place
     table = (out / "report.md").read_text()
     assert "| box-push-random | mujoco | full | ours | 40 | 90.0 %" in table
     assert "| ours (no reach filter) | 40 | 60.0 %" in table
@@ -154,12 +154,12 @@ def test_the_plot_shows_the_shipped_policy_and_baselines_acting_like_it(tmp_path
         base | {"method": "flow", "success_rate": 0.45, "versions": {"legmanip": "0.1.2"}},
         base | {"method": "ours", "success_rate": 0.2, "fidelity": "proxy"},  # not in the comparison
     ]
-    chosen = report.plotted_rows(rows)
+    chosen = report.plotted_rows(rows, walking=False)
     assert set(chosen) == {("box-push-random", "mujoco", m) for m in ("ours", "planning", "flow")}
     assert chosen["box-push-random", "mujoco", "ours"]["success_rate"] == 0.8  # the shipped file
     assert chosen["box-push-random", "mujoco", "planning"]["success_rate"] == 0.85  # under the same executor
     assert chosen["box-push-random", "mujoco", "flow"]["success_rate"] == 0.5  # the newest
-    assert report.bar_plot(rows, tmp_path / "plot.png").stat().st_size > 1000
+    assert report.bar_plot(rows, tmp_path / "plot.png", walking=False).stat().st_size > 1000
 
 
 def test_the_plot_legend_gives_each_method_its_colour_even_where_a_panel_lacks_its_bars(tmp_path, monkeypatch):
@@ -173,7 +173,7 @@ def test_the_plot_legend_gives_each_method_its_colour_even_where_a_panel_lacks_i
     original = matplotlib.figure.Figure.savefig
     monkeypatch.setattr(matplotlib.figure.Figure, "savefig",
                         lambda self, *args, **kwargs: (saved.append(self), original(self, *args, **kwargs))[1])
-    report.bar_plot(rows, tmp_path / "plot.png")
+    report.bar_plot(rows, tmp_path / "plot.png", walking=False)
     legend = saved[0].axes[-1].get_legend()
     assert [text.get_text() for text in legend.get_texts()] == list(report.COVERAGE_METHODS)
     colours = {matplotlib.colors.to_hex(handle.get_facecolor()) for handle in legend.legend_handles}
@@ -251,20 +251,20 @@ def test_report_coverage_names_every_missing_cell_and_ignores_ablations_proxy_an
             base | {"success_rate": 0.7, "task": "multi-push-fixed", "split": "test", "objects_dir": "my_meshes"},
             base | {"success_rate": 0.5, "pose_source": "registration:multi-rpmnet+icp"},
             base | {"success_rate": 0.9, "walk_closer": True}]
-    multi_flow = base | {"method": "flow", "sim": "pybullet", "task": "multi-push-random"}
+    multi_flow = base | {"method": "flow", "sim": "pybullet", "task": "multi-push-random", "ci95": [0.1, 0.95]}
     rows += [multi_flow | {"success_rate": 0.9, "split": "train"}, multi_flow | {"success_rate": 0.3, "split": "test"}]
-    cells = report.coverage(rows)
+    cells = report.coverage(rows, walking=False)
     assert len(cells) == 5 * 2 * 4
     assert [r["success_rate"] for r in cells["box-push-random", "mujoco", "ours"]] == [0.85, 0.55]
     assert cells["box-flip-push", "mujoco", "ours"] == [] and cells["multi-push-fixed", "mujoco", "ours"] == []
-    table = report.coverage_table(rows)
+    table = report.coverage_table(rows, walking=False)
     assert ("| box-push-random | mujoco | 85.0 %; 55.0 % [bpr_prior_7600_policy] | missing | missing | missing |"
             in table)
     assert "| multi-push-random | pybullet | missing | missing | 30.0 % | missing |" in table
     flip_planning = base | {"method": "planning", "task": "box-flip-push", "success_rate": 0.275,
                             "versions": {"legctl": "0.1.4"}}
     assert "| box-flip-push | mujoco | missing | missing | missing | 27.5 % (legctl 0.1.4) |" in report.coverage_table(
-        [flip_planning])
+        [flip_planning], walking=False)
     assert "Missing cells: 38 of 40:" in table
     assert "- box-flip-push, mujoco, ours" in table and "- box-push-random, mujoco, flow" in table
     assert "- multi-push-random, pybullet, flow" not in table
@@ -273,15 +273,21 @@ def test_report_coverage_names_every_missing_cell_and_ignores_ablations_proxy_an
     assert [r["success_rate"] for r in walking["box-push-random", "mujoco", "ours"]] == [0.9]
     assert sum(len(cell) for cell in walking.values()) == 1
     assert report.plotted_rows(rows, walking=True)["box-push-random", "mujoco", "ours"]["success_rate"] == 0.9
-    assert report.plotted_rows(rows)["box-push-random", "mujoco", "ours"]["success_rate"] == 0.85
+    assert report.plotted_rows(rows, walking=False)["box-push-random", "mujoco", "ours"]["success_rate"] == 0.85
+    assert report.plotted_rows(rows)["box-push-random", "mujoco", "ours"]["success_rate"] == 0.9  # eval's default
     assert "Missing cells: 39 of 40:" in report.coverage_table(rows, walking=True)
     for number, row in enumerate(rows):
         (tmp_path / f"row{number}.json").write_text(json.dumps(row))
-    assert report.main([str(tmp_path), "--out", str(tmp_path / "out"), "--walking"]) == 0
+    assert report.main([str(tmp_path), "--out", str(tmp_path / "out")]) == 0  # walking: eval's default
     written = (tmp_path / "out" / "report.md").read_text()
     assert "## Coverage (full fidelity, rows that walk closer)" in written
     assert "| box-push-random | mujoco | 90.0 % (walks closer) | missing | missing | missing |" in written
     assert (tmp_path / "out" / "success_rates.png").is_file()
+    assert report.main([str(tmp_path), "--out", str(tmp_path / "held"), "--no-walking"]) == 0
+    written = (tmp_path / "held" / "report.md").read_text()
+    assert "## Coverage (full fidelity, rows that hold their place)" in written
+    assert ("| box-push-random | mujoco | 85.0 %; 55.0 % [bpr_prior_7600_policy] | missing | missing | missing |"
+            in written)
 
 
 def test_report_tallies_multi_object_results_by_object(tmp_path):

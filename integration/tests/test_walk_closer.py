@@ -12,7 +12,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 import pcpolicy  # noqa: E402
 from legmanip.env import EnvConfig, LegManipEnv  # noqa: E402
-from legmanip.evaluate import reachable_now, run_episodes  # noqa: E402
+from legmanip.evaluate import WALKING_PUSH_REACH_M, acting_mode, reachable_now, run_episodes  # noqa: E402
 from legmanip.executor import walk_to  # noqa: E402
 from legmanip.geometry import invert  # noqa: E402
 
@@ -47,7 +47,7 @@ def test_walk_to_refuses_a_target_that_is_not_finite():
 
 
 def test_walk_closer_brings_a_box_out_of_reach_back_to_the_nominal_place_without_a_step():
-    env = LegManipEnv(EnvConfig(task="box-push-random", fidelity="full", legs=("FL", "FR")))
+    env = LegManipEnv(EnvConfig(task="box-push-random", fidelity="full", legs=("FL", "FR")), render_mode="rgb_array")
     env.reset(seed=1)
     try:
         # Put the box 22 cm further ahead and 15 cm to the right (right of the trunk), out of either foot's reach
@@ -70,6 +70,7 @@ def test_walk_closer_brings_a_box_out_of_reach_back_to_the_nominal_place_without
         assert env.scene.base_pose()[2, 3] > 0.2  # still standing
         assert env._steps == steps_before
         assert env._info(None)["walks"] == 1
+        assert len(env.frames) >= 5 and env.frames[0].shape == (240, 320, 3)  # the demo's video shows the walk
         # the new observation is of the new place, and a contact is reachable again
         assert np.allclose(env.observation.object_points.mean(axis=0)[:2], local[:2], atol=0.06)
         nearest = int(np.argmin(env.observation.object_points[:, 0]))
@@ -113,3 +114,33 @@ def test_reachable_now_accepts_a_near_contact_and_refuses_one_far_ahead(proxy_en
     env._observation = env._observe()
     nearest = int(np.argmin(env.observation.object_points[:, 0]))
     assert not reachable_now(env, pcpolicy.Action(leg="FL", point_index=nearest, motion=np.array([0.3, 0.0, 0.0])))
+
+
+def test_the_default_acting_path_walks_at_full_fidelity_with_the_push_reach_test_and_never_at_proxy():
+    assert acting_mode("full", None, ()) == (True, (("push_reach_m", WALKING_PUSH_REACH_M),))
+    kept = (("contact_standoff_m", 0.023), ("push_reach_m", 0.02))
+    assert acting_mode("full", None, kept) == (True, kept)  # a run's own push reach stands
+    assert acting_mode("full", True, (("contact_standoff_m", 0.023),)) == (
+        True, (("contact_standoff_m", 0.023), ("push_reach_m", WALKING_PUSH_REACH_M)))
+    assert acting_mode("full", False, kept[:1]) == (False, kept[:1])  # --no-walk-closer: as before 0.1.41
+    assert acting_mode("proxy", None, ()) == (False, ())
+    assert acting_mode("proxy", False, ()) == (False, ())
+    with pytest.raises(ValueError, match="needs --fidelity full"):
+        acting_mode("proxy", True, ())
+    with pytest.raises(ValueError, match="unknown fidelity"):
+        acting_mode("fast", None, ())
+
+
+def test_eval_records_its_acting_mode_and_refuses_walking_at_proxy_fidelity(tmp_path):
+    import json
+
+    from legmanip import evaluate
+
+    out = tmp_path / "eval.json"
+    assert evaluate.main(["--task", "box-push-fixed", "--method", "planning", "--fidelity", "proxy", "--episodes",
+                          "1", "--json", "--out", str(out)]) == 0
+    result = json.loads(out.read_text())
+    assert result["walk_closer"] is False and "push_reach_m" not in (result["executor_overrides"] or {})
+    assert result["executor"]["push_reach_m"] == 0.0
+    with pytest.raises(SystemExit):
+        evaluate.main(["--task", "box-push-fixed", "--method", "planning", "--fidelity", "proxy", "--walk-closer"])

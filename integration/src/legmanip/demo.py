@@ -21,11 +21,13 @@ import numpy as np
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
 from legmanip.evaluate import (
+    acting_mode,
     acting_stack,
     bundled_acting_settings,
     bundled_checkpoint,
     bundled_checkpoint_of_run,
     make_policy,
+    reachable_now,
     reset_to_episode,
 )
 from legmanip.methods import method_legs
@@ -105,10 +107,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=Path("out"))
     parser.add_argument("--no-reach-filter", action="store_true",
                         help="act on the critic map's top pair even where the leg cannot reach it")
+    parser.add_argument("--walk-closer", action=argparse.BooleanOptionalAction, default=None,
+                        help="walk closer where the chosen contact is out of reach, as `legmanip eval` (default: on "
+                             "at full fidelity, with its push-reach test; off at proxy fidelity)")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args(argv)
     if args.episode < 0:
         parser.error(f"--episode must be >= 0, got {args.episode}")
+    if args.walk_closer and args.fidelity != "full":
+        parser.error("--walk-closer needs --fidelity full (the proxy holds the trunk: nothing walks)")
     started = time.perf_counter()
 
     # The policy: the bundled learned one, else the planning baseline (said plainly)
@@ -120,22 +127,34 @@ def main(argv: list[str] | None = None) -> int:
     # A bundled policy acts with the executor settings and shield its record says it was measured with, as in eval
     executor_overrides, tip_shield = bundled_acting_settings(bundled_checkpoint_of_run(args.task, method,
                                                                                       args.checkpoint))
+    walk_closer, executor_overrides = acting_mode(args.fidelity, args.walk_closer, executor_overrides)
     config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(method),
                        executor_overrides=executor_overrides)
     learned = make_policy(method, args.task, checkpoint, args.seed, config.executor_config().motion_scale_m)
 
-    # One episode, recording frames during every primitive
+    # One episode, recording frames during every primitive and walk
     env = LegManipEnv(config, render_mode="rgb_array")
     stack = acting_stack(learned, method, env, tip_shield=tip_shield, reach_filter=not args.no_reach_filter)
     policy = stack.policy
     obs, info, _ = reset_to_episode(env, args.seed, args.episode)
     frames = [env.sim.render(320, 240)]
     figure = None
-    steps, flows = 0, [info["mean_flow_m"]]
+    steps, walks, walked, flows = 0, 0, False, [info["mean_flow_m"]]
     done = info["is_success"]
     while not done:
         observation = pcpolicy.Observation.from_dict(obs)
         action = policy.act(observation)
+        if walk_closer and not walked and not reachable_now(env, action):
+            # Walk closer and choose again, as `legmanip eval`
+            walk = env.walk_closer()
+            frames.extend(env.frames)
+            walks, walked = walks + 1, True
+            if walk["fell"] or walk["lost_sight"]:
+                info = info | {"is_success": False, "mean_flow_m": env.mean_flow()}  # the episode ends here
+                break
+            obs = env.observation.to_dict()
+            continue
+        walked = False
         if figure is None:
             # the map the policy acted on: under the shield, the pairs it rules out are -inf
             q_map = stack.scorer.critic_map(observation) if stack.scorer is not None else None
@@ -156,6 +175,7 @@ def main(argv: list[str] | None = None) -> int:
         "seed": args.seed, "episode": args.episode,
         "reach_filter": isinstance(policy, ReachabilityFilter),
         "executor_overrides": dict(executor_overrides), "tip_shield": tip_shield,
+        "walk_closer": walk_closer, "walks": walks,
         "success": bool(info["is_success"]), "final_flow_m": round(float(info["mean_flow_m"]), 4),
         "flow_per_step_m": [round(float(f), 4) for f in flows], "steps": steps,
         "artifacts": [str(video)] + ([str(figure)] if figure else []),

@@ -189,7 +189,7 @@ class LegManipEnv(gym.Env):
         self._relative_goal_base: np.ndarray | None = None  # the pose source's T_goal_current at the last observation
         self._steps = 0
         self._walks = 0
-        self.frames: list[np.ndarray] = []  # RGB frames of the last primitive (render_mode='rgb_array')
+        self.frames: list[np.ndarray] = []  # RGB frames of the last primitive or walk (render_mode='rgb_array')
 
     # ----------------------------------------------------------------- accessors
     @property
@@ -249,7 +249,8 @@ class LegManipEnv(gym.Env):
         again (paper: "If the object is out of reach, the controller moves the robot closer"). Not a step: the
         step count and the goal stay. Returns legmanip.executor.walk_to's record with `lost_sight` (the object left
         the camera's view: the observation is then the last one, and nothing more can be done this episode) and
-        `object_base_before` (m). ValueError at proxy fidelity (the held trunk cannot walk)."""
+        `object_base_before` (m); `frames` then holds the walk's (render_mode 'rgb_array'). ValueError at proxy
+        fidelity (the held trunk cannot walk)."""
         self._require_episode()
         if self.config.fidelity != "full":
             raise ValueError(f"walk_closer needs the full-fidelity robot; this env is {self.config.fidelity!r}")
@@ -259,7 +260,8 @@ class LegManipEnv(gym.Env):
         if "FR" in self.config.legs and ("FL" not in self.config.legs or local[1] < 0.0):
             nominal[1] = -nominal[1]  # ahead of FR, the mirror place
         target = stand_pose_for(estimate[:2, 3], yaw_of(base[:3, :3]), nominal)
-        walk = walk_to(self.scene, target, WALK_SETTLE_S)
+        self.frames = []
+        walk = walk_to(self.scene, target, WALK_SETTLE_S, frames=self.frames if self.render_mode else None)
         self._walks += 1
         walk |= {"object_base_before": np.round(local, 4).tolist(), "lost_sight": False}
         if not walk["fell"]:

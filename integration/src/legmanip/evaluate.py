@@ -122,6 +122,28 @@ def bundled_acting_settings(checkpoint: Path | None) -> tuple[tuple[tuple[str, o
 #: The bundled-checkpoint variant that `legmanip eval --lateral-offset` asks for first.
 LATERAL_VARIANT = "lateral"
 
+# The default acting path at full fidelity walks closer (the paper's Walking state) where the chosen contact fails
+# the reach test, and that test also asks for the push this far (m) past the contact: session 40 measured the pair
+# (multi-push-random 282 -> 304 of 400 episodes; 0.02 and 0.03 m were no better than 0.01).
+WALKING_PUSH_REACH_M = 0.01
+
+
+def acting_mode(fidelity: str, walk_closer: bool | None,
+                executor_overrides: tuple[tuple[str, object], ...]) -> tuple[bool, tuple[tuple[str, object], ...]]:
+    """Returns (walk_closer, executor_overrides) of a run: `walk_closer` None means the default, which walks at
+    full fidelity and never at proxy fidelity (the held trunk cannot walk); a run that walks gets
+    `push_reach_m=WALKING_PUSH_REACH_M` unless its overrides set push_reach_m. ValueError for walking at proxy
+    fidelity or an unknown fidelity."""
+    if fidelity not in ("full", "proxy"):
+        raise ValueError(f"unknown fidelity {fidelity!r}; expected 'full' or 'proxy'")
+    if walk_closer and fidelity != "full":
+        raise ValueError("walking closer needs --fidelity full (the proxy holds the trunk: nothing walks)")
+    walks = fidelity == "full" if walk_closer is None else bool(walk_closer)
+    overrides = dict(executor_overrides)
+    if walks and "push_reach_m" not in overrides:
+        overrides["push_reach_m"] = WALKING_PUSH_REACH_M
+    return walks, tuple(overrides.items())
+
 
 def make_policy(method: str, task: str, checkpoint: str | Path | None, seed: int, motion_scale_m: float):
     """Returns an object with `act(Observation) -> Action` for a method; unknown methods and missing
@@ -381,12 +403,14 @@ def main(argv: list[str] | None = None) -> int:
                         help="with --rerank: how many reachable pairs the candidates hold besides the pick at half "
                              "motion (legmanip.lookahead.lookahead_candidates; default 6, or a bundled ranker's "
                              "card's acts_with)")
-    parser.add_argument("--walk-closer", action="store_true",
-                        help="full fidelity: where the chosen contact is out of the leg's reach, walk closer first "
-                             "(the paper's Walking state; not a step) and choose again, at most once a step; "
-                             "recorded in the JSON, and the report keeps such rows apart. With --executor "
-                             "push_reach_m=0.01 the reach test also refuses contacts whose push the workspace would "
-                             "stop short of the object, so the robot walks there too")
+    parser.add_argument("--walk-closer", action=argparse.BooleanOptionalAction, default=None,
+                        help="where the chosen contact is out of the leg's reach, walk closer first (the paper's "
+                             "Walking state; not a step) and choose again, at most once a step. Default: on at full "
+                             "fidelity, where the reach test then also asks for the push 1 cm past the contact "
+                             "(--executor push_reach_m=0.01, unless set), so that the robot walks to a contact whose "
+                             "push the workspace would stop short of the object; off at proxy fidelity. "
+                             "--no-walk-closer holds the robot's place (every result before legmanip 0.1.41 that "
+                             "does not say it walked). Recorded in the JSON; the report keeps the modes apart")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
     parser.add_argument("--progress", action="store_true")
@@ -441,6 +465,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("--rerank-gate, --rerank-caution and --rerank-pairs act only with a ranker (--rerank; none "
                      "acts by default on this run)")
     executor_overrides = tuple((dict(acting_executor) | dict(executor_overrides)).items())
+    walk_closer, executor_overrides = acting_mode(args.fidelity, args.walk_closer, executor_overrides)
     tip_shield = args.tip_shield or (acting_shield and args.method in SHIELDED_METHODS)
     config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(args.method),
                        task_overrides=tuple(overrides.items()), executor_overrides=executor_overrides,
@@ -468,7 +493,7 @@ def main(argv: list[str] | None = None) -> int:
                                                      ("n_pairs", args.rerank_pairs)) if value is not None}
         policy = RankedChoice(policy, env, load_rankers(ranker_path), **settings)
     outcomes = run_episodes(env, policy, args.episodes, args.seed, progress=args.progress,
-                            walk_closer=args.walk_closer)
+                            walk_closer=walk_closer)
     env.close()
     filtered = isinstance(policy, ReachabilityFilter)
     result = summarise(outcomes, task=args.task, method=args.method, sim=args.sim, fidelity=args.fidelity,
@@ -481,7 +506,7 @@ def main(argv: list[str] | None = None) -> int:
                        lateral_offset_m=list(args.lateral_offset) if args.lateral_offset else None,
                        task_overrides=dict(task_overrides) or None, start_phase=args.start_phase or None,
                        start_checkpoint=args.start_checkpoint or None,
-                       reach_filter=filtered or ranker_path is not None, walk_closer=args.walk_closer,
+                       reach_filter=filtered or ranker_path is not None, walk_closer=walk_closer,
                        reach_filter_stats=policy.stats() if filtered else None,
                        rerank=None if ranker_path is None else {
                            "ranker_file": str(ranker_path), "ranker_sha256": _sha256(ranker_path),

@@ -382,7 +382,7 @@ class FullExecutor(_ReachabilityMixin):
             foot_path_world=np.array(path), phase_start_s=phase_start, reason=detail)
 
 
-def walk_to(scene, target: tuple[float, float, float], settle_s: float = 0.3) -> dict:
+def walk_to(scene, target: tuple[float, float, float], settle_s: float = 0.3, frames: list | None = None) -> dict:
     """Walks the robot of a full-fidelity scene (legctl's Walking state) to `target` (x, y, yaw; world frame, m,
     rad) and returns what happened: the event ("done", "timeout" or "fell"), `fell`, the FSM state, the sim time
     taken (s), the position and yaw errors at the end (m, rad) and the object's xy in the base frame then (m).
@@ -390,7 +390,8 @@ def walk_to(scene, target: tuple[float, float, float], settle_s: float = 0.3) ->
     legctl ends the walk itself: at the target's tolerance, or stalled within a few centimetres of it, or at its
     timeout, after which the trot is stopped with stand(). The function returns only with the FSM back in QP Stand
     (or fallen), after `settle_s` (s) more of QP stand unless it fell. ValueError for a scene no full executor
-    prepared (the proxy holds the trunk; nothing walks).
+    prepared (the proxy holds the trunk; nothing walks). `frames`: a list to append RGB frames of the walk to
+    (320 x 240, every 40 sim steps, as the primitives record theirs).
     """
     controller = scene.executor_state.get("controller")
     if controller is None:
@@ -406,8 +407,10 @@ def walk_to(scene, target: tuple[float, float, float], settle_s: float = 0.3) ->
     controller.walk_to(*target)
     limit = int(round((controller.config.walk_timeout + 5.0) / sim.dt))
     kind, stop_requested = "timeout", False
-    for _ in range(limit):
+    for k in range(limit):
         sim.step(controller.step(to_controller_state(sim.state())))
+        if frames is not None and k % 40 == 0:
+            frames.append(sim.render(320, 240))
         event = controller.poll_event()
         if event is not None and event.kind == "fell":
             kind = "fell"

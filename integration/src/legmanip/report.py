@@ -209,13 +209,14 @@ def markdown_table(results: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def coverage(results: list[dict], walking: bool = False) -> dict[tuple[str, str, str], list[dict]]:
+def coverage(results: list[dict], walking: bool = True) -> dict[tuple[str, str, str], list[dict]]:
     """Returns the full-fidelity rows of each (task, sim, method) cell of the paper's comparison; a cell with no
     row maps to []. Left out: lateral-offset ablations, multi-object rows not on the held-out objects, and rows on
     another object directory or with changed task settings (they are not the paper's task), rows with a start
     phase (another method acted first), rows whose goal flow came from the camera (the paper's simulation
-    results use the simulator's poses), and the rows of the other acting mode: the comparison keeps one, the
-    rows that did not walk closer or, with `walking`, those that did (`eval --walk-closer`)."""
+    results use the simulator's poses), and the rows of the other acting mode: the comparison keeps one, with
+    `walking` (the default, as `legmanip eval`'s at full fidelity since legmanip 0.1.41) the rows that walked
+    closer, else those that held their place (`eval --no-walk-closer`, and every row before 0.1.39)."""
     cells: dict[tuple[str, str, str], list[dict]] = {
         (task, sim, method): [] for task in TASK_NAMES for sim in COVERAGE_SIMS for method in COVERAGE_METHODS}
     for r in results:
@@ -234,7 +235,7 @@ def _version_note(result: dict) -> str:
     return f" (legctl {result['versions']['legctl']})" if "legctl" in result.get("versions", {}) else ""
 
 
-def coverage_table(results: list[dict], walking: bool = False) -> str:
+def coverage_table(results: list[dict], walking: bool = True) -> str:
     """Returns a Markdown matrix of the comparison's cells: each cell's full-fidelity success rates (policy tag in
     brackets where it was not the bundled policy; the legctl version where the result records it), or "missing";
     then the list of missing cells. `walking`: the comparison of the rows that walked closer (coverage)."""
@@ -323,7 +324,7 @@ def acts_with_shipped_file(result: dict) -> bool:
             and file_of_result(name, result, history) == history[name][-1]["sha256"])
 
 
-def plotted_rows(results: list[dict], walking: bool = False) -> dict[tuple[str, str, str], dict]:
+def plotted_rows(results: list[dict], walking: bool = True) -> dict[tuple[str, str, str], dict]:
     """Returns the row each (task, sim, method) cell of the comparison plots, for the cells with any row.
 
     ours: a row of the policy that ships now (acts_with_shipped_file), else of a bundled policy, else any. Every
@@ -352,7 +353,7 @@ def plotted_rows(results: list[dict], walking: bool = False) -> dict[tuple[str, 
     return chosen
 
 
-def plotted_rows_table(results: list[dict], walking: bool = False) -> str:
+def plotted_rows_table(results: list[dict], walking: bool = True) -> str:
     """Returns a Markdown list of the row behind each bar of the plot (plotted_rows(results, walking)), with its
     label."""
     lines = ["| task | sim | method | plotted row | success |", "|---|---|---|---|---|"]
@@ -363,7 +364,7 @@ def plotted_rows_table(results: list[dict], walking: bool = False) -> str:
     return "\n".join(lines) + "\n"
 
 
-def bar_plot(results: list[dict], path: Path, walking: bool = False) -> Path:
+def bar_plot(results: list[dict], path: Path, walking: bool = True) -> Path:
     """Writes a grouped bar plot like the paper's Fig. 6: success rate at full fidelity by task (groups) and method
     (bars), one panel per simulator, one row per bar (plotted_rows(results, walking); the table lists them all)."""
     import matplotlib
@@ -392,7 +393,7 @@ def bar_plot(results: list[dict], path: Path, walking: bool = False) -> Path:
             ax.bar(xs, heights, width, yerr=errors, capsize=2, label=method, color=colours[j % len(colours)])
         ax.set_xticks(range(len(TASK_NAMES)), TASK_NAMES, rotation=20, ha="right")
         ax.set_ylim(0, 105)
-        ax.set_title(f"{sim}, full fidelity" + (", walks closer" if walking else ""))
+        ax.set_title(f"{sim}, full fidelity, " + ("walks closer" if walking else "holds its place"))
         if not any(key[1] == sim for key in chosen):
             ax.text(0.5, 0.5, "no full-fidelity rows of the comparison", transform=ax.transAxes, ha="center")
     axes[0][0].set_ylabel("success rate (%), 95 % Wilson intervals")
@@ -412,13 +413,15 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="legmanip report", description=__doc__)
     parser.add_argument("inputs", nargs="+", type=Path, help="eval JSON files or directories of them")
     parser.add_argument("--out", type=Path, default=Path("out"))
-    parser.add_argument("--walking", action="store_true",
-                        help="compare (coverage, plotted rows, plot) the rows that walked closer (eval --walk-closer) "
-                             "instead of those that did not; the full table lists every row either way")
+    parser.add_argument("--walking", action=argparse.BooleanOptionalAction, default=True,
+                        help="compare (coverage, plotted rows, plot) the rows that walked closer, eval's default at "
+                             "full fidelity (default), or with --no-walking those that held their place (eval "
+                             "--no-walk-closer, and every row before legmanip 0.1.39); the full table lists every "
+                             "row either way")
     args = parser.parse_args(argv)
     results = load_results(args.inputs)
     args.out.mkdir(parents=True, exist_ok=True)
-    mode = ", rows that walk closer" if args.walking else ""
+    mode = ", rows that walk closer" if args.walking else ", rows that hold their place"
     table = (markdown_table(results) + f"\n## Coverage (full fidelity{mode})\n\n"
              + coverage_table(results, args.walking))
     table += f"\n## Plotted rows (success_rates.png{mode})\n\n" + plotted_rows_table(results, args.walking)
