@@ -47,7 +47,8 @@ def test_walk_to_refuses_a_target_that_is_not_finite():
 
 
 def test_walk_closer_brings_a_box_out_of_reach_back_to_the_nominal_place_without_a_step():
-    env = LegManipEnv(EnvConfig(task="box-push-random", fidelity="full", legs=("FL", "FR")), render_mode="rgb_array")
+    env = LegManipEnv(EnvConfig(task="box-push-random", fidelity="full", legs=("FL", "FR"), walk_heading="keep"),
+                      render_mode="rgb_array")
     env.reset(seed=1)
     try:
         # Put the box 22 cm further ahead and 15 cm to the right (right of the trunk), out of either foot's reach
@@ -61,9 +62,12 @@ def test_walk_closer_brings_a_box_out_of_reach_back_to_the_nominal_place_without
         assert not any(env.reachable_actions(leg, np.array([nearest]), push_ahead)[0] for leg in ("FL", "FR"))
         steps_before = env._steps
 
+        heading = env.scene.base_pose()[:3, :3]
         walk = env.walk_closer()
 
         assert not walk["fell"] and not walk["lost_sight"] and walk["fsm_state"] == "qp_stand"
+        assert walk["heading"] == "kept" and walk["waypoints"] == 1
+        assert np.allclose(env.scene.base_pose()[:3, :3], heading, atol=0.06)  # heading kept
         local = (invert(env.scene.base_pose()) @ env.scene.object_pose())[:3, 3]
         # the box was right of the trunk's axis after the move: the walk puts it ahead of FR
         assert local[:2] == pytest.approx([env.task.object_xy[0], -env.task.object_xy[1]], abs=0.04)
@@ -142,5 +146,42 @@ def test_eval_records_its_acting_mode_and_refuses_walking_at_proxy_fidelity(tmp_
     result = json.loads(out.read_text())
     assert result["walk_closer"] is False and "push_reach_m" not in (result["executor_overrides"] or {})
     assert result["executor"]["push_reach_m"] == 0.0
+    assert result["walk_heading"] is None  # nothing walked
     with pytest.raises(SystemExit):
         evaluate.main(["--task", "box-push-fixed", "--method", "planning", "--fidelity", "proxy", "--walk-closer"])
+    with pytest.raises(SystemExit):  # a heading for walks that never come
+        evaluate.main(["--task", "box-push-fixed", "--method", "planning", "--fidelity", "proxy",
+                       "--walk-heading", "goal"])
+
+
+def test_an_unknown_walk_heading_is_refused():
+    with pytest.raises(ValueError, match="unknown walk_heading"):
+        EnvConfig(walk_heading="sideways")
+
+
+def test_a_walk_round_an_object_past_its_goal_ends_with_the_goal_ahead_of_it():
+    env = LegManipEnv(EnvConfig(task="box-push-random", fidelity="full", legs=("FL", "FR")))
+    env.reset(seed=2)
+    try:
+        # Put the box 25 cm past its goal along the trunk's axis: out of reach, its goal behind it
+        base = env.scene.base_pose()
+        goal_local = (invert(base) @ env.scene.goal_pose)[:3, 3]
+        moved = env.scene.object_pose()
+        moved[:2, 3] = (base @ np.append(goal_local + np.array([0.25, 0.0, 0.0]), 1.0))[:2]
+        env.scene.sim.set_object_pose(env.scene.object_name, moved)
+        env._observation = env._observe()
+
+        walk = env.walk_closer()
+
+        assert walk["heading"] == "round" and walk["waypoints"] >= 4
+        assert not walk["fell"] and not walk["lost_sight"] and walk["fsm_state"] == "qp_stand"
+        after = env.scene.base_pose()
+        assert after[2, 3] > 0.2  # still standing
+        object_local = (invert(after) @ env.scene.object_pose())[:3, 3]
+        goal_local = (invert(after) @ env.scene.goal_pose)[:3, 3]
+        # the box at a front foot's nominal place, its goal ahead of it now, as at an episode's start
+        assert abs(object_local[0] - env.task.object_xy[0]) < 0.04
+        assert abs(abs(object_local[1]) - env.task.object_xy[1]) < 0.04
+        assert goal_local[0] - object_local[0] > 0.2 and abs(goal_local[1] - object_local[1]) < 0.04
+    finally:
+        env.close()

@@ -175,7 +175,7 @@ def main(argv: list[str] | None = None) -> int:
         "seed": args.seed, "episode": args.episode,
         "reach_filter": isinstance(policy, ReachabilityFilter),
         "executor_overrides": dict(executor_overrides), "tip_shield": tip_shield,
-        "walk_closer": walk_closer, "walks": walks,
+        "walk_closer": walk_closer, "walk_heading": config.walk_heading if walk_closer else None, "walks": walks,
         "success": bool(info["is_success"]), "final_flow_m": round(float(info["mean_flow_m"]), 4),
         "flow_per_step_m": [round(float(f), 4) for f in flows], "steps": steps,
         "artifacts": [str(video)] + ([str(figure)] if figure else []),

@@ -18,7 +18,7 @@ import legsim
 import pcpolicy
 from legmanip.executor import ExecutorConfig, PrimitiveResult, make_executor, to_controller_state, walk_to
 from legmanip.flow import mean_flow, residual_tilt_deg
-from legmanip.geometry import invert, stand_pose_for, yaw_of
+from legmanip.geometry import invert, yaw_of
 from legmanip.perception import (
     PerceptionConfig,
     PerceptionError,
@@ -28,6 +28,7 @@ from legmanip.perception import (
 )
 from legmanip.scene import EpisodeScene, build_episode_scene
 from legmanip.tasks import TaskConfig, sample_episode, task_config
+from legmanip.walk_plan import WALK_HEADINGS, WalkPlan, goal_facing_walk, kept_heading_stand
 from pcpolicy import spaces as pc_spaces
 
 START_PHASES = ("", "planning-flip", "policy-flip")
@@ -75,8 +76,15 @@ class EnvConfig:
     # and at the new one, the goal, the object's model points and the step's penalty, from which
     # legmanip.relabel recomputes the step under another goal (hindsight relabelling in training).
     relabel_info: bool = False
+    # How a walk closer (walk_closer) heads: "goal", along the object's way to its goal, so that the goal lies ahead
+    # of the object as at the start (session 42, against "keep" on seeds no earlier session chose anything on:
+    # box-flip-push 87 -> 99 of 120, multi-push-random 97 -> 98 of 120, no episode lost); "keep", the robot's heading
+    # (every walk before legmanip 0.1.42).
+    walk_heading: str = "goal"
 
     def __post_init__(self):
+        if self.walk_heading not in WALK_HEADINGS:
+            raise ValueError(f"unknown walk_heading {self.walk_heading!r}; expected one of {WALK_HEADINGS}")
         if not (np.isfinite(self.step_cost) and self.step_cost >= 0.0):
             raise ValueError(f"step_cost must be a finite reward >= 0, got {self.step_cost}")
         if self.start_phase not in START_PHASES:
@@ -245,25 +253,39 @@ class LegManipEnv(gym.Env):
 
     def walk_closer(self) -> dict:
         """Walks the robot (legctl's Walking state; full fidelity) to the pose that puts the object, where the pose
-        source last saw it, at the task's nominal place ahead of the nearer front foot, heading kept, and observes
-        again (paper: "If the object is out of reach, the controller moves the robot closer"). Not a step: the
-        step count and the goal stay. Returns legmanip.executor.walk_to's record with `lost_sight` (the object left
-        the camera's view: the observation is then the last one, and nothing more can be done this episode) and
-        `object_base_before` (m); `frames` then holds the walk's (render_mode 'rgb_array'). ValueError at proxy
-        fidelity (the held trunk cannot walk)."""
+        source last saw it, at the task's nominal place ahead of a front foot that may push, and observes again
+        (paper: "If the object is out of reach, the controller moves the robot closer"). EnvConfig.walk_heading
+        "goal": the robot ends heading along the object's way to its goal, going round the object first where the
+        turn is large (legmanip.walk_plan.goal_facing_walk); "keep": heading kept. Not a step: the step count and
+        the goal stay. Returns legmanip.executor.walk_to's record of the last leg of the walk with `lost_sight`
+        (the object left the camera's view: the observation is then the last one, and nothing more can be done
+        this episode), `object_base_before` (m), `heading` (WalkPlan.heading) and `waypoints` (how many walk_to
+        legs); `frames` then holds the walk's (render_mode 'rgb_array'). ValueError at proxy fidelity (the held
+        trunk cannot walk)."""
         self._require_episode()
         if self.config.fidelity != "full":
             raise ValueError(f"walk_closer needs the full-fidelity robot; this env is {self.config.fidelity!r}")
         base, estimate = self.scene.base_pose(), self.object_pose_estimate()
         local = (invert(base) @ estimate)[:2, 3]
-        nominal = np.array(self.task.object_xy, dtype=float)  # ahead of FL (y > 0)
-        if "FR" in self.config.legs and ("FL" not in self.config.legs or local[1] < 0.0):
-            nominal[1] = -nominal[1]  # ahead of FR, the mirror place
-        target = stand_pose_for(estimate[:2, 3], yaw_of(base[:3, :3]), nominal)
+        nominal = tuple(float(v) for v in self.task.object_xy)  # ahead of FL (y > 0); FR's is its mirror
+        places = [p for leg, p in (("FL", nominal), ("FR", (nominal[0], -nominal[1]))) if leg in self.config.legs]
+        object_xy, base_xy, base_yaw = estimate[:2, 3], base[:2, 3], yaw_of(base[:3, :3])
+        if self.config.walk_heading == "goal":
+            plan = goal_facing_walk(object_xy, self.scene.goal_pose[:2, 3], base_xy, base_yaw, places)
+        else:
+            plan = WalkPlan((kept_heading_stand(object_xy, base_xy, base_yaw, places),), "kept")
+
+        # Walk each leg of the plan; QP stand settles only after the last
         self.frames = []
-        walk = walk_to(self.scene, target, WALK_SETTLE_S, frames=self.frames if self.render_mode else None)
+        for i, target in enumerate(plan.waypoints):
+            last = i == len(plan.waypoints) - 1
+            walk = walk_to(self.scene, target, WALK_SETTLE_S if last else 0.0,
+                           frames=self.frames if self.render_mode else None)
+            if walk["fell"]:
+                break
         self._walks += 1
-        walk |= {"object_base_before": np.round(local, 4).tolist(), "lost_sight": False}
+        walk |= {"object_base_before": np.round(local, 4).tolist(), "lost_sight": False, "heading": plan.heading,
+                 "waypoints": len(plan.waypoints)}
         if not walk["fell"]:
             try:
                 self._observation = self._observe()

@@ -42,6 +42,7 @@ from legmanip.reach_map import ReachGrid, ReachMapConstraint, ReachMasked, reach
 from legmanip.report import wilson_interval
 from legmanip.tasks import episodes, parse_task_overrides
 from legmanip.tip_shield import TipShield
+from legmanip.walk_plan import WALK_HEADINGS
 
 CHECKPOINT_DIR = Path(__file__).parent / "checkpoints"
 RERANKED_METHODS = ("ours",)  # what legmanip.rerank's candidates are drawn from: the critic map
@@ -411,12 +412,20 @@ def main(argv: list[str] | None = None) -> int:
                              "push the workspace would stop short of the object; off at proxy fidelity. "
                              "--no-walk-closer holds the robot's place (every result before legmanip 0.1.41 that "
                              "does not say it walked). Recorded in the JSON; the report keeps the modes apart")
+    parser.add_argument("--walk-heading", default=None, choices=WALK_HEADINGS,
+                        help="how a walk closer heads: 'goal' (default), along the object's way to its goal, going "
+                             "round the object first where the turn is large, so that the goal lies ahead of the "
+                             "object as at the start; 'keep', the robot's heading (every walk before legmanip "
+                             "0.1.42). Recorded in the JSON (walk_heading) where the run walks")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
     parser.add_argument("--progress", action="store_true")
     args = parser.parse_args(argv)
     if args.walk_closer and args.fidelity != "full":
         parser.error("--walk-closer needs --fidelity full (the proxy holds the trunk: nothing walks)")
+    if args.walk_heading is not None and (args.walk_closer is False or args.fidelity != "full"):
+        parser.error("--walk-heading sets how a walk closer heads; this run does not walk (--no-walk-closer or "
+                     "proxy fidelity)")
     user_constraint, constraint_settings = plugged_in_constraint(parser, args)
     if args.tip_shield and tip_shield_error(args.method):
         parser.error(tip_shield_error(args.method))
@@ -470,7 +479,8 @@ def main(argv: list[str] | None = None) -> int:
     config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(args.method),
                        task_overrides=tuple(overrides.items()), executor_overrides=executor_overrides,
                        pose_source=args.pose_source, start_phase=args.start_phase,
-                       start_checkpoint=args.start_checkpoint)
+                       start_checkpoint=args.start_checkpoint,
+                       **({"walk_heading": args.walk_heading} if args.walk_heading else {}))
     env = LegManipEnv(config)
     policy = make_policy(args.method, args.task, args.checkpoint or bundled, args.seed,
                          env.executor_config.motion_scale_m)
@@ -507,6 +517,7 @@ def main(argv: list[str] | None = None) -> int:
                        task_overrides=dict(task_overrides) or None, start_phase=args.start_phase or None,
                        start_checkpoint=args.start_checkpoint or None,
                        reach_filter=filtered or ranker_path is not None, walk_closer=walk_closer,
+                       walk_heading=config.walk_heading if walk_closer else None,
                        reach_filter_stats=policy.stats() if filtered else None,
                        rerank=None if ranker_path is None else {
                            "ranker_file": str(ranker_path), "ranker_sha256": _sha256(ranker_path),
