@@ -31,6 +31,7 @@ python $r/facing/pair.py > $r/facing/pairs.txt
 bash $r/default42/run_seeds.sh
 bash $r/default42/run_pybullet.sh
 bash $r/default42/run_baselines.sh
+bash $r/default42/run_pybullet_baselines.sh
 python $r/default42/pair.py > $r/default42/pairs.txt
 python $r/flip/flip_probe.py --task box-flip-push --method ours --seed 0 --episodes 40 --json \
   --out $r/flip42/probe_flip_seed0.json 2> $r/flip42/probe_flip_seed0.log

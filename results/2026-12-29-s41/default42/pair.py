@@ -1,6 +1,6 @@
 """Pairs each legmanip 0.1.42 default run (evals/d42_*, walks facing the goal) with the same cell under 0.1.41 (walks
-keeping the heading; session 40's files) on the same episodes: wins, episodes each side wins alone, McNemar's p,
-walks, falls, mean final flow. Missing runs are skipped.
+keeping the heading; session 40's files, and for the PyBullet baselines ../pybullet/evals/) on the same episodes:
+wins, episodes each side wins alone, McNemar's p, walks, falls, mean final flow. Missing runs are skipped.
 
     python results/2026-12-29-s41/default42/pair.py
 """
@@ -24,11 +24,16 @@ CELLS = {
     "box-push-random__ours__right": S40 / "items" / "wr_box-push-random__ours__right.json",
     "box-push-random__ours-left-leg__right": S40 / "items" / "wr_box-push-random__ours-left-leg__right.json",
     "box-push-random__ours__pybullet": S40 / "evals" / "wr_box-push-random_ours_pybullet_seed0.json",
+    **{f"{task}__ours__pybullet": HERE.parent / "pybullet" / "evals" / f"wr_{task}__ours__pybullet.json"
+       for task in ("multi-push-fixed", "box-push-fixed")},
     **{f"{task}__ours__mujoco_seed{s}": S40 / "evals" / f"wr_{task}_ours_seed{s}.json"
        for task, seeds in (("box-flip-push", range(1, 11)), ("multi-push-random", range(1, 5)),
                            ("multi-push-fixed", range(1, 5))) for s in seeds},
     **{f"{task}__{method}__mujoco": S40 / "baselines" / f"wr_{task}__{method}__mujoco.json"
        for task in ("box-flip-push", "multi-push-random", "multi-push-fixed", "box-push-fixed")
+       for method in ("planning", "flow", "random-location")},
+    **{f"{task}__{method}__pybullet": HERE.parent / "pybullet" / "evals" / f"wr_{task}__{method}__pybullet.json"
+       for task in ("box-push-random", "box-flip-push", "multi-push-random", "multi-push-fixed", "box-push-fixed")
        for method in ("planning", "flow", "random-location")},
     **{f"{task}__ours__pybullet_seed{s}": S40 / "evals" / f"wr_{task}_ours_pybullet_seed{s}.json"
        for task, seeds in (("box-flip-push", range(3)), ("multi-push-random", range(2))) for s in seeds},
