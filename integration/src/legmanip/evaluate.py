@@ -480,7 +480,7 @@ def main(argv: list[str] | None = None) -> int:
                        task_overrides=tuple(overrides.items()), executor_overrides=executor_overrides,
                        pose_source=args.pose_source, start_phase=args.start_phase,
                        start_checkpoint=args.start_checkpoint,
-                       **({"walk_heading": args.walk_heading} if args.walk_heading else {}))
+                       walk_heading=args.walk_heading or EnvConfig.walk_heading)
     env = LegManipEnv(config)
     policy = make_policy(args.method, args.task, args.checkpoint or bundled, args.seed,
                          env.executor_config.motion_scale_m)
