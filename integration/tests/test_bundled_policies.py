@@ -83,6 +83,23 @@ def test_a_bundled_policy_acts_with_the_settings_its_record_names(tmp_path):
         bundled_acting_settings(path)
 
 
+def test_a_bundled_policy_recentres_only_where_its_record_says_so(tmp_path):
+    """`acts_with.recentre_m`: the flip policy's record re-centres at 10 cm where the run walks; no other bundled
+    policy re-centres; a bad value is named."""
+    from legmanip.evaluate import bundled_recentre_m, recentring
+
+    for path in BUNDLED:
+        expected = 0.1 if path.name == "box-flip-push__ours.pt" else None
+        assert bundled_recentre_m(path) == expected, path.name
+    assert recentring(True, None, bundled_recentre_m(CHECKPOINT_DIR / "box-flip-push__ours.pt")) == 0.1
+    assert bundled_recentre_m(None) is None
+    path = tmp_path / "box-flip-push__ours.pt"
+    for bad in (0.0, -0.1, "far", float("inf")):
+        path.with_suffix(".json").write_text(json.dumps({"acts_with": {"recentre_m": bad}}))
+        with pytest.raises(ValueError, match="recentre_m"):
+            bundled_recentre_m(path)
+
+
 def test_eval_of_a_bundled_policy_applies_and_records_its_acting_settings(tmp_path):
     """Every bundled record with `acts_with` is applied by `legmanip eval` and shows in its JSON (one proxy
     episode); the command line's own settings win over the record's."""

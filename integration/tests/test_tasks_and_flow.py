@@ -238,6 +238,11 @@ def test_report_tags_a_row_of_a_bundled_name_that_now_holds_another_file(tmp_pat
     assert report.method_label(by_path | {"checkpoint_sha256": "3" * 64}) == "ours [a__ours]"
     assert report.method_label(base | {"method": "ours", "bundled_checkpoint": "b__ours.pt"}) == "ours"
     assert report.method_label(base | {"method": "ours", "checkpoint": "runs/x/a__ours.pt"}) == "ours [a__ours]"
+    walked = base | {"method": "ours", "walk_closer": True}
+    assert report.method_label(walked) == "ours (walks closer)"
+    assert report.method_label(walked | {"walk_heading": "goal"}) == "ours (walks closer, facing the goal)"
+    assert (report.method_label(walked | {"walk_heading": "goal", "recentre_m": 0.1})
+            == "ours (walks closer, facing the goal, re-centring at 10 cm)")
 
 
 def test_report_coverage_names_every_missing_cell_and_ignores_ablations_proxy_and_walks(tmp_path):

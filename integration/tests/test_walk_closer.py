@@ -12,7 +12,14 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 import pcpolicy  # noqa: E402
 from legmanip.env import EnvConfig, LegManipEnv  # noqa: E402
-from legmanip.evaluate import WALKING_PUSH_REACH_M, acting_mode, reachable_now, run_episodes  # noqa: E402
+from legmanip.evaluate import (  # noqa: E402
+    WALKING_PUSH_REACH_M,
+    acting_mode,
+    reachable_now,
+    recentring,
+    run_episodes,
+    should_walk,
+)
 from legmanip.executor import walk_to  # noqa: E402
 from legmanip.geometry import invert  # noqa: E402
 
@@ -108,6 +115,18 @@ def test_the_eval_loop_walks_where_the_chosen_contact_is_out_of_reach_and_then_c
         env.close()
 
 
+def test_the_eval_loop_recentres_an_object_off_its_place_at_most_once_a_step(monkeypatch):
+    env = LegManipEnv(EnvConfig(task="box-push-fixed", fidelity="full"))
+    policy = pcpolicy.PlanningPolicy(legs=env.config.legs, motion_scale=env.executor_config.motion_scale_m)
+    monkeypatch.setattr(env, "object_off_place_m", lambda: 0.5)  # always far off its place
+    try:
+        (outcome,) = run_episodes(env, policy, 1, seed=0, walk_closer=True, recentre_m=0.1)
+        assert outcome.falls == 0 and outcome.steps >= 1
+        assert outcome.walks == outcome.steps  # one walk before each push, never two
+    finally:
+        env.close()
+
+
 def test_reachable_now_accepts_a_near_contact_and_refuses_one_far_ahead(proxy_env):
     env = proxy_env
     nearest = int(np.argmin(env.observation.object_points[:, 0]))
@@ -146,7 +165,7 @@ def test_eval_records_its_acting_mode_and_refuses_walking_at_proxy_fidelity(tmp_
     result = json.loads(out.read_text())
     assert result["walk_closer"] is False and "push_reach_m" not in (result["executor_overrides"] or {})
     assert result["executor"]["push_reach_m"] == 0.0
-    assert result["walk_heading"] is None  # nothing walked
+    assert result["walk_heading"] is None and result["recentre_m"] is None  # nothing walked
     with pytest.raises(SystemExit):
         evaluate.main(["--task", "box-push-fixed", "--method", "planning", "--fidelity", "proxy", "--walk-closer"])
     with pytest.raises(SystemExit):  # a heading for walks that never come
@@ -185,3 +204,51 @@ def test_a_walk_round_an_object_past_its_goal_ends_with_the_goal_ahead_of_it():
         assert goal_local[0] - object_local[0] > 0.2 and abs(goal_local[1] - object_local[1]) < 0.04
     finally:
         env.close()
+
+
+def test_the_object_off_place_distance_is_small_at_the_start_and_grows_as_the_object_moves(proxy_env):
+    env = proxy_env
+    assert env.object_off_place_m() < 0.05  # the start's jitter and the robot's small offsets
+    moved = env.scene.object_pose()
+    moved[:3, 3] += env.scene.base_pose()[:3, :3] @ np.array([0.10, 0.0, 0.0])
+    before = env.object_off_place_m()
+    env.scene.sim.set_object_pose(env.scene.object_name, moved)
+    env._observation = env._observe()
+    assert env.object_off_place_m() == pytest.approx(0.10, abs=before + 1e-6)
+
+
+def test_should_walk_recentres_an_object_off_its_place_only_when_asked(proxy_env, monkeypatch):
+    env = proxy_env
+    monkeypatch.setattr(env, "reachable_actions", lambda leg, points, motions, executor=None: np.array([True]))
+    action = pcpolicy.Action(leg="FL", point_index=0, motion=np.array([0.3, 0.0, 0.0]))
+    assert not should_walk(env, action) and not should_walk(env, action, recentre_m=0.06)
+    moved = env.scene.object_pose()
+    moved[:3, 3] += env.scene.base_pose()[:3, :3] @ np.array([0.09, 0.0, 0.0])
+    env.scene.sim.set_object_pose(env.scene.object_name, moved)
+    env._observation = env._observe()
+    assert should_walk(env, action, recentre_m=0.06)
+    assert not should_walk(env, action)  # reachable, and no re-centring asked for
+    assert not should_walk(env, action, recentre_m=0.2)
+
+
+def test_recentring_is_on_where_a_run_walks_off_at_zero_and_refused_where_nothing_walks(proxy_env):
+    assert recentring(True, None) is None and recentring(True, None, 0.1) == 0.1  # a bundled policy's default
+    assert recentring(False, None, 0.1) is None  # nothing walks
+    assert recentring(True, 0.0, 0.1) is None and recentring(False, 0.0) is None  # 0: walk only out of reach
+    assert recentring(True, 0.06) == 0.06
+    for walks, bad, match in ((False, 0.06, "does not walk"), (True, -0.1, ">= 0"), (True, float("nan"), ">= 0")):
+        with pytest.raises(ValueError, match=match):
+            recentring(walks, bad)
+    policy = pcpolicy.PlanningPolicy(legs=proxy_env.config.legs, motion_scale=proxy_env.executor_config.motion_scale_m)
+    with pytest.raises(ValueError, match="recentre_m needs walk_closer"):
+        run_episodes(proxy_env, policy, 1, seed=0, recentre_m=0.06)
+    from legmanip import demo, evaluate
+
+    for bad in (["--fidelity", "proxy", "--recentre-m", "0.06"], ["--recentre-m", "-1"], ["--recentre-m", "nan"],
+                ["--no-walk-closer", "--recentre-m", "0.06"]):
+        with pytest.raises(SystemExit):
+            evaluate.main(["--task", "box-push-fixed", "--method", "planning", "--episodes", "1", *bad])
+        with pytest.raises(SystemExit):
+            demo.main(bad)
+    with pytest.raises(SystemExit):  # a heading for walks that never come
+        demo.main(["--fidelity", "proxy", "--walk-heading", "keep"])

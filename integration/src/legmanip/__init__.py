@@ -1,5 +1,5 @@
 """Visual manipulation with legs: the whole system composed from legsim, legctl, ptreg and pcpolicy."""
 
-__version__ = "0.1.42"
+__version__ = "0.1.43"
 
 __all__ = ["__version__"]

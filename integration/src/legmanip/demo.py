@@ -26,12 +26,15 @@ from legmanip.evaluate import (
     bundled_acting_settings,
     bundled_checkpoint,
     bundled_checkpoint_of_run,
+    bundled_recentre_m,
     make_policy,
-    reachable_now,
+    recentring,
     reset_to_episode,
+    should_walk,
 )
 from legmanip.methods import method_legs
 from legmanip.reach_filter import ReachabilityFilter
+from legmanip.walk_plan import WALK_HEADINGS
 
 
 def critic_map_figure(observation: pcpolicy.Observation, action: pcpolicy.Action, path: Path,
@@ -110,12 +113,22 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--walk-closer", action=argparse.BooleanOptionalAction, default=None,
                         help="walk closer where the chosen contact is out of reach, as `legmanip eval` (default: on "
                              "at full fidelity, with its push-reach test; off at proxy fidelity)")
+    parser.add_argument("--walk-heading", default=None, choices=WALK_HEADINGS,
+                        help="how a walk closer heads, as `legmanip eval` (default 'goal': along the object's way to "
+                             "its goal)")
+    parser.add_argument("--recentre-m", type=float, default=None, metavar="M",
+                        help="also walk before a push where the object lies more than M (m) from its nominal place, "
+                             "as `legmanip eval` (default: the bundled policy's acts_with.recentre_m, if any; 0 walks "
+                             "only where the contact is out of reach)")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args(argv)
     if args.episode < 0:
         parser.error(f"--episode must be >= 0, got {args.episode}")
     if args.walk_closer and args.fidelity != "full":
         parser.error("--walk-closer needs --fidelity full (the proxy holds the trunk: nothing walks)")
+    if args.walk_heading is not None and (args.walk_closer is False or args.fidelity != "full"):
+        parser.error("--walk-heading sets how a walk closer heads; this run does not walk (--no-walk-closer or "
+                     "proxy fidelity)")
     started = time.perf_counter()
 
     # The policy: the bundled learned one, else the planning baseline (said plainly)
@@ -128,8 +141,14 @@ def main(argv: list[str] | None = None) -> int:
     executor_overrides, tip_shield = bundled_acting_settings(bundled_checkpoint_of_run(args.task, method,
                                                                                       args.checkpoint))
     walk_closer, executor_overrides = acting_mode(args.fidelity, args.walk_closer, executor_overrides)
+    try:
+        recentre_m = recentring(walk_closer, args.recentre_m,
+                                bundled_recentre_m(bundled_checkpoint_of_run(args.task, method, args.checkpoint)))
+    except ValueError as error:
+        parser.error(f"--recentre-m: {error}")
     config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(method),
-                       executor_overrides=executor_overrides)
+                       executor_overrides=executor_overrides,
+                       walk_heading=args.walk_heading or EnvConfig.walk_heading)
     learned = make_policy(method, args.task, checkpoint, args.seed, config.executor_config().motion_scale_m)
 
     # One episode, recording frames during every primitive and walk
@@ -144,7 +163,7 @@ def main(argv: list[str] | None = None) -> int:
     while not done:
         observation = pcpolicy.Observation.from_dict(obs)
         action = policy.act(observation)
-        if walk_closer and not walked and not reachable_now(env, action):
+        if walk_closer and not walked and should_walk(env, action, recentre_m):
             # Walk closer and choose again, as `legmanip eval`
             walk = env.walk_closer()
             frames.extend(env.frames)
@@ -175,7 +194,8 @@ def main(argv: list[str] | None = None) -> int:
         "seed": args.seed, "episode": args.episode,
         "reach_filter": isinstance(policy, ReachabilityFilter),
         "executor_overrides": dict(executor_overrides), "tip_shield": tip_shield,
-        "walk_closer": walk_closer, "walk_heading": config.walk_heading if walk_closer else None, "walks": walks,
+        "walk_closer": walk_closer, "walk_heading": config.walk_heading if walk_closer else None,
+        "recentre_m": recentre_m, "walks": walks,
         "success": bool(info["is_success"]), "final_flow_m": round(float(info["mean_flow_m"]), 4),
         "flow_per_step_m": [round(float(f), 4) for f in flows], "steps": steps,
         "artifacts": [str(video)] + ([str(figure)] if figure else []),

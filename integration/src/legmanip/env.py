@@ -267,8 +267,7 @@ class LegManipEnv(gym.Env):
             raise ValueError(f"walk_closer needs the full-fidelity robot; this env is {self.config.fidelity!r}")
         base, estimate = self.scene.base_pose(), self.object_pose_estimate()
         local = (invert(base) @ estimate)[:2, 3]
-        nominal = tuple(float(v) for v in self.task.object_xy)  # ahead of FL (y > 0); FR's is its mirror
-        places = [p for leg, p in (("FL", nominal), ("FR", (nominal[0], -nominal[1]))) if leg in self.config.legs]
+        places = self._object_places()
         object_xy, base_xy, base_yaw = estimate[:2, 3], base[:2, 3], yaw_of(base[:3, :3])
         if self.config.walk_heading == "goal":
             plan = goal_facing_walk(object_xy, self.scene.goal_pose[:2, 3], base_xy, base_yaw, places)
@@ -292,6 +291,19 @@ class LegManipEnv(gym.Env):
             except PerceptionError:
                 walk["lost_sight"] = True
         return walk
+
+    def object_off_place_m(self) -> float:
+        """Returns how far (m, horizontal) the object, where the pose source last saw it, lies from the nearest of
+        the task's nominal places ahead of a front foot that may push (base frame): where a walk closer puts it."""
+        self._require_episode()
+        local = (invert(self.scene.base_pose()) @ self.object_pose_estimate())[:2, 3]
+        return float(min(np.hypot(local[0] - x, local[1] - y) for x, y in self._object_places()))
+
+    def _object_places(self) -> list[tuple[float, float]]:
+        """Returns the object's nominal places (x, y; base frame, m), one per leg that may push: the task's, ahead of
+        FL (y > 0), and its mirror ahead of FR."""
+        nominal = tuple(float(v) for v in self.task.object_xy)
+        return [p for leg, p in (("FL", nominal), ("FR", (nominal[0], -nominal[1]))) if leg in self.config.legs]
 
     def unreachable_step_reward(self) -> float:
         """Returns the reward a step at an unreachable contact would get now: it moves nothing, so minus the current

@@ -146,6 +146,35 @@ def acting_mode(fidelity: str, walk_closer: bool | None,
     return walks, tuple(overrides.items())
 
 
+def bundled_recentre_m(checkpoint: Path | None) -> float | None:
+    """Returns the re-centring distance (m; should_walk) a bundled policy acts with where the run walks (its record's
+    `acts_with.recentre_m`), or None for a policy without one. ValueError, naming the record, for a value that is
+    not a positive distance."""
+    record_path = None if checkpoint is None else Path(checkpoint).with_suffix(".json")
+    if record_path is None or not record_path.exists():
+        return None
+    value = (json.loads(record_path.read_text()).get("acts_with") or {}).get("recentre_m")
+    if value is None:
+        return None
+    if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0.0):
+        raise ValueError(f"{record_path.name}'s acts_with.recentre_m must be a positive distance (m), got {value!r}")
+    return float(value)
+
+
+def recentring(walks: bool, recentre_m: float | None, default_m: float | None = None) -> float | None:
+    """Returns the re-centring distance (m) a run walks by (should_walk), or None where it re-centres nothing:
+    `recentre_m` None means the default, `default_m` (a bundled policy's bundled_recentre_m) where the run walks;
+    0 turns it off (walk only where the contact is out of reach). ValueError for a negative or non-finite
+    distance, or a positive one on a run that does not walk."""
+    if recentre_m is None:
+        return default_m if walks else None
+    if not (np.isfinite(recentre_m) and recentre_m >= 0.0):
+        raise ValueError(f"the re-centring distance must be a finite distance >= 0 (m), got {recentre_m}")
+    if recentre_m > 0.0 and not walks:
+        raise ValueError("re-centring walks closer; this run does not walk (--no-walk-closer or proxy fidelity)")
+    return float(recentre_m) if recentre_m > 0.0 else None
+
+
 def make_policy(method: str, task: str, checkpoint: str | Path | None, seed: int, motion_scale_m: float):
     """Returns an object with `act(Observation) -> Action` for a method; unknown methods and missing
     checkpoints raise."""
@@ -259,11 +288,24 @@ def reset_to_episode(env: LegManipEnv, seed: int, index: int, drawn: list | None
     return obs, info, episode
 
 
+def should_walk(env: LegManipEnv, action: pcpolicy.Action, recentre_m: float | None = None) -> bool:
+    """Returns whether the robot walks closer (LegManipEnv.walk_closer) before acting `action`: where the contact
+    fails the controller's reach test, or, with `recentre_m` (m), where the object lies more than that from its
+    nominal place (LegManipEnv.object_off_place_m), so that the push starts from the episode's start geometry.
+    eval's and the demo's loops share it; each walks at most once a step."""
+    if recentre_m is not None and env.object_off_place_m() > recentre_m:
+        return True
+    return not reachable_now(env, action)
+
+
 def run_episodes(env: LegManipEnv, policy, n: int, seed: int, progress: bool = False,
-                 walk_closer: bool = False) -> list[EpisodeOutcome]:
+                 walk_closer: bool = False, recentre_m: float | None = None) -> list[EpisodeOutcome]:
     """Returns the outcomes of `n` episodes of `env` under `policy` (episode i drawn from (seed, i)).
-    `walk_closer`: where the contact the policy chose fails the controller's reach test, the robot first walks
-    closer (LegManipEnv.walk_closer; not a step) and the policy chooses again, at most once a step."""
+    `walk_closer`: where the contact the policy chose fails the controller's reach test (or, with `recentre_m`,
+    the object has left its nominal place by more than that; should_walk), the robot first walks closer
+    (LegManipEnv.walk_closer; not a step) and the policy chooses again, at most once a step."""
+    if recentre_m is not None and not (walk_closer and np.isfinite(recentre_m) and recentre_m > 0.0):
+        raise ValueError(f"recentre_m needs walk_closer and a positive distance (m), got {recentre_m}")
     drawn = episodes(env.task, n, seed, object_names=env._object_names())
     outcomes = []
     for i in range(n):
@@ -276,7 +318,7 @@ def run_episodes(env: LegManipEnv, policy, n: int, seed: int, progress: bool = F
         done = info["is_success"] or info["fell"] or falls > 0
         while not done:
             action = policy.act(pcpolicy.Observation.from_dict(obs))
-            if walk_closer and not walked and not reachable_now(env, action):
+            if walk_closer and not walked and should_walk(env, action, recentre_m):
                 # Walk
                 walk = env.walk_closer()
                 walks, walked = walks + 1, True
@@ -417,6 +459,13 @@ def main(argv: list[str] | None = None) -> int:
                              "round the object first where the turn is large, so that the goal lies ahead of the "
                              "object as at the start; 'keep', the robot's heading (every walk before legmanip "
                              "0.1.42). Recorded in the JSON (walk_heading) where the run walks")
+    parser.add_argument("--recentre-m", type=float, default=None, metavar="M",
+                        help="walking closer: also walk before a push where the object lies more than M (m) from its "
+                             "nominal place ahead of a pushing foot, so that each push starts from the episode's "
+                             "start geometry (at most once a step). Default where the run walks: the bundled "
+                             "policy's record's acts_with.recentre_m (box-flip-push's policy: 0.10, since legmanip "
+                             "0.1.43), else none; 0 walks only where the contact is out of reach. Recorded in the "
+                             "JSON (recentre_m)")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
     parser.add_argument("--progress", action="store_true")
@@ -475,6 +524,10 @@ def main(argv: list[str] | None = None) -> int:
                      "acts by default on this run)")
     executor_overrides = tuple((dict(acting_executor) | dict(executor_overrides)).items())
     walk_closer, executor_overrides = acting_mode(args.fidelity, args.walk_closer, executor_overrides)
+    try:
+        recentre_m = recentring(walk_closer, args.recentre_m, bundled_recentre_m(bundled))
+    except ValueError as error:
+        parser.error(f"--recentre-m: {error}")
     tip_shield = args.tip_shield or (acting_shield and args.method in SHIELDED_METHODS)
     config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(args.method),
                        task_overrides=tuple(overrides.items()), executor_overrides=executor_overrides,
@@ -503,7 +556,7 @@ def main(argv: list[str] | None = None) -> int:
                                                      ("n_pairs", args.rerank_pairs)) if value is not None}
         policy = RankedChoice(policy, env, load_rankers(ranker_path), **settings)
     outcomes = run_episodes(env, policy, args.episodes, args.seed, progress=args.progress,
-                            walk_closer=walk_closer)
+                            walk_closer=walk_closer, recentre_m=recentre_m)
     env.close()
     filtered = isinstance(policy, ReachabilityFilter)
     result = summarise(outcomes, task=args.task, method=args.method, sim=args.sim, fidelity=args.fidelity,
@@ -518,6 +571,7 @@ def main(argv: list[str] | None = None) -> int:
                        start_checkpoint=args.start_checkpoint or None,
                        reach_filter=filtered or ranker_path is not None, walk_closer=walk_closer,
                        walk_heading=config.walk_heading if walk_closer else None,
+                       recentre_m=recentre_m,
                        reach_filter_stats=policy.stats() if filtered else None,
                        rerank=None if ranker_path is None else {
                            "ranker_file": str(ranker_path), "ranker_sha256": _sha256(ranker_path),

@@ -1,0 +1,22 @@
+#!/bin/bash
+# Session 44 (2026-12-25), every command, in the order run, from the repository root (2-core CPU dev machine).
+# Each script is resumable: a cell whose JSON exists is skipped.
+
+# The re-centring screen: --recentre-m 0.06 and 0.10 on box-flip-push seeds 14-15 (and 0.06 on multi-push-random
+# seed 13), against the default acting path (0.1.42) on the same episodes
+bash results/2026-12-30-s44/recentre/run_screen.sh
+# The confirmation at 0.10 on the seeds 0.1.42's default was measured on (stopped after box-push-fixed lost;
+# the multi cells of seeds 2-4 never finished), then the rest of its flip seeds
+bash results/2026-12-30-s44/recentre/run_confirm.sh
+bash results/2026-12-30-s44/recentre/run_confirm_flip.sh
+# legmanip 0.1.43's default (the flip policy's record re-centres): PyBullet flip seeds 0-2, box-push-random
+# (unchanged path) and the MuJoCo flip row at seed 0
+bash results/2026-12-30-s44/default43/run.sh
+# Two more distances on the screen's seeds
+bash results/2026-12-30-s44/recentre/run_thresholds.sh
+bash results/2026-12-30-s44/default43/run_flip_mujoco.sh
+# Pairs (McNemar's exact test)
+.venv/bin/python results/2026-12-30-s44/recentre/pair.py > results/2026-12-30-s44/recentre/pairs.txt
+.venv/bin/python results/2026-12-30-s44/default43/pair.py > results/2026-12-30-s44/default43/pairs.txt
+# The report over session 43's inputs with 0.1.43's rows
+sh results/2026-12-30-s44/report/command.sh
