@@ -48,3 +48,16 @@ def test_mcnemar_p_is_the_exact_binomial_tail_of_the_split(capsys, tmp_path):
     b = _write(tmp_path / "b.json", [True, False, True, False])
     assert summarise_screens.main(["--pair", str(a), str(b)]) == 0
     assert "exact McNemar p = 1.000" in capsys.readouterr().out
+
+
+def test_pooled_pairs_add_up_the_wins_and_the_split(tmp_path):
+    a1 = _write(tmp_path / "a1.json", [True, True, False, False])
+    b1 = _write(tmp_path / "b1.json", [True, False, True, True])
+    a2 = _write(tmp_path / "a2.json", [False, False], seed=2)
+    b2 = _write(tmp_path / "b2.json", [True, True], seed=2)
+    line = summarise_screens.pooled_pairs([("1", a1, b1), ("2", a2, b2)])
+    assert line.startswith("1: 2 -> 3, 2: 0 -> 2; 2 -> 5 of 6;")
+    assert "won by A alone 1, by B alone 4" in line
+    assert f"McNemar p = {summarise_screens.mcnemar_p(1, 4):.3f}" in line
+    with pytest.raises(ValueError, match="at least one pair"):
+        summarise_screens.pooled_pairs([])

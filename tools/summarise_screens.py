@@ -4,6 +4,7 @@
   python tools/summarise_screens.py --by-object FILE ...  successes by object, each episode's final flow (cm)
   python tools/summarise_screens.py --pair A.json B.json  the episodes one file wins and the other loses, and the
                                                           exact McNemar p-value of that split
+  pooled_pairs([(label, A, B), ...])                      one line pooling several such pairs (for results scripts)
 
 Several sessions' results/ folders carried their own copy of the first and last of these; this is the one to use.
 """
@@ -60,6 +61,30 @@ def mcnemar_p(only_a: int, only_b: int) -> float:
         return 1.0
     tail = sum(math.comb(n, i) for i in range(k + 1)) / 2 ** n
     return min(1.0, 2.0 * tail)
+
+
+def pooled_pairs(pairs: list[tuple[str, Path, Path]]) -> str:
+    """Returns one line pooling paired files (label, A, B), e.g. one pair a seed: each label's wins A -> B, the
+    totals, walks, falls and mean final flow (cm; the files' means averaged), the episodes won by A alone and by B
+    alone, and the exact McNemar p of that split. ValueError for no pairs or a pair of other episodes."""
+    if not pairs:
+        raise ValueError("pooled_pairs needs at least one pair of files")
+    rows, won, walks, falls, flows, only = [], [0, 0], [0, 0], [0, 0], [0.0, 0.0], [0, 0]
+    for label, a, b in pairs:
+        only_a, only_b = paired(a, b)
+        data = [load(a), load(b)]
+        wins = [sum(e["success"] for e in d["per_episode"]) for d in data]
+        rows.append(f"{label}: {wins[0]} -> {wins[1]}")
+        for k, d in enumerate(data):
+            won[k] += wins[k]
+            walks[k] += d.get("walks", 0)
+            falls[k] += d["falls"]
+            flows[k] += d["mean_final_flow_m"]
+        only = [only[0] + len(only_a), only[1] + len(only_b)]
+    n = sum(len(load(a)["per_episode"]) for _, a, _ in pairs)
+    return (f"{', '.join(rows)}; {won[0]} -> {won[1]} of {n}; walks {walks[0]} -> {walks[1]}; falls {falls[0]} -> "
+            f"{falls[1]}; mean final flow {100 * flows[0] / len(pairs):.1f} -> {100 * flows[1] / len(pairs):.1f} cm; "
+            f"won by A alone {only[0]}, by B alone {only[1]}, McNemar p = {mcnemar_p(*only):.3f}")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -18,5 +18,20 @@ bash results/2026-12-30-s44/default43/run_flip_mujoco.sh
 # Pairs (McNemar's exact test)
 .venv/bin/python results/2026-12-30-s44/recentre/pair.py > results/2026-12-30-s44/recentre/pairs.txt
 .venv/bin/python results/2026-12-30-s44/default43/pair.py > results/2026-12-30-s44/default43/pairs.txt
+# The multi policy's losses, step by step (session 43's flip probe on multi-push-random seed 0, 0.1.43)
+OMP_NUM_THREADS=1 .venv/bin/python results/2026-12-29-s41/flip/flip_probe.py --task multi-push-random --method ours \
+  --seed 0 --episodes 40 --json --out results/2026-12-30-s44/multi/probe_mpr_seed0.json \
+  2> results/2026-12-30-s44/multi/probe_mpr_seed0.log
+.venv/bin/python tools/probe_failures.py results/2026-12-30-s44/multi/probe_mpr_seed0.log \
+  results/2026-12-30-s44/multi/probe_mpr_seed0.json > results/2026-12-30-s44/multi/failures.txt
+# A shorter push for the multi policy
+bash results/2026-12-30-s44/multi/run_motion.sh
+.venv/bin/python results/2026-12-30-s44/multi/pair.py > results/2026-12-30-s44/multi/pairs.txt
+# The flip's losses under 0.1.43, step by step
+OMP_NUM_THREADS=1 .venv/bin/python results/2026-12-29-s41/flip/flip_probe.py --task box-flip-push --method ours \
+  --seed 0 --episodes 40 --json --out results/2026-12-30-s44/flip43/probe_flip_seed0.json \
+  2> results/2026-12-30-s44/flip43/probe_flip_seed0.log
+.venv/bin/python tools/probe_failures.py results/2026-12-30-s44/flip43/probe_flip_seed0.log \
+  results/2026-12-30-s44/flip43/probe_flip_seed0.json > results/2026-12-30-s44/flip43/failures.txt
 # The report over session 43's inputs with 0.1.43's rows
 sh results/2026-12-30-s44/report/command.sh

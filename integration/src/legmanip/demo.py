@@ -21,20 +21,18 @@ import numpy as np
 import pcpolicy
 from legmanip.env import EnvConfig, LegManipEnv
 from legmanip.evaluate import (
-    acting_mode,
     acting_stack,
+    add_walking_arguments,
     bundled_acting_settings,
     bundled_checkpoint,
     bundled_checkpoint_of_run,
-    bundled_recentre_m,
     make_policy,
-    recentring,
     reset_to_episode,
     should_walk,
+    walking_settings,
 )
 from legmanip.methods import method_legs
 from legmanip.reach_filter import ReachabilityFilter
-from legmanip.walk_plan import WALK_HEADINGS
 
 
 def critic_map_figure(observation: pcpolicy.Observation, action: pcpolicy.Action, path: Path,
@@ -110,25 +108,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=Path("out"))
     parser.add_argument("--no-reach-filter", action="store_true",
                         help="act on the critic map's top pair even where the leg cannot reach it")
-    parser.add_argument("--walk-closer", action=argparse.BooleanOptionalAction, default=None,
-                        help="walk closer where the chosen contact is out of reach, as `legmanip eval` (default: on "
-                             "at full fidelity, with its push-reach test; off at proxy fidelity)")
-    parser.add_argument("--walk-heading", default=None, choices=WALK_HEADINGS,
-                        help="how a walk closer heads, as `legmanip eval` (default 'goal': along the object's way to "
-                             "its goal)")
-    parser.add_argument("--recentre-m", type=float, default=None, metavar="M",
-                        help="also walk before a push where the object lies more than M (m) from its nominal place, "
-                             "as `legmanip eval` (default: the bundled policy's acts_with.recentre_m, if any; 0 walks "
-                             "only where the contact is out of reach)")
+    add_walking_arguments(parser)  # as `legmanip eval`'s
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args(argv)
     if args.episode < 0:
         parser.error(f"--episode must be >= 0, got {args.episode}")
-    if args.walk_closer and args.fidelity != "full":
-        parser.error("--walk-closer needs --fidelity full (the proxy holds the trunk: nothing walks)")
-    if args.walk_heading is not None and (args.walk_closer is False or args.fidelity != "full"):
-        parser.error("--walk-heading sets how a walk closer heads; this run does not walk (--no-walk-closer or "
-                     "proxy fidelity)")
     started = time.perf_counter()
 
     # The policy: the bundled learned one, else the planning baseline (said plainly)
@@ -138,17 +122,13 @@ def main(argv: list[str] | None = None) -> int:
             "no learned policy is bundled for this task yet: running the planning baseline through the same "
             "camera, perception and controller loop")
     # A bundled policy acts with the executor settings and shield its record says it was measured with, as in eval
-    executor_overrides, tip_shield = bundled_acting_settings(bundled_checkpoint_of_run(args.task, method,
-                                                                                      args.checkpoint))
-    walk_closer, executor_overrides = acting_mode(args.fidelity, args.walk_closer, executor_overrides)
-    try:
-        recentre_m = recentring(walk_closer, args.recentre_m,
-                                bundled_recentre_m(bundled_checkpoint_of_run(args.task, method, args.checkpoint)))
-    except ValueError as error:
-        parser.error(f"--recentre-m: {error}")
+    bundled = bundled_checkpoint_of_run(args.task, method, args.checkpoint)
+    executor_overrides, tip_shield = bundled_acting_settings(bundled)
+    walk_closer, executor_overrides, walk_heading, recentre_m = walking_settings(parser, args, executor_overrides,
+                                                                                 bundled)
     config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(method),
                        executor_overrides=executor_overrides,
-                       walk_heading=args.walk_heading or EnvConfig.walk_heading)
+                       walk_heading=walk_heading)
     learned = make_policy(method, args.task, checkpoint, args.seed, config.executor_config().motion_scale_m)
 
     # One episode, recording frames during every primitive and walk

@@ -175,6 +175,48 @@ def recentring(walks: bool, recentre_m: float | None, default_m: float | None = 
     return float(recentre_m) if recentre_m > 0.0 else None
 
 
+def add_walking_arguments(parser: argparse.ArgumentParser) -> None:
+    """Adds the walking flags `legmanip eval` and `legmanip demo` share: --walk-closer, --walk-heading, --recentre-m
+    (resolved by walking_settings)."""
+    parser.add_argument("--walk-closer", action=argparse.BooleanOptionalAction, default=None,
+                        help="where the chosen contact is out of the leg's reach, walk closer first (the paper's "
+                             "Walking state; not a step) and choose again, at most once a step. Default: on at full "
+                             "fidelity, where the reach test then also asks for the push 1 cm past the contact "
+                             "(--executor push_reach_m=0.01, unless set), so that the robot walks to a contact whose "
+                             "push the workspace would stop short of the object; off at proxy fidelity. "
+                             "--no-walk-closer holds the robot's place (every result before legmanip 0.1.41 that "
+                             "does not say it walked). Recorded in the JSON; the report keeps the modes apart")
+    parser.add_argument("--walk-heading", default=None, choices=WALK_HEADINGS,
+                        help="how a walk closer heads: 'goal' (default), along the object's way to its goal, going "
+                             "round the object first where the turn is large, so that the goal lies ahead of the "
+                             "object as at the start; 'keep', the robot's heading (every walk before legmanip "
+                             "0.1.42). Recorded in the JSON (walk_heading) where the run walks")
+    parser.add_argument("--recentre-m", type=float, default=None, metavar="M",
+                        help="walking closer: also walk before a push where the object lies more than M (m) from its "
+                             "nominal place ahead of a pushing foot, so that each push starts from the episode's "
+                             "start geometry (at most once a step). Default where the run walks: the bundled "
+                             "policy's record's acts_with.recentre_m (box-flip-push's policy: 0.10, since legmanip "
+                             "0.1.43), else none; 0 walks only where the contact is out of reach. Recorded in the "
+                             "JSON (recentre_m)")
+
+
+def walking_settings(parser: argparse.ArgumentParser, args: argparse.Namespace,
+                     executor_overrides: tuple[tuple[str, object], ...], bundled: Path | None,
+                     ) -> tuple[bool, tuple[tuple[str, object], ...], str, float | None]:
+    """Returns (walk_closer, executor_overrides, walk_heading, recentre_m) of a run from add_walking_arguments'
+    flags (acting_mode, recentring with the bundled policy's bundled_recentre_m); parser.error for walking flags
+    on a run that cannot walk (proxy fidelity) or does not (--no-walk-closer)."""
+    try:
+        walk_closer, executor_overrides = acting_mode(args.fidelity, args.walk_closer, executor_overrides)
+        recentre_m = recentring(walk_closer, args.recentre_m, bundled_recentre_m(bundled))
+    except ValueError as error:
+        parser.error(str(error))
+    if args.walk_heading is not None and not walk_closer:
+        parser.error("--walk-heading sets how a walk closer heads; this run does not walk (--no-walk-closer or "
+                     "proxy fidelity)")
+    return walk_closer, executor_overrides, args.walk_heading or EnvConfig.walk_heading, recentre_m
+
+
 def make_policy(method: str, task: str, checkpoint: str | Path | None, seed: int, motion_scale_m: float):
     """Returns an object with `act(Observation) -> Action` for a method; unknown methods and missing
     checkpoints raise."""
@@ -446,35 +488,11 @@ def main(argv: list[str] | None = None) -> int:
                         help="with --rerank: how many reachable pairs the candidates hold besides the pick at half "
                              "motion (legmanip.lookahead.lookahead_candidates; default 6, or a bundled ranker's "
                              "card's acts_with)")
-    parser.add_argument("--walk-closer", action=argparse.BooleanOptionalAction, default=None,
-                        help="where the chosen contact is out of the leg's reach, walk closer first (the paper's "
-                             "Walking state; not a step) and choose again, at most once a step. Default: on at full "
-                             "fidelity, where the reach test then also asks for the push 1 cm past the contact "
-                             "(--executor push_reach_m=0.01, unless set), so that the robot walks to a contact whose "
-                             "push the workspace would stop short of the object; off at proxy fidelity. "
-                             "--no-walk-closer holds the robot's place (every result before legmanip 0.1.41 that "
-                             "does not say it walked). Recorded in the JSON; the report keeps the modes apart")
-    parser.add_argument("--walk-heading", default=None, choices=WALK_HEADINGS,
-                        help="how a walk closer heads: 'goal' (default), along the object's way to its goal, going "
-                             "round the object first where the turn is large, so that the goal lies ahead of the "
-                             "object as at the start; 'keep', the robot's heading (every walk before legmanip "
-                             "0.1.42). Recorded in the JSON (walk_heading) where the run walks")
-    parser.add_argument("--recentre-m", type=float, default=None, metavar="M",
-                        help="walking closer: also walk before a push where the object lies more than M (m) from its "
-                             "nominal place ahead of a pushing foot, so that each push starts from the episode's "
-                             "start geometry (at most once a step). Default where the run walks: the bundled "
-                             "policy's record's acts_with.recentre_m (box-flip-push's policy: 0.10, since legmanip "
-                             "0.1.43), else none; 0 walks only where the contact is out of reach. Recorded in the "
-                             "JSON (recentre_m)")
+    add_walking_arguments(parser)
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
     parser.add_argument("--progress", action="store_true")
     args = parser.parse_args(argv)
-    if args.walk_closer and args.fidelity != "full":
-        parser.error("--walk-closer needs --fidelity full (the proxy holds the trunk: nothing walks)")
-    if args.walk_heading is not None and (args.walk_closer is False or args.fidelity != "full"):
-        parser.error("--walk-heading sets how a walk closer heads; this run does not walk (--no-walk-closer or "
-                     "proxy fidelity)")
     user_constraint, constraint_settings = plugged_in_constraint(parser, args)
     if args.tip_shield and tip_shield_error(args.method):
         parser.error(tip_shield_error(args.method))
@@ -523,17 +541,14 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("--rerank-gate, --rerank-caution and --rerank-pairs act only with a ranker (--rerank; none "
                      "acts by default on this run)")
     executor_overrides = tuple((dict(acting_executor) | dict(executor_overrides)).items())
-    walk_closer, executor_overrides = acting_mode(args.fidelity, args.walk_closer, executor_overrides)
-    try:
-        recentre_m = recentring(walk_closer, args.recentre_m, bundled_recentre_m(bundled))
-    except ValueError as error:
-        parser.error(f"--recentre-m: {error}")
+    walk_closer, executor_overrides, walk_heading, recentre_m = walking_settings(parser, args, executor_overrides,
+                                                                                 bundled)
     tip_shield = args.tip_shield or (acting_shield and args.method in SHIELDED_METHODS)
     config = EnvConfig(task=args.task, sim=args.sim, fidelity=args.fidelity, legs=method_legs(args.method),
                        task_overrides=tuple(overrides.items()), executor_overrides=executor_overrides,
                        pose_source=args.pose_source, start_phase=args.start_phase,
                        start_checkpoint=args.start_checkpoint,
-                       walk_heading=args.walk_heading or EnvConfig.walk_heading)
+                       walk_heading=walk_heading)
     env = LegManipEnv(config)
     policy = make_policy(args.method, args.task, args.checkpoint or bundled, args.seed,
                          env.executor_config.motion_scale_m)

@@ -1,6 +1,6 @@
 """Pairs legmanip 0.1.43's default runs (evals/d43_*) with 0.1.42's on the same episodes
-(results/2026-12-29-s41/default42/evals/d42_*): wins, the episodes each wins alone, McNemar's p, walks, and whether
-every episode came out the same (as where the acting path did not change).
+(results/2026-12-29-s41/default42/evals/d42_*): wins, the episodes each wins alone (A: 0.1.42, B: 0.1.43), McNemar's
+p, walks, and whether every episode came out the same (as where the acting path did not change).
 
     python results/2026-12-30-s44/default43/pair.py
 """
@@ -9,7 +9,7 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[2] / "tools"))
-from summarise_screens import load, mcnemar_p, paired  # noqa: E402
+from summarise_screens import load, pooled_pairs  # noqa: E402
 
 D42 = HERE.parents[1] / "2026-12-29-s41" / "default42" / "evals"
 for b in sorted((HERE / "evals").glob("d43_*.json")):
@@ -17,12 +17,8 @@ for b in sorted((HERE / "evals").glob("d43_*.json")):
     if not a.is_file():
         print(f"{b.name}: no 0.1.42 file {a.name}")
         continue
-    x, y = paired(a, b)
-    data = [load(f) for f in (a, b)]
-    won = [sum(e["success"] for e in d["per_episode"]) for d in data]
+    first, second = load(a)["per_episode"], load(b)["per_episode"]
     same = all(e["success"] == f["success"] and e["steps"] == f["steps"]
-               and abs(e["final_flow_m"] - f["final_flow_m"]) < 1e-9
-               for e, f in zip(data[0]["per_episode"], data[1]["per_episode"], strict=True))
-    print(f"{b.stem[4:]}: {won[0]} -> {won[1]} of {len(data[1]['per_episode'])}; walks {data[0]['walks']} -> "
-          f"{data[1]['walks']}; recentre_m {data[1].get('recentre_m')}; won by 0.1.42 alone {len(x)}, by 0.1.43 alone "
-          f"{len(y)}, McNemar p = {mcnemar_p(len(x), len(y)):.3f}; every episode the same: {same}")
+               and abs(e["final_flow_m"] - f["final_flow_m"]) < 1e-9 for e, f in zip(first, second, strict=True))
+    print(f"{b.stem[4:]} (recentre_m {load(b).get('recentre_m')}): {pooled_pairs([('wins', a, b)])}; every episode "
+          f"the same: {same}")
