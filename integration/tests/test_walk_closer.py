@@ -252,3 +252,27 @@ def test_recentring_is_on_where_a_run_walks_off_at_zero_and_refused_where_nothin
             demo.main(bad)
     with pytest.raises(SystemExit):  # a heading for walks that never come
         demo.main(["--fidelity", "proxy", "--walk-heading", "keep"])
+
+
+def test_walking_settings_resolve_the_flags_eval_and_the_demo_share():
+    import argparse
+
+    from legmanip.evaluate import CHECKPOINT_DIR, add_walking_arguments, walking_settings
+
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--fidelity", default="full")
+    add_walking_arguments(parser)
+    flip = CHECKPOINT_DIR / "box-flip-push__ours.pt"
+
+    def settings(*flags, bundled=flip):
+        return walking_settings(parser, parser.parse_args(list(flags)), (), bundled)
+
+    assert settings() == (True, (("push_reach_m", WALKING_PUSH_REACH_M),), "goal", 0.1)  # the flip record's 0.10
+    assert settings(bundled=CHECKPOINT_DIR / "box-push-random__ours.pt")[3] is None
+    assert settings("--recentre-m", "0")[3] is None and settings("--recentre-m", "0.07")[3] == 0.07
+    assert settings("--walk-heading", "keep")[2] == "keep"
+    assert settings("--fidelity", "proxy") == (False, (), "goal", None)
+    for bad in (["--fidelity", "proxy", "--walk-closer"], ["--no-walk-closer", "--walk-heading", "goal"],
+                ["--no-walk-closer", "--recentre-m", "0.1"], ["--recentre-m", "-0.1"]):
+        with pytest.raises(SystemExit):
+            settings(*bad)
