@@ -15,6 +15,8 @@ bash results/2026-12-30-s44/default43/run.sh
 # Two more distances on the screen's seeds
 bash results/2026-12-30-s44/recentre/run_thresholds.sh
 bash results/2026-12-30-s44/default43/run_flip_mujoco.sh
+# The flip ranker under re-centring (--rerank none on the screen's seeds); run after the multi and flip probes below
+bash results/2026-12-30-s44/recentre/run_norank.sh
 # Pairs (McNemar's exact test)
 .venv/bin/python results/2026-12-30-s44/recentre/pair.py > results/2026-12-30-s44/recentre/pairs.txt
 .venv/bin/python results/2026-12-30-s44/default43/pair.py > results/2026-12-30-s44/default43/pairs.txt

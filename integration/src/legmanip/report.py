@@ -70,7 +70,7 @@ def method_label(result: dict) -> str:
         label += f" (reranked {Path(result['rerank']['ranker_file']).stem}" + (f", gate {gate:g} cm)" if gate else ")")
     if result.get("walk_closer"):  # `legmanip eval --walk-closer`: walked closer where the contact was out of reach
         # heading along the object's way to its goal (`--walk-heading goal`, the default since legmanip 0.1.42)
-        # and re-centring the object before a push (`--recentre-m`, the default since legmanip 0.1.43)
+        # and re-centring the object before a push (`--recentre-m`; the bundled flip policy's default since 0.1.43)
         recentre = f", re-centring at {100 * result['recentre_m']:g} cm" if result.get("recentre_m") else ""
         label += (" (walks closer, facing the goal" if result.get("walk_heading") == "goal" else " (walks closer"
                   ) + recentre + ")"

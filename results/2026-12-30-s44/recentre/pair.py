@@ -5,6 +5,8 @@ results/2026-12-29-s41/default42/evals/d42_*: the same code path without re-cent
 alone and McNemar's p (A: the default, B: PREFIX).
 
     python results/2026-12-30-s44/recentre/pair.py [PREFIX ...]
+
+Then the flip ranker under re-centring: rc10_* against rc10norank_* (`--rerank none`).
 """
 import sys
 from pathlib import Path
@@ -36,3 +38,10 @@ for prefix in sys.argv[1:] or ["rc06", "rc08", "rc10", "rc13"]:
                     pairs.append((seed, default_file(task, seed), b))
             if pairs:
                 print(f"{prefix} {task} ({group}): {pooled_pairs(pairs)}")
+
+# The flip ranker under re-centring: rc10_* (A, acting with it, the default) against rc10norank_* (B, --rerank none)
+norank = [(seed, EVALS / f"rc10_box-flip-push_seed{seed}.json", EVALS / f"rc10norank_box-flip-push_seed{seed}.json")
+          for seed in sorted(SCREEN_SEEDS) if (EVALS / f"rc10norank_box-flip-push_seed{seed}.json").is_file()]
+if norank:
+    print(f"rc10 with the flip ranker (A) against rc10norank, --rerank none (B), box-flip-push (screen): "
+          f"{pooled_pairs(norank)}")
