@@ -35,5 +35,8 @@ OMP_NUM_THREADS=1 .venv/bin/python results/2026-12-29-s41/flip/flip_probe.py --t
   2> results/2026-12-30-s44/flip43/probe_flip_seed0.log
 .venv/bin/python tools/probe_failures.py results/2026-12-30-s44/flip43/probe_flip_seed0.log \
   results/2026-12-30-s44/flip43/probe_flip_seed0.json > results/2026-12-30-s44/flip43/failures.txt
+# Contacts in the lower part of the object only, for the multi policy
+bash results/2026-12-30-s44/low/run_screen.sh
+.venv/bin/python results/2026-12-30-s44/low/pair.py > results/2026-12-30-s44/low/pairs.txt
 # The report over session 43's inputs with 0.1.43's rows
 sh results/2026-12-30-s44/report/command.sh
