@@ -276,3 +276,29 @@ def test_walking_settings_resolve_the_flags_eval_and_the_demo_share():
                 ["--no-walk-closer", "--recentre-m", "0.1"], ["--recentre-m", "-0.1"]):
         with pytest.raises(SystemExit):
             settings(*bad)
+
+
+def test_choose_or_walk_recentres_before_the_policy_chooses(proxy_env, monkeypatch):
+    from legmanip.evaluate import choose_or_walk
+
+    env = proxy_env
+    chosen = pcpolicy.Action(leg="FL", point_index=0, motion=np.array([0.3, 0.0, 0.0]))
+
+    class CountingPolicy:
+        calls = 0
+
+        def act(self, observation):
+            CountingPolicy.calls += 1
+            return chosen
+
+    policy, observation = CountingPolicy(), env.observation
+    monkeypatch.setattr(env, "walk_closer", lambda: {"fell": False, "lost_sight": False})
+    monkeypatch.setattr(env, "reachable_actions", lambda leg, points, motions, executor=None: np.array([True]))
+    monkeypatch.setattr(env, "object_off_place_m", lambda: 0.2)
+    action, walk = choose_or_walk(env, policy, observation, True, recentre_m=0.1)
+    assert action is None and walk == {"fell": False, "lost_sight": False} and CountingPolicy.calls == 0
+    assert choose_or_walk(env, policy, observation, False, recentre_m=0.1) == (chosen, None)  # no walk allowed now
+    assert choose_or_walk(env, policy, observation, True) == (chosen, None)  # reachable, no re-centring asked for
+    monkeypatch.setattr(env, "reachable_actions", lambda leg, points, motions, executor=None: np.array([False]))
+    assert choose_or_walk(env, policy, observation, True)[1] is not None  # out of reach: walk after choosing
+    assert CountingPolicy.calls == 3

@@ -26,9 +26,9 @@ from legmanip.evaluate import (
     bundled_acting_settings,
     bundled_checkpoint,
     bundled_checkpoint_of_run,
+    choose_or_walk,
     make_policy,
     reset_to_episode,
-    should_walk,
     walking_settings,
 )
 from legmanip.methods import method_legs
@@ -142,10 +142,9 @@ def main(argv: list[str] | None = None) -> int:
     done = info["is_success"]
     while not done:
         observation = pcpolicy.Observation.from_dict(obs)
-        action = policy.act(observation)
-        if walk_closer and not walked and should_walk(env, action, recentre_m):
-            # Walk closer and choose again, as `legmanip eval`
-            walk = env.walk_closer()
+        action, walk = choose_or_walk(env, policy, observation, walk_closer and not walked, recentre_m)
+        if walk is not None:
+            # Walked closer: choose again, as `legmanip eval`
             frames.extend(env.frames)
             walks, walked = walks + 1, True
             if walk["fell"] or walk["lost_sight"]:

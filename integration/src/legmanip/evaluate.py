@@ -108,15 +108,21 @@ def bundled_checkpoint_of_run(task: str, method: str, checkpoint: str | Path | N
     return bundled_checkpoint(task, method, variant)
 
 
+def bundled_acts_with(checkpoint: Path | None) -> tuple[str, dict]:
+    """Returns (the record's file name, its `acts_with`) of a bundled policy file: what it was measured with;
+    ("", {}) for no file or a policy without a record."""
+    record_path = None if checkpoint is None else Path(checkpoint).with_suffix(".json")
+    if record_path is None or not record_path.exists():
+        return "", {}
+    return record_path.name, json.loads(record_path.read_text()).get("acts_with") or {}
+
+
 def bundled_acting_settings(checkpoint: Path | None) -> tuple[tuple[tuple[str, object], ...], bool]:
     """Returns the executor settings ((name, value), ...) and whether the tip shield is on that a bundled policy
     acts with (its record's `acts_with`: what it was measured with), or ((), False) for a policy without them."""
-    record_path = None if checkpoint is None else Path(checkpoint).with_suffix(".json")
-    if record_path is None or not record_path.exists():
-        return (), False
-    acts_with = json.loads(record_path.read_text()).get("acts_with") or {}
+    name, acts_with = bundled_acts_with(checkpoint)
     executor = tuple(sorted((acts_with.get("executor") or {}).items()))
-    check_executor_settings(executor, f"{record_path.name}'s acts_with")
+    check_executor_settings(executor, f"{name}'s acts_with")
     return executor, bool(acts_with.get("tip_shield", False))
 
 
@@ -150,14 +156,12 @@ def bundled_recentre_m(checkpoint: Path | None) -> float | None:
     """Returns the re-centring distance (m; should_walk) a bundled policy acts with where the run walks (its record's
     `acts_with.recentre_m`), or None for a policy without one. ValueError, naming the record, for a value that is
     not a positive distance."""
-    record_path = None if checkpoint is None else Path(checkpoint).with_suffix(".json")
-    if record_path is None or not record_path.exists():
-        return None
-    value = (json.loads(record_path.read_text()).get("acts_with") or {}).get("recentre_m")
+    name, acts_with = bundled_acts_with(checkpoint)
+    value = acts_with.get("recentre_m")
     if value is None:
         return None
     if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0.0):
-        raise ValueError(f"{record_path.name}'s acts_with.recentre_m must be a positive distance (m), got {value!r}")
+        raise ValueError(f"{name}'s acts_with.recentre_m must be a positive distance (m), got {value!r}")
     return float(value)
 
 
@@ -340,6 +344,19 @@ def should_walk(env: LegManipEnv, action: pcpolicy.Action, recentre_m: float | N
     return not reachable_now(env, action)
 
 
+def choose_or_walk(env: LegManipEnv, policy, observation: pcpolicy.Observation, may_walk: bool,
+                   recentre_m: float | None = None) -> tuple[pcpolicy.Action | None, dict | None]:
+    """Returns (the policy's action, None), or (None, LegManipEnv.walk_closer's record) where the robot walked
+    instead (should_walk): `may_walk` says whether it may walk now (eval's and the demo's loops: walking closer,
+    and no walk yet this step). Re-centring is tested before the policy chooses, which it then need not do."""
+    if may_walk and recentre_m is not None and env.object_off_place_m() > recentre_m:
+        return None, env.walk_closer()
+    action = policy.act(observation)
+    if may_walk and should_walk(env, action):
+        return None, env.walk_closer()
+    return action, None
+
+
 def run_episodes(env: LegManipEnv, policy, n: int, seed: int, progress: bool = False,
                  walk_closer: bool = False, recentre_m: float | None = None) -> list[EpisodeOutcome]:
     """Returns the outcomes of `n` episodes of `env` under `policy` (episode i drawn from (seed, i)).
@@ -359,10 +376,10 @@ def run_episodes(env: LegManipEnv, policy, n: int, seed: int, progress: bool = F
         walks, walked, ended_walking = 0, False, False
         done = info["is_success"] or info["fell"] or falls > 0
         while not done:
-            action = policy.act(pcpolicy.Observation.from_dict(obs))
-            if walk_closer and not walked and should_walk(env, action, recentre_m):
-                # Walk
-                walk = env.walk_closer()
+            action, walk = choose_or_walk(env, policy, pcpolicy.Observation.from_dict(obs),
+                                          walk_closer and not walked, recentre_m)
+            if walk is not None:
+                # Walked
                 walks, walked = walks + 1, True
                 falls += int(walk["fell"])
                 if walk["fell"] or walk["lost_sight"]:
